@@ -1,0 +1,1 @@
+"""The click front end of spinmodel (installed as ``spinmodel.cli``)."""

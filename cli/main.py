@@ -1,0 +1,25 @@
+"""The `spinmodel` command."""
+
+from __future__ import annotations
+
+import click
+
+from spinmodel import __version__
+
+from .bodies_cmd import bodies_cmd
+from .trace_cmd import trace_cmd
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="spinmodel")
+def cli() -> None:
+    """Chaotic spin of triaxial minor bodies on highly eccentric orbits (Makarov et al. 2020)."""
+
+
+cli.add_command(bodies_cmd)
+cli.add_command(trace_cmd)
+
+
+def main() -> None:
+    """Console-script entry point."""
+    cli()

@@ -1,0 +1,1 @@
+"""Package data: the body catalogue and bundled default surrogates."""

@@ -1,0 +1,22 @@
+"""spinmodel: chaotic spin of triaxial minor bodies on highly eccentric orbits.
+
+After Makarov, Goldin & Veras (ApJ 2020). Internal units: time in 1/n, spin in units of
+the mean motion n, angles in radians from the pericentre direction.
+"""
+
+from . import bodies, orbit
+from .aphelion import AphelionMap, theta_star
+from .bodies import Body
+from .errors import (IntegrationError, ParameterError, SpinModelError, StoreError,
+                     UnknownBodyError)
+from .model import SpinModel
+from .provenance import package_version
+from .settings import IntegratorSettings
+
+__version__ = package_version()
+
+__all__ = [
+    "AphelionMap", "Body", "IntegrationError", "IntegratorSettings", "ParameterError",
+    "SpinModel", "SpinModelError", "StoreError", "UnknownBodyError", "bodies", "orbit",
+    "theta_star", "__version__",
+]

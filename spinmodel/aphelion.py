@@ -1,0 +1,272 @@
+"""The aphelion map (theta, omega) -> (theta', omega') of the exact equation of motion.
+
+One application integrates one orbit from aphelion (E = -pi, t = -pi) to the next
+aphelion (E = +pi, t = +pi). theta is measured from the pericentre direction and kept
+unwrapped (theta' - theta is about 2 pi omega); omega is in units of n.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+import xarray as xr
+
+from .errors import IntegrationError, ParameterError, check_count, check_real
+from .model import SpinModel, integrator, sensitivity_functions
+from .orbit import cos_sin_true_anomaly, mean_anomaly, r_over_a, solve_kepler, true_anomaly
+from .provenance import provenance
+from .settings import BACKENDS, IntegratorSettings, default_settings
+
+#: Default tolerance of the fast engine.
+FAST_TOL = 1e-10
+
+
+def check_backend(backend: str) -> str:
+    """Return ``backend`` if known, else raise `ParameterError` listing the accepted ones."""
+    if backend not in BACKENDS:
+        raise ParameterError(f"integrator={backend!r} is unknown; accepted: "
+                             + ", ".join(repr(b) for b in BACKENDS))
+    return backend
+
+
+def _check_state(theta, omega):
+    theta = np.asarray(theta, dtype=float)
+    omega = np.asarray(omega, dtype=float)
+    for name, arr in (("theta", theta), ("omega", omega)):
+        if not np.all(np.isfinite(arr)):
+            bad = float(arr[~np.isfinite(arr)].flat[0])
+            raise ParameterError(f"{name}={bad!r} is not finite; accepted: finite numbers "
+                                 f"({'rad' if name == 'theta' else 'units of n'})")
+    return np.broadcast_arrays(theta, omega)
+
+
+class AphelionMap:
+    """The exact one-orbit map of a spin model, on a chosen backend.
+
+    Parameters
+    ----------
+    model : SpinModel
+        The body's (e, sigma).
+    backend : {"cvodes", "idas", "fast"}
+        CasADi CVODES on the E-domain ODE, CasADi IDAS on the time DAE, or the compiled
+        fast engine (`spinmodel.fast`).
+    settings : IntegratorSettings, optional
+        CasADi settings (cvodes/idas backends); defaults per method.
+    tol : float
+        Tolerance of the fast engine (ignored by the CasADi backends).
+
+    Examples
+    --------
+    >>> amap = AphelionMap(SpinModel(0.9684, 0.2))
+    >>> theta1, omega1 = amap(0.3, 200.0)
+    """
+
+    def __init__(self, model: SpinModel, backend: str = "cvodes",
+                 settings: IntegratorSettings | None = None, tol: float = FAST_TOL) -> None:
+        if not isinstance(model, SpinModel):
+            raise ParameterError(f"model={model!r} is not a SpinModel")
+        self.model = model
+        self.backend = check_backend(backend)
+        if backend == "fast":
+            self.settings = None
+            self.tol = check_real("tol", tol, lo=0.0, hi=1e-3, hi_open=False)
+        else:
+            self.settings = settings or default_settings(backend)
+            if self.settings.method != backend:
+                raise ParameterError(f"settings.method={self.settings.method!r} does not match "
+                                     f"integrator={backend!r}")
+            self.tol = None
+
+    # ------------------------------------------------------------------ helpers
+    def describe(self) -> str:
+        """A one-line description of the integrator for provenance attributes."""
+        if self.backend == "fast":
+            return f"fast tol={self.tol:g}"
+        return self.settings.describe()
+
+    def _casadi_args(self, theta: float, omega: float) -> dict:
+        args = {"x0": [theta, omega], "p": self.model.p}
+        if self.backend == "idas":
+            args["z0"] = -math.pi
+        return args
+
+    def _one(self, F, theta: float, omega: float, key: str = "xf"):
+        try:
+            out = F(**self._casadi_args(theta, omega))
+        except RuntimeError as exc:
+            raise IntegrationError(
+                f"{self.backend} failed on the orbit from theta={theta!r}, omega={omega!r} "
+                f"(e={self.model.e}, sigma={self.model.sigma}): {str(exc).splitlines()[-1]}; "
+                "raise max_num_steps or loosen the tolerance") from None
+        xf = np.asarray(out[key], dtype=float)
+        if not np.all(np.isfinite(xf)):
+            raise IntegrationError(f"{self.backend} returned a non-finite state from "
+                                   f"theta={theta!r}, omega={omega!r}")
+        return xf
+
+    # ------------------------------------------------------------------ the map
+    def __call__(self, theta, omega):
+        """Apply the map once.
+
+        Parameters
+        ----------
+        theta : array_like
+            Aphelion angle(s) from the pericentre direction, rad.
+        omega : array_like
+            Aphelion spin rate(s), units of n.
+
+        Returns
+        -------
+        theta1, omega1 : numpy.ndarray
+            The state at the next aphelion (theta1 unwrapped), broadcast shape of inputs.
+        """
+        theta, omega = _check_state(theta, omega)
+        if self.backend == "fast":
+            from . import fast
+
+            t1, w1, _ = fast.map_nodes(theta.ravel(), omega.ravel(), self.model.e,
+                                       self.model.sigma, tol=self.tol)
+            return t1.reshape(theta.shape), w1.reshape(theta.shape)
+        F = integrator(self.settings)
+        t1 = np.empty(theta.shape)
+        w1 = np.empty(theta.shape)
+        for idx in np.ndindex(theta.shape):
+            xf = self._one(F, float(theta[idx]), float(omega[idx]))
+            t1[idx], w1[idx] = xf[0, -1], xf[1, -1]
+        return t1, w1
+
+    def jacobian(self, theta, omega) -> np.ndarray:
+        """The 2x2 Jacobian d(theta', omega')/d(theta, omega) from CasADi sensitivities.
+
+        Returns an array of shape ``broadcast(theta, omega).shape + (2, 2)``; rows are
+        (theta', omega'), columns (theta, omega). The fast backend uses its variational
+        equations where it has them, else CVODES sensitivities.
+        """
+        return self._jac(theta, omega, "J")
+
+    def parameter_jacobian(self, theta, omega) -> np.ndarray:
+        """d(theta', omega')/d(e, sigma), shape ``... + (2, 2)``; columns (e, sigma)."""
+        return self._jac(theta, omega, "Jp")
+
+    def _jac(self, theta, omega, key: str) -> np.ndarray:
+        theta, omega = _check_state(theta, omega)
+        if self.backend == "fast" and key == "J":
+            from . import fast
+
+            if hasattr(fast, "map_nodes_jacobian"):
+                res = fast.map_nodes_jacobian(theta.ravel(), omega.ravel(), self.model.e,
+                                              self.model.sigma, tol=self.tol)
+                return np.asarray(res[2]).reshape(theta.shape + (2, 2))
+        settings = self.settings or default_settings("cvodes")
+        S = sensitivity_functions(settings)
+        out = np.empty(theta.shape + (2, 2))
+        backend, self.backend = self.backend, settings.method
+        try:
+            for idx in np.ndindex(theta.shape):
+                out[idx] = self._one(S, float(theta[idx]), float(omega[idx]), key)
+        finally:
+            self.backend = backend
+        return out
+
+    # ------------------------------------------------------------------ traces
+    def iterate(self, theta0: float, omega0: float, orbits: int,
+                callback: Callable[[int], None] | None = None):
+        """Aphelion states of ``orbits`` successive orbits, start included.
+
+        Returns
+        -------
+        theta, omega : numpy.ndarray
+            Length ``orbits + 1``; index 0 is the start; theta unwrapped.
+        """
+        orbits = check_count("orbits", orbits, minimum=1)
+        theta0 = check_real("theta0", theta0)
+        omega0 = check_real("omega0", omega0)
+        if self.backend == "fast":
+            from . import fast
+
+            th, om, _ = fast.iterate(theta0, omega0, self.model.e, self.model.sigma, orbits,
+                                     tol=self.tol)
+            if callback is not None:
+                callback(orbits)
+            return np.asarray(th, dtype=float), np.asarray(om, dtype=float)
+        theta = np.empty(orbits + 1)
+        omega = np.empty(orbits + 1)
+        theta[0], omega[0] = theta0, omega0
+        F = integrator(self.settings)
+        for k in range(orbits):
+            xf = self._one(F, theta[k], omega[k])
+            theta[k + 1], omega[k + 1] = xf[0, -1], xf[1, -1]
+            if callback is not None:
+                callback(1)
+        return theta, omega
+
+    def trace(self, theta0: float, omega0: float, orbits: int, *, body: str | None = None,
+              callback: Callable[[int], None] | None = None) -> xr.Dataset:
+        """`iterate` as a self-describing Dataset with dimension ``orbit``."""
+        theta, omega = self.iterate(theta0, omega0, orbits, callback=callback)
+        return trace_dataset(theta, omega, self, body=body)
+
+    def dense(self, theta0: float, omega0: float, points: int = 2001) -> xr.Dataset:
+        """The state inside one orbit on a uniform grid of eccentric anomaly (CVODES).
+
+        Used to draw a pericentre kick. Returns a Dataset over ``E`` with theta, omega,
+        time t (1/n, 0 at pericentre), true anomaly f and r/a.
+        """
+        points = check_count("points", points, minimum=2)
+        settings = self.settings if self.backend == "cvodes" else default_settings("cvodes")
+        grid = tuple(np.linspace(-math.pi, math.pi, points)[1:].tolist())
+        F = integrator(settings, grid)
+        backend, self.backend = self.backend, "cvodes"
+        try:
+            xf = self._one(F, check_real("theta0", theta0), check_real("omega0", omega0))
+        finally:
+            self.backend = backend
+        ecc = np.linspace(-math.pi, math.pi, points)
+        theta = np.concatenate([[theta0], xf[0]])
+        omega = np.concatenate([[omega0], xf[1]])
+        e = self.model.e
+        ds = xr.Dataset(
+            {
+                "theta": ("E", theta, {"units": "rad", "long_name": "body angle from pericentre"}),
+                "omega": ("E", omega, {"units": "n", "long_name": "spin rate"}),
+                "t": ("E", mean_anomaly(ecc, e), {"units": "1/n",
+                                                  "long_name": "time from pericentre"}),
+                "f": ("E", true_anomaly(ecc, e), {"units": "rad", "long_name": "true anomaly"}),
+                "r": ("E", r_over_a(ecc, e), {"units": "a", "long_name": "orbital distance"}),
+            },
+            coords={"E": ("E", ecc, {"units": "rad", "long_name": "eccentric anomaly"})},
+            attrs=provenance(kind="dense-orbit", e=e, sigma=self.model.sigma,
+                             integrator=settings.describe()),
+        )
+        return ds
+
+
+def trace_dataset(theta, omega, amap: AphelionMap, *, body: str | None = None,
+                  first_orbit: int = 0) -> xr.Dataset:
+    """Wrap aphelion states in a Dataset with units, long names and provenance."""
+    theta = np.asarray(theta, dtype=float)
+    omega = np.asarray(omega, dtype=float)
+    d_omega = np.concatenate([[np.nan], np.diff(omega)])
+    orbit = np.arange(first_orbit, first_orbit + theta.size)
+    return xr.Dataset(
+        {
+            "theta": ("orbit", theta, {"units": "rad", "long_name":
+                                       "aphelion angle of the long axis from pericentre, unwrapped"}),
+            "omega": ("orbit", omega, {"units": "n", "long_name": "aphelion spin rate"}),
+            "d_omega": ("orbit", d_omega, {"units": "n", "long_name":
+                                           "spin update omega[k] - omega[k-1]"}),
+        },
+        coords={"orbit": ("orbit", orbit, {"long_name": "aphelion passage (0 = start)"})},
+        attrs=provenance(kind="trace", body=body, e=amap.model.e, sigma=amap.model.sigma,
+                         integrator=amap.describe()),
+    )
+
+
+def theta_star(theta_ap, omega_ap):
+    """theta* = theta_ap + pi omega_ap (reduced to [0, pi)), the angle extrapolated to pericentre."""
+    return np.mod(np.asarray(theta_ap) + math.pi * np.asarray(omega_ap), math.pi)
+
+
+__all__ = ["AphelionMap", "theta_star", "trace_dataset", "solve_kepler", "cos_sin_true_anomaly"]

@@ -1,0 +1,97 @@
+"""Errors a user can cause, each with a message naming the value and what is accepted."""
+
+from __future__ import annotations
+
+import math
+from numbers import Real
+
+
+class SpinModelError(Exception):
+    """Base class of every error a user of spinmodel can cause."""
+
+
+class ParameterError(SpinModelError, ValueError):
+    """A model or run parameter outside its accepted range."""
+
+
+class UnknownBodyError(SpinModelError, KeyError):
+    """A body name that is not in the catalogue."""
+
+    def __str__(self) -> str:  # KeyError would quote the message
+        return str(self.args[0])
+
+
+class IntegrationError(SpinModelError, RuntimeError):
+    """An integrator failed (too much work, non-finite state, ...)."""
+
+
+class StoreError(SpinModelError, OSError):
+    """A surrogate or result file that is missing, corrupted or of another model."""
+
+
+def check_real(name: str, value, *, lo: float | None = None, hi: float | None = None,
+               lo_open: bool = True, hi_open: bool = True) -> float:
+    """Return ``value`` as a float, or raise `ParameterError` naming it and the accepted range.
+
+    Parameters
+    ----------
+    name : str
+        Name of the parameter as the user knows it (e.g. ``"e"``).
+    value : object
+        The value given.
+    lo, hi : float, optional
+        Bounds of the accepted interval; open unless ``lo_open``/``hi_open`` is False.
+    """
+    accepted = _describe(lo, hi, lo_open, hi_open)
+    if isinstance(value, bool) or not isinstance(value, Real | str):
+        try:
+            import numpy as np
+
+            if isinstance(value, np.ndarray) and value.shape == ():
+                value = value.item()
+            elif isinstance(value, np.generic):
+                value = value.item()
+            else:
+                raise TypeError
+        except TypeError:
+            raise ParameterError(f"{name}={value!r} is not a number; accepted: {accepted}") from None
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name}={value!r} is not a number; accepted: {accepted}") from None
+    if not math.isfinite(x):
+        raise ParameterError(f"{name}={value!r} is not finite; accepted: {accepted}")
+    bad = (lo is not None and (x <= lo if lo_open else x < lo)) or (
+        hi is not None and (x >= hi if hi_open else x > hi))
+    if bad:
+        raise ParameterError(f"{name}={value!r} is out of range; accepted: {accepted}")
+    return x
+
+
+def check_count(name: str, value, *, minimum: int = 1) -> int:
+    """Return ``value`` as an int >= ``minimum`` or raise `ParameterError`."""
+    accepted = f"an integer >= {minimum}"
+    if isinstance(value, bool):
+        raise ParameterError(f"{name}={value!r} is not an integer; accepted: {accepted}")
+    try:
+        as_float = float(value)
+        n = int(as_float)
+    except (TypeError, ValueError, OverflowError):
+        raise ParameterError(f"{name}={value!r} is not an integer; accepted: {accepted}") from None
+    if n != as_float:
+        raise ParameterError(f"{name}={value!r} is not an integer; accepted: {accepted}")
+    if n < minimum:
+        raise ParameterError(f"{name}={value!r} is out of range; accepted: {accepted}")
+    return n
+
+
+def _describe(lo, hi, lo_open, hi_open) -> str:
+    if lo is None and hi is None:
+        return "any finite number"
+    if hi is None:
+        return f"a finite number {'>' if lo_open else '>='} {lo:g}"
+    if lo is None:
+        return f"a finite number {'<' if hi_open else '<='} {hi:g}"
+    left = "(" if lo_open else "["
+    right = ")" if hi_open else "]"
+    return f"a finite number in {left}{lo:g}, {hi:g}{right}"

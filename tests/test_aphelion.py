@@ -1,0 +1,153 @@
+"""Validation of the exact CasADi map: independent integrator, symmetries, paper Fig. 3."""
+
+import numpy as np
+import pytest
+
+from spinmodel import AphelionMap, IntegratorSettings, SpinModel
+from spinmodel.errors import IntegrationError, ParameterError
+
+from .conftest import HY51_E, HY51_SIGMA, dop853_reference
+
+OMEGAS = [-300.0, 20.0, 200.0, 1000.0, 5000.0]
+ECCS = [0.9, 0.9684, 0.99]
+
+
+def scale(omega):
+    return max(1.0, abs(omega))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("e", ECCS)
+@pytest.mark.parametrize("omega", OMEGAS)
+def test_cvodes_and_idas_agree_to_1e8_relative(e, omega):
+    model = SpinModel(e, HY51_SIGMA)
+    t_c, w_c = AphelionMap(model, "cvodes")(0.3, omega)
+    t_i, w_i = AphelionMap(model, "idas")(0.3, omega)
+    assert abs(w_c - w_i) <= 1e-8 * scale(w_c)
+    assert abs(t_c - t_i) <= 1e-8 * scale(t_c)
+
+
+@pytest.mark.parametrize(("e", "omega"), [(0.9684, -300.0), (0.9684, 20.0), (0.9684, 200.0),
+                                          (0.9684, 1000.0), (0.9, 200.0), (0.99, 20.0),
+                                          (0.99, 200.0)])
+def test_cvodes_and_idas_agree_with_scipy_dop853(e, omega):
+    model = SpinModel(e, HY51_SIGMA)
+    t_ref, w_ref = dop853_reference(0.3, omega, e, HY51_SIGMA)
+    for backend in ("cvodes", "idas"):
+        t1, w1 = AphelionMap(model, backend)(0.3, omega)
+        assert abs(w1 - w_ref) <= 1e-8 * scale(w_ref), backend
+        assert abs(t1 - t_ref) <= 1e-8 * scale(t_ref), backend
+
+
+# det J = 1 is limited by rounding at ||J||^2 * eps: these nodes have ||J|| < 2e3.
+@pytest.mark.parametrize(("e", "omega", "theta"), [(0.9684, 20.0, 0.3), (0.9684, 200.0, 0.3),
+                                                   (0.9684, 1000.0, 1.1), (0.9, -300.0, 2.0),
+                                                   (0.99, 200.0, 0.3), (0.99, 20.0, 2.5)])
+def test_map_is_area_preserving(e, omega, theta):
+    J = AphelionMap(SpinModel(e, HY51_SIGMA)).jacobian(theta, omega)
+    assert abs(np.linalg.det(J) - 1.0) < 1e-8
+
+
+def test_jacobian_matches_finite_differences(hy51):
+    amap = AphelionMap(hy51)
+    J = amap.jacobian(0.7, 50.0)
+    h = 1e-5
+    for j, (dt, dw) in enumerate([(h, 0.0), (0.0, h)]):
+        plus = np.array(amap(0.7 + dt, 50.0 + dw))
+        minus = np.array(amap(0.7 - dt, 50.0 - dw))
+        np.testing.assert_allclose(J[:, j], (plus - minus) / (2 * h), rtol=1e-5)
+
+
+def test_parameter_jacobian_matches_finite_differences():
+    theta, omega = 0.7, 50.0
+    Jp = AphelionMap(SpinModel(HY51_E, HY51_SIGMA)).parameter_jacobian(theta, omega)
+    for j, (de, ds) in enumerate([(1e-7, 0.0), (0.0, 1e-6)]):
+        plus = np.array(AphelionMap(SpinModel(HY51_E + de, HY51_SIGMA + ds))(theta, omega))
+        minus = np.array(AphelionMap(SpinModel(HY51_E - de, HY51_SIGMA - ds))(theta, omega))
+        np.testing.assert_allclose(Jp[:, j], (plus - minus) / (2 * (de + ds)), rtol=1e-4)
+
+
+@pytest.mark.parametrize("e", ECCS)
+@pytest.mark.parametrize("omega", [-300.0, 20.0, 200.0, 1000.0])
+def test_half_turn_symmetry(e, omega):
+    amap = AphelionMap(SpinModel(e, HY51_SIGMA))
+    t1, w1 = amap(0.3, omega)
+    t2, w2 = amap(0.3 + np.pi, omega)
+    assert abs(w2 - w1) <= 1e-8 * scale(omega)
+    assert abs((t2 - t1) - np.pi) <= 1e-8 * scale(omega)
+
+
+@pytest.mark.parametrize("e", ECCS)
+@pytest.mark.parametrize("omega", [-300.0, 20.0, 200.0, 1000.0])
+def test_time_reversal_returns_the_reflected_start(e, omega):
+    amap = AphelionMap(SpinModel(e, HY51_SIGMA))
+    t1, w1 = amap(0.3, omega)
+    t_back, w_back = amap(-t1, w1)
+    assert abs(w_back - omega) <= 1e-8 * scale(omega)
+    assert abs(t_back + 0.3) <= 1e-8 * scale(omega)
+
+
+def test_fig3_d_omega_at_200n_is_constant_plus_sin2theta_plus_sin4theta(hy51):
+    """Paper section 4, Fig. 3: smooth, dominated by sin 2theta, sin 4theta and a constant."""
+    n = 32
+    theta = np.arange(n) * np.pi / n
+    _, w1 = AphelionMap(hy51)(theta, 200.0)
+    d = w1 - 200.0
+    coef = np.fft.rfft(d) / n
+    const = coef[0].real
+    sin_amp = -2 * coef.imag  # d = c0 + sum a_k cos 2k theta + b_k sin 2k theta, b_k = -2 Im c_k
+    cos_amp = 2 * coef.real
+    total_var = np.sum(np.abs(coef[1:]) ** 2)
+    dominant = (sin_amp[1] ** 2 + sin_amp[2] ** 2) / 4
+    assert dominant / total_var > 0.97
+    assert abs(sin_amp[1]) > 3 * abs(sin_amp[2]) > 3 * abs(sin_amp[3])
+    assert abs(cos_amp[1]) < 0.1 * abs(sin_amp[1])
+    assert abs(const) > 0.05 * abs(sin_amp[1])  # a real constant term, not rounding
+    # smooth: harmonics fall off geometrically
+    amps = np.abs(coef[1:9])
+    assert np.all(amps[2:] < amps[1:-1])
+
+
+def test_dense_output_ends_at_the_map_and_kicks_at_pericentre(hy51):
+    amap = AphelionMap(hy51)
+    ds = amap.dense(0.3, 200.0, points=801)
+    t1, w1 = amap(0.3, 200.0)
+    assert ds.omega.values[-1] == pytest.approx(w1, abs=1e-7)
+    jump = np.abs(np.diff(ds.omega.values))
+    assert abs(ds.E.values[np.argmax(jump)]) < 0.1
+    assert ds.omega.attrs["units"] == "n"
+
+
+def test_trace_dataset_layout(hy51):
+    ds = AphelionMap(hy51).trace(0.0, 200.0, 3, body="2006 HY51")
+    assert list(ds.orbit.values) == [0, 1, 2, 3]
+    assert ds.theta.attrs["units"] == "rad" and ds.omega.attrs["units"] == "n"
+    assert ds.attrs["e"] == HY51_E and ds.attrs["sigma"] == HY51_SIGMA
+    assert ds.attrs["body"] == "2006 HY51"
+    np.testing.assert_allclose(ds.d_omega.values[1:], np.diff(ds.omega.values))
+
+
+@pytest.mark.parametrize(("kwargs", "match"), [
+    ({"e": 1.0, "sigma": 0.2}, "e=1.0"), ({"e": 0.0, "sigma": 0.2}, "e=0.0"),
+    ({"e": 0.9, "sigma": 0.0}, "sigma=0.0"), ({"e": 0.9, "sigma": 1.2}, "sigma=1.2"),
+    ({"e": float("inf"), "sigma": 0.2}, "not finite"), ({"e": "abc", "sigma": 0.2}, "not a number"),
+])
+def test_bad_model_parameters(kwargs, match):
+    with pytest.raises(ParameterError, match=match):
+        SpinModel(**kwargs)
+
+
+def test_bad_state_and_orbit_count(hy51):
+    amap = AphelionMap(hy51)
+    with pytest.raises(ParameterError, match="omega=nan"):
+        amap(0.0, float("nan"))
+    with pytest.raises(ParameterError, match="orbits=0"):
+        amap.iterate(0.0, 20.0, 0)
+    with pytest.raises(ParameterError, match="integrator='rk4'"):
+        AphelionMap(hy51, "rk4")
+
+
+def test_integrator_failure_is_reported_with_the_node(hy51):
+    tiny = IntegratorSettings(max_num_steps=50)
+    with pytest.raises(IntegrationError, match="omega=1000.0"):
+        AphelionMap(hy51, "cvodes", tiny)(0.0, 1000.0)

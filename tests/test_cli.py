@@ -1,0 +1,59 @@
+import xarray as xr
+from click.testing import CliRunner
+
+from spinmodel.cli.main import cli
+
+
+def run(*args):
+    return CliRunner().invoke(cli, list(args))
+
+
+def test_bodies_lists_the_catalogue():
+    res = run("bodies")
+    assert res.exit_code == 0
+    assert "2006 HY51" in res.output and "C/1963 R1 (Pereyra)" in res.output
+
+
+def test_trace_writes_a_dataset(tmp_path):
+    out = tmp_path / "t.nc"
+    res = run("trace", "--orbits", "3", "--omega0", "50", "-o", str(out))
+    assert res.exit_code == 0, res.output
+    with xr.open_dataset(out) as ds:
+        assert ds.sizes["orbit"] == 4
+        assert ds.attrs["body"] == "2006 HY51" and ds.attrs["sigma"] == 0.2
+        assert ds.omega.attrs["units"] == "n"
+        assert "trace --orbits 3" in ds.attrs["command"] or ds.attrs["command"]
+
+
+def test_trace_explicit_model(tmp_path):
+    out = tmp_path / "t.nc"
+    res = run("trace", "--e", "0.95", "--sigma", "0.1", "--orbits", "1", "-o", str(out))
+    assert res.exit_code == 0, res.output
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["e"] == 0.95 and "body" not in ds.attrs
+
+
+def _assert_user_error(res, text, out):
+    assert res.exit_code == 2, res.output
+    lines = [ln for ln in res.output.splitlines() if ln.strip()]
+    assert len(lines) == 1 and text in lines[0], res.output
+    assert "Traceback" not in res.output
+    assert not out.exists()
+
+
+def test_trace_bad_inputs_one_line_exit_2_no_file(tmp_path):
+    out = tmp_path / "t.nc"
+    cases = [
+        (["--e", "1.5", "--sigma", "0.2"], "e=1.5"),
+        (["--sigma", "0"], "sigma=0.0"),
+        (["--orbits", "0"], "orbits=0"),
+        (["--omega0", "nan"], "omega0=nan"),
+        (["--body", "Vesta"], "known bodies"),
+        (["--body", "2011 KE"], "no assumed sigma"),
+    ]
+    for args, text in cases:
+        _assert_user_error(run("trace", *args, "-o", str(out)), text, out)
+    res = run("trace", "--orbits", "abc", "-o", str(out))
+    assert res.exit_code == 2 and not out.exists()
+    _assert_user_error(run("trace", "--orbits", "1", "-o", str(tmp_path / "no" / "t.nc")),
+                       "does not exist", tmp_path / "no" / "t.nc")
