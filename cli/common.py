@@ -56,3 +56,12 @@ def check_output_folder(path: Path) -> None:
     folder = path.parent if str(path.parent) else Path(".")
     if not folder.is_dir():
         raise UserError(f"--output {str(path)!r}: folder {str(folder)!r} does not exist")
+
+
+def executor_options(func):
+    """--workers, --scheduler."""
+    func = click.option("--scheduler", default=None, metavar="ADDRESS",
+                        help="dask.distributed scheduler, e.g. tcp://host:8786 (overrides --workers).")(func)
+    func = click.option("--workers", type=int, default=None,
+                        help="Local worker processes (default: all cores; 1 = serial).")(func)
+    return func

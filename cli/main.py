@@ -7,6 +7,7 @@ import click
 from spinmodel import __version__
 
 from .bodies_cmd import bodies_cmd
+from .grid_cmd import grid_cmd
 from .trace_cmd import trace_cmd
 
 
@@ -18,6 +19,7 @@ def cli() -> None:
 
 cli.add_command(bodies_cmd)
 cli.add_command(trace_cmd)
+cli.add_command(grid_cmd)
 
 
 def main() -> None:

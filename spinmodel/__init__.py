@@ -4,6 +4,7 @@ After Makarov, Goldin & Veras (ApJ 2020). Internal units: time in 1/n, spin in u
 the mean motion n, angles in radians from the pericentre direction.
 """
 
+from . import accessor as _accessor  # noqa: F401  (registers ds.spin)
 from . import bodies, orbit
 from .aphelion import AphelionMap, theta_star
 from .bodies import Body
@@ -11,12 +12,13 @@ from .errors import (IntegrationError, ParameterError, SpinModelError, StoreErro
                      UnknownBodyError)
 from .model import SpinModel
 from .provenance import package_version
+from .surrogate import Surrogate, open_store
 from .settings import IntegratorSettings
 
 __version__ = package_version()
 
 __all__ = [
     "AphelionMap", "Body", "IntegrationError", "IntegratorSettings", "ParameterError",
-    "SpinModel", "SpinModelError", "StoreError", "UnknownBodyError", "bodies", "orbit",
+    "SpinModel", "SpinModelError", "StoreError", "Surrogate", "open_store", "UnknownBodyError", "bodies", "orbit",
     "theta_star", "__version__",
 ]

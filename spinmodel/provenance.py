@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import datetime as _dt
+import os
 import shlex
 import sys
 from importlib import metadata
@@ -14,6 +15,13 @@ def package_version() -> str:
         return metadata.version("spinmodel")
     except metadata.PackageNotFoundError:  # running from a source tree
         return "0+unknown"
+
+
+def command_line() -> str:
+    """The command that is running, with the program's path reduced to its name."""
+    argv = list(sys.argv) or [""]
+    argv[0] = os.path.basename(argv[0])
+    return " ".join(shlex.quote(a) for a in argv)
 
 
 def provenance(**extra) -> dict:
@@ -29,7 +37,7 @@ def provenance(**extra) -> dict:
         "casadi_version": casadi.__version__,
         "numpy_version": numpy.__version__,
         "created": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
-        "command": " ".join(shlex.quote(a) for a in sys.argv),
+        "command": command_line(),
         "conventions": "spinmodel-1: time in 1/n, spin in n, angles in rad from pericentre",
     }
     for key, value in extra.items():

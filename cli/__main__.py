@@ -1,0 +1,5 @@
+"""``python -m spinmodel.cli``."""
+
+from .main import main
+
+main()

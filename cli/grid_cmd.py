@@ -1,0 +1,88 @@
+"""`spinmodel grid`: build a surrogate store, resumably and in parallel; or check one."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from spinmodel import bodies
+from spinmodel.grid import DEFAULTS, GridBuild, GridSpec
+
+from .common import (check_output_folder, executor_options, integrator_option, model_options,
+                     user_errors)
+from .progress import progress_bar
+
+
+@click.command("grid")
+@model_options
+@click.option("--kind", type=click.Choice(["random-theta", "theta-star"]), default="random-theta",
+              show_default=True, help="Surrogate kind: the paper's fast or high-fidelity method.")
+@click.option("--omega-min", type=float, default=None, help="Lowest spin node, n (default per kind).")
+@click.option("--omega-max", type=float, default=None, help="Highest spin node, n.")
+@click.option("--omega-step", type=float, default=None, help="Spin node spacing, n.")
+@click.option("--theta-points", type=int, default=None,
+              help="Angle nodes over [0, pi], both ends included.")
+@click.option("--tol", type=float, default=1e-10, show_default=True,
+              help="Tolerance of the fast engine.")
+@click.option("--block-rows", type=int, default=8, show_default=True,
+              help="omega rows per block (the unit saved as it finishes).")
+@integrator_option("fast")
+@executor_options
+@click.option("--output", "-o", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="Store to write (default: KIND.nc).")
+@click.option("--check", "check_path", type=click.Path(dir_okay=False, path_type=Path),
+              default=None, help="Instead of building: check STORE against the exact map.")
+@click.option("--samples", type=int, default=200, show_default=True,
+              help="Off-node points recomputed by --check.")
+@click.option("--seed", type=int, default=0, show_default=True, help="Seed of --check's sample.")
+@user_errors
+def grid_cmd(body, e, sigma, kind, omega_min, omega_max, omega_step, theta_points, tol,
+             block_rows, integrator, workers, scheduler, output, check_path, samples, seed):
+    """Build a gridded update function (surrogate store) from the exact map.
+
+    Rerunning the same command after an interruption resumes: finished omega-blocks are kept
+    in OUTPUT.parts/ and only the rest is computed.
+    """
+    from spinmodel.executor import make_executor
+
+    if check_path is not None:
+        from spinmodel.check import check_store, format_check
+
+        report = check_store(check_path, samples=samples, seed=seed, integrator=integrator,
+                             tol=tol, progress=True)
+        click.echo(format_check(report))
+        return
+    b, e, sigma = bodies.resolve(body, e, sigma)
+    d = DEFAULTS[kind]
+    spec = GridSpec(
+        kind=kind, e=e, sigma=sigma,
+        omega_min=d["omega_min"] if omega_min is None else omega_min,
+        omega_max=d["omega_max"] if omega_max is None else omega_max,
+        omega_step=d["omega_step"] if omega_step is None else omega_step,
+        theta_points=d["theta_points"] if theta_points is None else theta_points,
+        integrator=integrator, tol=tol, body=b.name if b else "")
+    output = output or Path(f"{kind}.nc")
+    check_output_folder(output)
+    build = GridBuild(spec, output, block_rows=block_rows)
+    state = build.check_compatible()
+    if state == "done":
+        click.echo(f"{output} is complete for this grid; nothing to do")
+        return
+    bar = None
+
+    def on_start(total, done):
+        nonlocal bar
+        bar = progress_bar(total=total, unit="node", desc=f"grid {kind}", initial=done)
+        if done:
+            click.echo(f"resuming: {done} of {total} nodes already done", err=True)
+
+    with make_executor(workers, scheduler) as ex:
+        try:
+            ds = build.run(ex, progress=lambda k: bar.update(k), on_start=on_start)
+        finally:
+            if bar is not None:
+                bar.close()
+    click.echo(f"wrote {output}: {kind} {ds.sizes['omega']} x {spec.theta_points} nodes, "
+               f"omega {spec.omega_min:g}..{spec.omega_max:g} n step {spec.omega_step:g}, "
+               f"e={e}, sigma={sigma}, {ex.describe()}")

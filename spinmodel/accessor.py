@@ -1,0 +1,91 @@
+"""The ``ds.spin`` accessor: describe, evaluate, compare and plot spinmodel datasets."""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from .errors import ParameterError
+
+
+@xr.register_dataset_accessor("spin")
+class SpinAccessor:
+    """spinmodel methods on any Dataset the toolkit wrote (``import spinmodel`` registers it)."""
+
+    def __init__(self, ds: xr.Dataset) -> None:
+        self._ds = ds
+
+    @property
+    def kind(self) -> str:
+        return str(self._ds.attrs.get("kind", "unknown"))
+
+    def describe(self) -> str:
+        """A few lines: what the dataset is, its model, grid and provenance."""
+        ds, a = self._ds, self._ds.attrs
+        lines = [f"spinmodel {self.kind} dataset: body={a.get('body', '-')}, e={a.get('e')}, "
+                 f"sigma={a.get('sigma')}"]
+        dims = ", ".join(f"{k}={v}" for k, v in ds.sizes.items())
+        lines.append(f"  dims: {dims}; variables: {', '.join(ds.data_vars)}")
+        for c in ds.coords:
+            v = ds[c].values
+            if v.size and v.dtype.kind in "fi":
+                lines.append(f"  {c}: {v.min():g} .. {v.max():g} {ds[c].attrs.get('units', '')}"
+                             f" ({v.size} values)")
+        lines.append(f"  integrator: {a.get('integrator', '-')}; created {a.get('created', '-')} "
+                     f"by spinmodel {a.get('spinmodel_version', '-')} "
+                     f"(CasADi {a.get('casadi_version', '-')})")
+        if "command" in a:
+            lines.append(f"  command: {a['command']}")
+        return "\n".join(lines)
+
+    def surrogate(self, method: str = "bicubic", outside: str = "raise"):
+        """A `Surrogate` interpolating this store."""
+        from .surrogate import Surrogate
+
+        self._need_store()
+        return Surrogate(self._ds, method=method, outside=outside)
+
+    def evaluate(self, angle, omega, var: str = "d_omega", method: str = "bicubic"):
+        """Interpolate ``var`` at (angle, omega) (angle theta or theta*, rad; omega in n)."""
+        return self.surrogate(method).evaluate(var, angle, omega)
+
+    def compare(self, other: xr.Dataset) -> xr.Dataset:
+        """Differences self - other on the nodes the two stores share.
+
+        Both must hold the same kind and model; the result has the shared nodes only.
+        """
+        self._need_store()
+        other.spin._need_store()
+        a, b = self._ds, other
+        for key in ("kind", "e", "sigma"):
+            if a.attrs.get(key) != b.attrs.get(key):
+                raise ParameterError(f"cannot compare stores with different {key}: "
+                                     f"{a.attrs.get(key)!r} vs {b.attrs.get(key)!r}")
+        tdim = "theta" if self.kind == "random-theta" else "theta_star"
+        w = np.intersect1d(np.round(a.omega.values, 9), np.round(b.omega.values, 9))
+        t = np.intersect1d(np.round(a[tdim].values, 12), np.round(b[tdim].values, 12))
+        if w.size == 0 or t.size == 0:
+            raise ParameterError("the two stores share no nodes")
+        sel = {"omega": w, tdim: t}
+        aa = a.assign_coords(omega=np.round(a.omega.values, 9),
+                             **{tdim: np.round(a[tdim].values, 12)}).sel(sel)
+        bb = b.assign_coords(omega=np.round(b.omega.values, 9),
+                             **{tdim: np.round(b[tdim].values, 12)}).sel(sel)
+        diff = xr.Dataset({v: aa[v] - bb[v] for v in a.data_vars if v in b.data_vars})
+        for v in diff.data_vars:
+            diff[v].attrs = {"units": a[v].attrs.get("units", ""),
+                             "long_name": f"difference of {v} on shared nodes"}
+        diff.attrs = {"kind": self.kind, "e": a.attrs.get("e"), "sigma": a.attrs.get("sigma"),
+                      "max_abs": float(max(np.nanmax(np.abs(diff[v].values))
+                                           for v in diff.data_vars))}
+        return diff
+
+    def plot(self, var: str | None = None, ax=None, **kwargs):
+        """Draw the dataset: a surface for a store, omega against orbit for a trace."""
+        from . import plot as _plot
+
+        return _plot.plot_dataset(self._ds, var=var, ax=ax, **kwargs)
+
+    def _need_store(self) -> None:
+        if self.kind not in ("random-theta", "theta-star"):
+            raise ParameterError(f"this is a {self.kind!r} dataset, not a surrogate store")

@@ -1,0 +1,93 @@
+"""Convergence check of a surrogate store against the exact map at off-node points."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import xarray as xr
+
+from .errors import check_count
+from .grid import compute_block, variables
+from .interp import METHODS
+from .surrogate import Surrogate, open_store
+
+
+def check_store(path, *, samples: int = 200, seed: int = 0, integrator: str | None = None,
+                tol: float | None = None, progress: bool = False) -> xr.Dataset:
+    """Recompute random off-node points exactly; interpolation errors per interpolator.
+
+    Parameters
+    ----------
+    path : path
+        The store.
+    samples : int
+        Number of random (omega, angle) points, uniform over the store's domain.
+    seed : int
+        Seed of the sample.
+    integrator, tol : optional
+        Exact backend and tolerance (default: the store's own).
+
+    Returns
+    -------
+    xarray.Dataset
+        Per (variable, method): max, 99th percentile and median of |surrogate - exact|,
+        plus the sample itself.
+    """
+    samples = check_count("samples", samples, minimum=1)
+    ds = open_store(path)
+    sur = {m: Surrogate(ds, method=m) for m in METHODS}
+    spec = sur["linear"].spec
+    rng = np.random.default_rng(seed)
+    omega = rng.uniform(spec.omega_min, spec.omega_max, samples)
+    angle = rng.uniform(0.0, math.pi, samples)
+    exact = {v: np.empty(samples) for v in variables(spec.kind)}
+    it = range(samples)
+    if progress:
+        from tqdm.auto import tqdm
+
+        it = tqdm(it, desc="check", unit="point", disable=None)
+    for k in it:
+        out = compute_block(spec.kind, spec.e, spec.sigma, omega[k:k + 1], angle[k:k + 1],
+                            integrator or spec.integrator, tol or spec.tol)
+        for v in exact:
+            exact[v][k] = out[v][0, 0]
+    rows = []
+    for v in exact:
+        for m, s in sur.items():
+            err = np.abs(s.evaluate(v, angle, omega) - exact[v])
+            rows.append((v, m, err.max(), np.percentile(err, 99), np.median(err)))
+    var = [r[0] for r in rows]
+    met = [r[1] for r in rows]
+    res = xr.Dataset(
+        {
+            "max_error": ("case", [r[2] for r in rows], {"long_name": "max |surrogate - exact|"}),
+            "p99_error": ("case", [r[3] for r in rows], {"long_name": "99th percentile"}),
+            "median_error": ("case", [r[4] for r in rows], {"long_name": "median"}),
+            "variable": ("case", var),
+            "method": ("case", met),
+            "sample_omega": ("sample", omega, {"units": "n"}),
+            "sample_angle": ("sample", angle, {"units": "rad"}),
+        },
+        attrs={"store": str(path), "samples": samples, "seed": seed, "kind": spec.kind,
+               "e": spec.e, "sigma": spec.sigma, "omega_step": spec.omega_step,
+               "theta_points": spec.theta_points},
+    )
+    for v in exact:
+        res[f"exact_{v}"] = ("sample", exact[v])
+    return res
+
+
+def format_check(res: xr.Dataset) -> str:
+    """The check as a small table."""
+    unit = {"d_omega": "n", "d_phi": "rad"}
+    lines = [f"{res.attrs['store']}: {res.attrs['kind']}, {res.attrs['samples']} off-node "
+             f"points (seed {res.attrs['seed']}), step {res.attrs['omega_step']:g} n, "
+             f"{res.attrs['theta_points']} angle nodes",
+             f"{'variable':<9} {'method':<8} {'max':>11} {'p99':>11} {'median':>11}"]
+    for k in range(res.sizes["case"]):
+        v = str(res.variable.values[k])
+        lines.append(f"{v:<9} {str(res.method.values[k]):<8} "
+                     f"{res.max_error.values[k]:>11.3e} {res.p99_error.values[k]:>11.3e} "
+                     f"{res.median_error.values[k]:>11.3e} {unit[v]}")
+    return "\n".join(lines)

@@ -1,0 +1,341 @@
+"""Grids of exact aphelion-map results: the surrogate stores, built resumably in blocks.
+
+Two kinds (one dataset layout each; dimensions ``omega`` x ``theta`` or ``theta_star``):
+
+* ``random-theta`` (the paper's fast method): ``d_omega(omega, theta) = omega' - omega`` for
+  aphelion angle theta in [0, pi] (both ends stored; the half-turn symmetry makes them equal).
+* ``theta-star`` (the high-fidelity method): the orbit starts at omega and
+  theta_ap = theta* - pi omega, and the store holds ``d_omega = omega' - omega`` and
+  ``d_phi = theta' - theta_ap - pi (omega + omega')``.
+
+A build computes omega-blocks as independent chunks on an `Executor`; each finished block is
+saved at once beside the output (``OUTPUT.parts/``), so an interrupted build resumes where it
+stopped, and the assembled netCDF is written atomically once every block is in.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+import shutil
+import tempfile
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from .errors import ParameterError, StoreError, check_count, check_real
+from .io import write_netcdf_atomic
+from .model import check_sigma
+from .orbit import check_eccentricity
+from .provenance import provenance
+
+KINDS = ("random-theta", "theta-star")
+LAYOUT_VERSION = 1
+
+#: Defaults per kind: the paper's fast-method grid (pi/10 x 20 n from 20 n) and a
+#: theta-star grid small enough to ship (the authors' is -1000..1600 n, 10001 x 151).
+DEFAULTS = {
+    "random-theta": {"omega_min": 20.0, "omega_max": 2000.0, "omega_step": 20.0,
+                     "theta_points": 11},
+    "theta-star": {"omega_min": -100.0, "omega_max": 1600.0, "omega_step": 0.26,
+                   "theta_points": 31},
+}
+
+
+def check_kind(kind: str) -> str:
+    if kind not in KINDS:
+        raise ParameterError(f"kind={kind!r} is unknown; accepted: "
+                             + ", ".join(repr(k) for k in KINDS))
+    return kind
+
+
+def theta_dim(kind: str) -> str:
+    """Name of the angle dimension of a kind."""
+    return "theta" if kind == "random-theta" else "theta_star"
+
+
+def variables(kind: str) -> tuple[str, ...]:
+    return ("d_omega",) if kind == "random-theta" else ("d_omega", "d_phi")
+
+
+@dataclass(frozen=True)
+class GridSpec:
+    """What a store holds: model, kind, nodes and how they were integrated.
+
+    Parameters
+    ----------
+    kind : {"random-theta", "theta-star"}
+    e, sigma : float
+        The model.
+    omega_min, omega_max, omega_step : float
+        Spin nodes, units of n; ``omega_max - omega_min`` must be a multiple of the step.
+    theta_points : int
+        Angle nodes over [0, pi], both ends included (spacing pi / (theta_points - 1)).
+    integrator : str
+        Exact-map backend used for every node.
+    tol : float
+        Tolerance of the fast engine (ignored by CasADi backends, whose settings are recorded
+        in the integrator description).
+    body : str
+        Catalogue body or "" for an explicit model.
+    """
+
+    kind: str
+    e: float
+    sigma: float
+    omega_min: float
+    omega_max: float
+    omega_step: float
+    theta_points: int
+    integrator: str = "fast"
+    tol: float = 1e-10
+    body: str = ""
+
+    def __post_init__(self) -> None:
+        check_kind(self.kind)
+        check_eccentricity(self.e)
+        check_sigma(self.sigma)
+        check_real("omega_min", self.omega_min)
+        check_real("omega_max", self.omega_max)
+        check_real("omega_step", self.omega_step, lo=0.0)
+        check_count("theta_points", self.theta_points, minimum=3)
+        if self.omega_max <= self.omega_min:
+            raise ParameterError(f"omega_max={self.omega_max!r} must exceed "
+                                 f"omega_min={self.omega_min!r}")
+        span = (self.omega_max - self.omega_min) / self.omega_step
+        if abs(span - round(span)) > 1e-6:
+            raise ParameterError(
+                f"omega_step={self.omega_step!r} does not divide omega_max - omega_min = "
+                f"{self.omega_max - self.omega_min!r}; accepted: a step that divides the range")
+
+    @property
+    def n_omega(self) -> int:
+        return int(round((self.omega_max - self.omega_min) / self.omega_step)) + 1
+
+    def omega_nodes(self) -> np.ndarray:
+        return self.omega_min + self.omega_step * np.arange(self.n_omega)
+
+    def theta_nodes(self) -> np.ndarray:
+        return np.linspace(0.0, math.pi, self.theta_points)
+
+    def to_json(self) -> str:
+        return json.dumps(asdict(self), sort_keys=True)
+
+
+def compute_block(kind: str, e: float, sigma: float, omegas: np.ndarray, thetas: np.ndarray,
+                  integrator: str, tol: float) -> dict[str, np.ndarray]:
+    """Exact map at every (omega, theta) node of a block: the grid's unit of work.
+
+    Returns arrays of shape (len(omegas), len(thetas)) for each variable of the kind.
+    """
+    from .aphelion import AphelionMap
+    from .model import SpinModel
+
+    amap = AphelionMap(SpinModel(e, sigma), backend=integrator, tol=tol)
+    W, TH = np.meshgrid(np.asarray(omegas, float), np.asarray(thetas, float), indexing="ij")
+    theta_ap = TH if kind == "random-theta" else TH - math.pi * W
+    t1, w1 = amap(theta_ap.ravel(), W.ravel())
+    t1 = t1.reshape(W.shape)
+    w1 = w1.reshape(W.shape)
+    out = {"d_omega": w1 - W}
+    if kind == "theta-star":
+        out["d_phi"] = t1 - theta_ap - math.pi * (W + w1)
+    return out
+
+
+def content_checksum(ds: xr.Dataset) -> str:
+    """sha256 over the coordinates and data variables (float64, C order)."""
+    h = hashlib.sha256()
+    for name in sorted(ds.coords) + sorted(ds.data_vars):
+        h.update(name.encode())
+        h.update(np.ascontiguousarray(ds[name].values, dtype=np.float64).tobytes())
+    return h.hexdigest()
+
+
+def make_dataset(spec: GridSpec, data: dict[str, np.ndarray], *, integrator_description: str,
+                 created: str | None = None, command: str | None = None) -> xr.Dataset:
+    """The store's Dataset: dims (omega, theta|theta_star), units, provenance, checksum."""
+    tdim = theta_dim(spec.kind)
+    long = {
+        "d_omega": "spin update over one orbit, omega' - omega",
+        "d_phi": "phase update theta' - theta_ap - pi (omega + omega')",
+    }
+    ds = xr.Dataset(
+        {v: (("omega", tdim), data[v], {"units": "n" if v == "d_omega" else "rad",
+                                         "long_name": long[v]}) for v in variables(spec.kind)},
+        coords={
+            "omega": ("omega", spec.omega_nodes(), {"units": "n",
+                                                    "long_name": "aphelion spin rate"}),
+            tdim: (tdim, spec.theta_nodes(), {
+                "units": "rad",
+                "long_name": "aphelion angle from pericentre" if tdim == "theta" else
+                "theta* = theta_ap + pi omega (angle extrapolated to pericentre)"}),
+        },
+    )
+    attrs = provenance(
+        kind=spec.kind, body=spec.body or None, e=spec.e, sigma=spec.sigma,
+        omega_min=spec.omega_min, omega_max=spec.omega_max, omega_step=spec.omega_step,
+        theta_points=spec.theta_points, integrator=integrator_description,
+        integrator_backend=spec.integrator, tol=spec.tol, layout_version=LAYOUT_VERSION,
+        grid_spec=spec.to_json())
+    if created is not None:
+        attrs["created"] = created
+    if command is not None:
+        attrs["command"] = command
+    attrs["checksum"] = content_checksum(ds)
+    ds.attrs = attrs
+    return ds
+
+
+def spec_from_attrs(attrs: dict) -> GridSpec:
+    """The GridSpec recorded in a store's attributes."""
+    try:
+        return GridSpec(**json.loads(attrs["grid_spec"]))
+    except (KeyError, TypeError, ValueError) as exc:
+        raise StoreError(f"no valid grid_spec attribute ({exc})") from None
+
+
+def integrator_description(spec: GridSpec) -> str:
+    from .aphelion import AphelionMap
+    from .model import SpinModel
+
+    return AphelionMap(SpinModel(spec.e, spec.sigma), spec.integrator, tol=spec.tol).describe()
+
+
+class GridBuild:
+    """A resumable build of one store.
+
+    Parameters
+    ----------
+    spec : GridSpec
+        What to build.
+    output : path
+        The netCDF file; blocks in progress live in ``OUTPUT.parts/``.
+    block_rows : int
+        omega rows per block (one chunk of work).
+    """
+
+    def __init__(self, spec: GridSpec, output, block_rows: int = 8) -> None:
+        self.spec = spec
+        self.output = Path(output)
+        self.block_rows = check_count("block_rows", block_rows, minimum=1)
+        self.parts = self.output.with_name(self.output.name + ".parts")
+        self.n_blocks = math.ceil(spec.n_omega / self.block_rows)
+
+    # ---------------------------------------------------------------- state on disk
+    def check_compatible(self) -> str:
+        """'done', 'resume' or 'new'; refuse a store or partial build of another grid."""
+        if self.output.exists():
+            from .surrogate import open_store
+
+            ds = open_store(self.output)
+            old = spec_from_attrs(ds.attrs)
+            if old != self.spec:
+                raise StoreError(
+                    f"{str(self.output)!r} already holds another grid or model "
+                    f"({_diff(old, self.spec)}); refusing to mix them: choose another --output "
+                    "or remove the file")
+            return "done"
+        spec_file = self.parts / "spec.json"
+        if spec_file.exists():
+            old = GridSpec(**json.loads(spec_file.read_text()))
+            if old != self.spec:
+                raise StoreError(
+                    f"{str(self.parts)!r} holds a partial build of another grid or model "
+                    f"({_diff(old, self.spec)}); rerun that command to finish it, or remove "
+                    "the folder")
+            return "resume"
+        return "new"
+
+    def _block_path(self, b: int) -> Path:
+        return self.parts / f"block_{b:06d}.npz"
+
+    def done_blocks(self) -> set[int]:
+        return {b for b in range(self.n_blocks) if self._block_path(b).exists()}
+
+    def block_rows_of(self, b: int) -> slice:
+        return slice(b * self.block_rows, min((b + 1) * self.block_rows, self.spec.n_omega))
+
+    def _save_block(self, b: int, data: dict[str, np.ndarray]) -> None:
+        fd, tmp = tempfile.mkstemp(prefix=".block.", suffix=".npz.tmp", dir=self.parts)
+        os.close(fd)
+        try:
+            with open(tmp, "wb") as fh:
+                np.savez(fh, **data)
+            os.replace(tmp, self._block_path(b))
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+
+    # ---------------------------------------------------------------- running
+    def run(self, executor, progress: Callable[[int], None] | None = None,
+            on_start: Callable[[int, int], None] | None = None) -> xr.Dataset:
+        """Compute missing blocks, then assemble and write the store; return it."""
+        from .executor import Chunk
+
+        state = self.check_compatible()
+        if state == "done":
+            from .surrogate import open_store
+
+            return open_store(self.output)
+        self.parts.mkdir(exist_ok=True)
+        meta = self.parts / "meta.json"
+        if state == "new" or not meta.exists():
+            (self.parts / "spec.json").write_text(self.spec.to_json())
+            meta.write_text(json.dumps(provenance()))
+        done = self.done_blocks()
+        omegas = self.spec.omega_nodes()
+        thetas = self.spec.theta_nodes()
+        nodes_per_row = thetas.size
+        if on_start is not None:
+            on_start(self.spec.n_omega * nodes_per_row,
+                     sum(self.block_rows_of(b).stop - self.block_rows_of(b).start
+                         for b in done) * nodes_per_row)
+        chunks = []
+        for b in range(self.n_blocks):
+            if b in done:
+                continue
+            rows = self.block_rows_of(b)
+            chunks.append(Chunk(
+                key=b, func=compute_block,
+                args=(self.spec.kind, self.spec.e, self.spec.sigma, omegas[rows], thetas,
+                      self.spec.integrator, self.spec.tol),
+                label=f"block {b} (omega {omegas[rows][0]:g}..{omegas[rows][-1]:g} n)"))
+
+        def on_result(b, data):
+            self._save_block(b, data)
+            if progress is not None:
+                rows = self.block_rows_of(b)
+                progress((rows.stop - rows.start) * nodes_per_row)
+
+        executor.run(chunks, on_result)
+        return self.assemble()
+
+    def assemble(self) -> xr.Dataset:
+        """Join the blocks into the final store (atomic write) and remove the parts."""
+        missing = set(range(self.n_blocks)) - self.done_blocks()
+        if missing:
+            raise StoreError(f"cannot assemble {str(self.output)!r}: {len(missing)} block(s) "
+                             "missing")
+        data = {v: np.empty((self.spec.n_omega, self.spec.theta_points))
+                for v in variables(self.spec.kind)}
+        for b in range(self.n_blocks):
+            with np.load(self._block_path(b)) as blk:
+                for v in data:
+                    data[v][self.block_rows_of(b)] = blk[v]
+        meta = json.loads((self.parts / "meta.json").read_text())
+        ds = make_dataset(self.spec, data, integrator_description=integrator_description(self.spec),
+                          created=meta["created"], command=meta["command"])
+        write_netcdf_atomic(ds, self.output)
+        shutil.rmtree(self.parts, ignore_errors=True)
+        return ds
+
+
+def _diff(old: GridSpec, new: GridSpec) -> str:
+    a, b = asdict(old), asdict(new)
+    return ", ".join(f"{k}: {a[k]!r} there vs {b[k]!r} asked" for k in a if a[k] != b[k])
