@@ -9,7 +9,7 @@ Two kinds (one dataset layout each; dimensions ``omega`` x ``theta`` or ``theta_
   ``d_phi = theta' - theta_ap - pi (omega + omega')``.
 
 A build computes omega-blocks as independent chunks on an `Executor`; each finished block is
-saved at once beside the output (``OUTPUT.parts/``), so an interrupted build resumes where it
+saved at once beside the output (``OUTPUT.parts/``, a `PartStore`), so an interrupted build resumes where it
 stopped, and the assembled netCDF is written atomically once every block is in.
 """
 
@@ -18,9 +18,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import os
-import shutil
-import tempfile
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -32,6 +29,7 @@ from .errors import ParameterError, StoreError, check_count, check_real
 from .io import write_netcdf_atomic
 from .model import check_sigma
 from .orbit import check_eccentricity
+from .parts import PartStore
 from .provenance import provenance
 
 KINDS = ("random-theta", "theta-star")
@@ -40,7 +38,7 @@ LAYOUT_VERSION = 1
 #: Defaults per kind: the paper's fast-method grid (pi/10 x 20 n from 20 n) and a
 #: theta-star grid small enough to ship (the authors' is -1000..1600 n, 10001 x 151).
 DEFAULTS = {
-    "random-theta": {"omega_min": 20.0, "omega_max": 2000.0, "omega_step": 20.0,
+    "random-theta": {"omega_min": -100.0, "omega_max": 2000.0, "omega_step": 20.0,
                      "theta_points": 11},
     "theta-star": {"omega_min": -100.0, "omega_max": 1600.0, "omega_step": 0.26,
                    "theta_points": 31},
@@ -215,7 +213,7 @@ class GridBuild:
     spec : GridSpec
         What to build.
     output : path
-        The netCDF file; blocks in progress live in ``OUTPUT.parts/``.
+        The netCDF file; blocks in progress live in ``OUTPUT.parts/`` (see `PartStore`).
     block_rows : int
         omega rows per block (one chunk of work).
     """
@@ -224,10 +222,10 @@ class GridBuild:
         self.spec = spec
         self.output = Path(output)
         self.block_rows = check_count("block_rows", block_rows, minimum=1)
-        self.parts = self.output.with_name(self.output.name + ".parts")
+        self.store = PartStore(self.output, asdict(spec))
+        self.parts = self.store.folder
         self.n_blocks = math.ceil(spec.n_omega / self.block_rows)
 
-    # ---------------------------------------------------------------- state on disk
     def check_compatible(self) -> str:
         """'done', 'resume' or 'new'; refuse a store or partial build of another grid."""
         if self.output.exists():
@@ -241,65 +239,43 @@ class GridBuild:
                     f"({_diff(old, self.spec)}); refusing to mix them: choose another --output "
                     "or remove the file")
             return "done"
-        spec_file = self.parts / "spec.json"
-        if spec_file.exists():
-            old = GridSpec(**json.loads(spec_file.read_text()))
-            if old != self.spec:
-                raise StoreError(
-                    f"{str(self.parts)!r} holds a partial build of another grid or model "
-                    f"({_diff(old, self.spec)}); rerun that command to finish it, or remove "
-                    "the folder")
-            return "resume"
-        return "new"
-
-    def _block_path(self, b: int) -> Path:
-        return self.parts / f"block_{b:06d}.npz"
+        old = self.store.existing_spec()
+        if old is None:
+            return "new"
+        old = GridSpec(**old)
+        if old != self.spec:
+            raise StoreError(
+                f"{str(self.parts)!r} holds a partial build of another grid or model "
+                f"({_diff(old, self.spec)}); rerun that command to finish it, or remove "
+                "the folder")
+        return "resume"
 
     def done_blocks(self) -> set[int]:
-        return {b for b in range(self.n_blocks) if self._block_path(b).exists()}
+        return self.store.done(range(self.n_blocks))
 
     def block_rows_of(self, b: int) -> slice:
         return slice(b * self.block_rows, min((b + 1) * self.block_rows, self.spec.n_omega))
 
-    def _save_block(self, b: int, data: dict[str, np.ndarray]) -> None:
-        fd, tmp = tempfile.mkstemp(prefix=".block.", suffix=".npz.tmp", dir=self.parts)
-        os.close(fd)
-        try:
-            with open(tmp, "wb") as fh:
-                np.savez(fh, **data)
-            os.replace(tmp, self._block_path(b))
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
+    def _rows_in(self, blocks) -> int:
+        return sum(self.block_rows_of(b).stop - self.block_rows_of(b).start for b in blocks)
 
-    # ---------------------------------------------------------------- running
     def run(self, executor, progress: Callable[[int], None] | None = None,
             on_start: Callable[[int, int], None] | None = None) -> xr.Dataset:
         """Compute missing blocks, then assemble and write the store; return it."""
         from .executor import Chunk
 
-        state = self.check_compatible()
-        if state == "done":
+        if self.check_compatible() == "done":
             from .surrogate import open_store
 
             return open_store(self.output)
-        self.parts.mkdir(exist_ok=True)
-        meta = self.parts / "meta.json"
-        if state == "new" or not meta.exists():
-            (self.parts / "spec.json").write_text(self.spec.to_json())
-            meta.write_text(json.dumps(provenance()))
+        self.store.open()
         done = self.done_blocks()
         omegas = self.spec.omega_nodes()
         thetas = self.spec.theta_nodes()
-        nodes_per_row = thetas.size
         if on_start is not None:
-            on_start(self.spec.n_omega * nodes_per_row,
-                     sum(self.block_rows_of(b).stop - self.block_rows_of(b).start
-                         for b in done) * nodes_per_row)
+            on_start(self.spec.n_omega * thetas.size, self._rows_in(done) * thetas.size)
         chunks = []
-        for b in range(self.n_blocks):
-            if b in done:
-                continue
+        for b in sorted(set(range(self.n_blocks)) - done):
             rows = self.block_rows_of(b)
             chunks.append(Chunk(
                 key=b, func=compute_block,
@@ -308,10 +284,9 @@ class GridBuild:
                 label=f"block {b} (omega {omegas[rows][0]:g}..{omegas[rows][-1]:g} n)"))
 
         def on_result(b, data):
-            self._save_block(b, data)
+            self.store.save(b, data)
             if progress is not None:
-                rows = self.block_rows_of(b)
-                progress((rows.stop - rows.start) * nodes_per_row)
+                progress(self._rows_in([b]) * thetas.size)
 
         executor.run(chunks, on_result)
         return self.assemble()
@@ -325,14 +300,14 @@ class GridBuild:
         data = {v: np.empty((self.spec.n_omega, self.spec.theta_points))
                 for v in variables(self.spec.kind)}
         for b in range(self.n_blocks):
-            with np.load(self._block_path(b)) as blk:
-                for v in data:
-                    data[v][self.block_rows_of(b)] = blk[v]
-        meta = json.loads((self.parts / "meta.json").read_text())
+            blk = self.store.load(b)
+            for v in data:
+                data[v][self.block_rows_of(b)] = blk[v]
+        meta = self.store.meta()
         ds = make_dataset(self.spec, data, integrator_description=integrator_description(self.spec),
                           created=meta["created"], command=meta["command"])
         write_netcdf_atomic(ds, self.output)
-        shutil.rmtree(self.parts, ignore_errors=True)
+        self.store.remove()
         return ds
 
 

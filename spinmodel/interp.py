@@ -63,24 +63,17 @@ def interp2(table, omega0, d_omega, method, omega, phi):
     j = int(math.floor(v))
     tu = u - i
     tv = v - j
-    wu0 = (1 - tu) ** 3 / 6
-    wu1 = (3 * tu**3 - 6 * tu**2 + 4) / 6
-    wu2 = (-3 * tu**3 + 3 * tu**2 + 3 * tu + 1) / 6
-    wu3 = tu**3 / 6
-    wv0 = (1 - tv) ** 3 / 6
-    wv1 = (3 * tv**3 - 6 * tv**2 + 4) / 6
-    wv2 = (-3 * tv**3 + 3 * tv**2 + 3 * tv + 1) / 6
-    wv3 = tv**3 / 6
+    wu = ((1 - tu) ** 3 / 6, (3 * tu**3 - 6 * tu**2 + 4) / 6,
+          (-3 * tu**3 + 3 * tu**2 + 3 * tu + 1) / 6, tu**3 / 6)
+    wv = ((1 - tv) ** 3 / 6, (3 * tv**3 - 6 * tv**2 + 4) / 6,
+          (-3 * tv**3 + 3 * tv**2 + 3 * tv + 1) / 6, tv**3 / 6)
     total = 0.0
     for a in range(4):
-        wa = wu0 if a == 0 else (wu1 if a == 1 else (wu2 if a == 2 else wu3))
         ia = _mirror(i - 1 + a, n_w)
         row = 0.0
         for b in range(4):
-            wb = wv0 if b == 0 else (wv1 if b == 1 else (wv2 if b == 2 else wv3))
-            jb = (j - 1 + b) % n_p
-            row += wb * table[ia, jb]
-        total += wa * row
+            row += wv[b] * table[ia, (j - 1 + b) % n_p]
+        total += wu[a] * row
     return total
 
 
@@ -108,3 +101,104 @@ def prepare_table(values: np.ndarray, method: int) -> np.ndarray:
     if values.shape[0] > 1:
         c = spline_filter1d(c, order=3, axis=0, mode="mirror")
     return np.ascontiguousarray(c)
+
+
+@nb.njit(cache=True)
+def interp2_pair(t1, t2, omega0, d_omega, method, omega, phi):
+    """Interpolate two tables on the same grid at one point (shared weights); NaN outside."""
+    n_w, n_p = t1.shape
+    u = (omega - omega0) / d_omega
+    if not (u >= -1e-9 and u <= (n_w - 1) + 1e-9):
+        return np.nan, np.nan
+    v = phi / (math.pi / n_p)
+    v = v - n_p * math.floor(v / n_p)
+    i = int(math.floor(u))
+    j = int(math.floor(v))
+    if method == LINEAR:
+        if i >= n_w - 1:
+            i = n_w - 2
+        if i < 0:
+            i = 0
+        fu = u - i
+        fv = v - j
+        j0 = j % n_p
+        j1 = (j + 1) % n_p
+        w00 = (1 - fu) * (1 - fv)
+        w01 = (1 - fu) * fv
+        w10 = fu * (1 - fv)
+        w11 = fu * fv
+        a = w00 * t1[i, j0] + w01 * t1[i, j1] + w10 * t1[i + 1, j0] + w11 * t1[i + 1, j1]
+        b = w00 * t2[i, j0] + w01 * t2[i, j1] + w10 * t2[i + 1, j0] + w11 * t2[i + 1, j1]
+        return a, b
+    tu = u - i
+    tv = v - j
+    wu = ((1 - tu) ** 3 / 6, (3 * tu**3 - 6 * tu**2 + 4) / 6,
+          (-3 * tu**3 + 3 * tu**2 + 3 * tu + 1) / 6, tu**3 / 6)
+    wv = ((1 - tv) ** 3 / 6, (3 * tv**3 - 6 * tv**2 + 4) / 6,
+          (-3 * tv**3 + 3 * tv**2 + 3 * tv + 1) / 6, tv**3 / 6)
+    a = 0.0
+    b = 0.0
+    for p in range(4):
+        ia = _mirror(i - 1 + p, n_w)
+        ra = 0.0
+        rb = 0.0
+        for q in range(4):
+            jb = (j - 1 + q) % n_p
+            ra += wv[q] * t1[ia, jb]
+            rb += wv[q] * t2[ia, jb]
+        a += wu[p] * ra
+        b += wu[p] * rb
+    return a, b
+
+
+def pad_table(table: np.ndarray) -> np.ndarray:
+    """The table extended by one row/column before and two after (mirror in omega, wrap in
+    the angle), so that the walk kernels index it without wrap-around arithmetic."""
+    n_w, n_p = table.shape
+    rows = np.array([_mirror(k, n_w) for k in range(-1, n_w + 2)])
+    cols = np.arange(-1, n_p + 2) % n_p
+    return np.ascontiguousarray(table[np.ix_(rows, cols)])
+
+
+@nb.njit(cache=True, inline="always")
+def padded_eval(P, n_w, n_p, omega0, d_omega, method, omega, phi):
+    """`interp2` on a `pad_table` table, for phi in [0, pi); NaN outside the omega range.
+
+    Gives the same value as `interp2` on the unpadded table to rounding.
+    """
+    u = (omega - omega0) / d_omega
+    if not (u >= -1e-9 and u <= (n_w - 1) + 1e-9):
+        return np.nan
+    v = phi * (n_p / math.pi)
+    i = int(u)
+    if i > n_w - 1:
+        i = n_w - 1
+    elif i < 0:
+        i = 0
+    j = int(v)
+    if j > n_p - 1:
+        j = n_p - 1
+    tu = u - i
+    tv = v - j
+    if method == LINEAR:
+        return ((1 - tu) * ((1 - tv) * P[i + 1, j + 1] + tv * P[i + 1, j + 2])
+                + tu * ((1 - tv) * P[i + 2, j + 1] + tv * P[i + 2, j + 2]))
+    su = 1 - tu
+    tu2 = tu * tu
+    tu3 = tu2 * tu
+    a0 = su * su * su / 6
+    a1 = (3 * tu3 - 6 * tu2 + 4) / 6
+    a2 = (-3 * tu3 + 3 * tu2 + 3 * tu + 1) / 6
+    a3 = tu3 / 6
+    sv = 1 - tv
+    tv2 = tv * tv
+    tv3 = tv2 * tv
+    b0 = sv * sv * sv / 6
+    b1 = (3 * tv3 - 6 * tv2 + 4) / 6
+    b2 = (-3 * tv3 + 3 * tv2 + 3 * tv + 1) / 6
+    b3 = tv3 / 6
+    r0 = b0 * P[i, j] + b1 * P[i, j + 1] + b2 * P[i, j + 2] + b3 * P[i, j + 3]
+    r1 = b0 * P[i + 1, j] + b1 * P[i + 1, j + 1] + b2 * P[i + 1, j + 2] + b3 * P[i + 1, j + 3]
+    r2 = b0 * P[i + 2, j] + b1 * P[i + 2, j + 1] + b2 * P[i + 2, j + 2] + b3 * P[i + 2, j + 3]
+    r3 = b0 * P[i + 3, j] + b1 * P[i + 3, j + 1] + b2 * P[i + 3, j + 2] + b3 * P[i + 3, j + 3]
+    return a0 * r0 + a1 * r1 + a2 * r2 + a3 * r3

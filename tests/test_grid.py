@@ -99,12 +99,12 @@ def test_resume_after_kill_gives_the_uninterrupted_file(tmp_path):
     parts = b / "store.nc.parts"
     deadline = time.time() + 120
     while time.time() < deadline:
-        if parts.exists() and len(list(parts.glob("block_*.npz"))) >= 4:
+        if parts.exists() and len(list(parts.glob("part_*.npz"))) >= 4:
             break
         time.sleep(0.05)
     proc.send_signal(signal.SIGKILL)
     proc.wait()
-    n_done = len(list(parts.glob("block_*.npz")))
+    n_done = len(list(parts.glob("part_*.npz")))
     assert 4 <= n_done < 21, "the kill should land part-way"
     assert not (b / "store.nc").exists()
     res = subprocess.run(_grid_cmd("store.nc"), cwd=b, check=True, capture_output=True, text=True)
