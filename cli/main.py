@@ -9,6 +9,7 @@ from spinmodel import __version__
 from .bodies_cmd import bodies_cmd
 from .grid_cmd import grid_cmd
 from .trace_cmd import trace_cmd
+from .walk_cmd import walk_cmd
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
@@ -20,6 +21,7 @@ def cli() -> None:
 cli.add_command(bodies_cmd)
 cli.add_command(trace_cmd)
 cli.add_command(grid_cmd)
+cli.add_command(walk_cmd)
 
 
 def main() -> None:

@@ -202,3 +202,51 @@ def padded_eval(P, n_w, n_p, omega0, d_omega, method, omega, phi):
     r2 = b0 * P[i + 2, j] + b1 * P[i + 2, j + 1] + b2 * P[i + 2, j + 2] + b3 * P[i + 2, j + 3]
     r3 = b0 * P[i + 3, j] + b1 * P[i + 3, j + 1] + b2 * P[i + 3, j + 2] + b3 * P[i + 3, j + 3]
     return a0 * r0 + a1 * r1 + a2 * r2 + a3 * r3
+
+
+@nb.njit(cache=True, inline="always")
+def padded_eval_pair(P1, P2, n_w, n_p, omega0, d_omega, method, omega, phi):
+    """`padded_eval` of two tables on one grid with shared weights: (value1, value2)."""
+    u = (omega - omega0) / d_omega
+    if not (u >= -1e-9 and u <= (n_w - 1) + 1e-9):
+        return np.nan, np.nan
+    v = phi * (n_p / math.pi)
+    i = int(u)
+    if i > n_w - 1:
+        i = n_w - 1
+    elif i < 0:
+        i = 0
+    j = int(v)
+    if j > n_p - 1:
+        j = n_p - 1
+    tu = u - i
+    tv = v - j
+    if method == LINEAR:
+        w00 = (1 - tu) * (1 - tv)
+        w01 = (1 - tu) * tv
+        w10 = tu * (1 - tv)
+        w11 = tu * tv
+        return (w00 * P1[i + 1, j + 1] + w01 * P1[i + 1, j + 2] + w10 * P1[i + 2, j + 1]
+                + w11 * P1[i + 2, j + 2],
+                w00 * P2[i + 1, j + 1] + w01 * P2[i + 1, j + 2] + w10 * P2[i + 2, j + 1]
+                + w11 * P2[i + 2, j + 2])
+    su = 1 - tu
+    tu2 = tu * tu
+    tu3 = tu2 * tu
+    a = (su * su * su / 6, (3 * tu3 - 6 * tu2 + 4) / 6,
+         (-3 * tu3 + 3 * tu2 + 3 * tu + 1) / 6, tu3 / 6)
+    sv = 1 - tv
+    tv2 = tv * tv
+    tv3 = tv2 * tv
+    b = (sv * sv * sv / 6, (3 * tv3 - 6 * tv2 + 4) / 6,
+         (-3 * tv3 + 3 * tv2 + 3 * tv + 1) / 6, tv3 / 6)
+    x = 0.0
+    y = 0.0
+    for p in range(4):
+        r1 = b[0] * P1[i + p, j] + b[1] * P1[i + p, j + 1] + b[2] * P1[i + p, j + 2] \
+            + b[3] * P1[i + p, j + 3]
+        r2 = b[0] * P2[i + p, j] + b[1] * P2[i + p, j + 1] + b[2] * P2[i + p, j + 2] \
+            + b[3] * P2[i + p, j + 3]
+        x += a[p] * r1
+        y += a[p] * r2
+    return x, y

@@ -33,7 +33,7 @@ import numpy as np
 import xarray as xr
 
 from .errors import ParameterError, StoreError, check_count, check_real
-from .interp import pad_table, padded_eval
+from .interp import pad_table, padded_eval, padded_eval_pair
 
 METHODS = ("fast", "theta-star", "exact")
 STOP_REASONS = ("completed", "captured", "fission", "left surrogate below",
@@ -235,11 +235,10 @@ def _walk_kernel(kind, P1, P2, n_w, n_p, w0, dw, method, chains, seed, n_orbits,
             else:
                 ts = theta + math.pi * omega
                 ts = ts - math.pi * math.floor(ts / math.pi)
-                d = padded_eval(P1, n_w, n_p, w0, dw, method, omega, ts)
+                d, dphi = padded_eval_pair(P1, P2, n_w, n_p, w0, dw, method, omega, ts)
                 if d != d:
                     code = LEFT_BELOW if omega < w0 else LEFT_ABOVE
                     break
-                dphi = padded_eval(P2, n_w, n_p, w0, dw, method, omega, ts)
                 new = omega + d
                 theta = theta + math.pi * (omega + new) + dphi
                 theta = theta - 2 * math.pi * math.floor(theta / (2 * math.pi))

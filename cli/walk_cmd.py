@@ -1,0 +1,146 @@
+"""`spinmodel walk`: Monte-Carlo ensembles of long spin histories."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import click
+
+from spinmodel import bodies
+
+from .common import (check_output_folder, executor_options, model_options, output_option,
+                     user_errors)
+from .progress import progress_bar
+
+KIND_OF = {"fast": "random-theta", "theta-star": "theta-star"}
+
+
+@click.command("walk")
+@model_options
+@click.option("--method", type=click.Choice(["fast", "theta-star", "exact"]), default="fast",
+              show_default=True,
+              help="fast = random-theta surrogate; theta-star = high-fidelity map; exact = "
+                   "compiled exact map.")
+@click.option("--surrogate", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="Surrogate store (default: the bundled one for body and sigma).")
+@click.option("--resolution", type=click.Choice(["fine", "paper"]), default="fine",
+              show_default=True, help="Which bundled random-theta store to use.")
+@click.option("--interpolation", type=click.Choice(["bicubic", "linear"]), default="bicubic",
+              show_default=True)
+@click.option("--chains", type=int, default=100, show_default=True)
+@click.option("--orbits", type=int, default=5_000_000, show_default=True,
+              help="Most orbits per chain.")
+@click.option("--seed", type=int, default=0, show_default=True)
+@click.option("--record-every", type=int, default=None,
+              help="Keep every k-th aphelion spin (default: ~1000 records per chain).")
+@click.option("--omega0-min", type=float, default=20.0, show_default=True,
+              help="Start spins uniform from, n.")
+@click.option("--omega0-max", type=float, default=970.0, show_default=True,
+              help="... to, n (the authors' 0..4 rad/day ~ 0..970 n).")
+@click.option("--threshold", type=float, default=1000.0, show_default=True,
+              help="Record the first orbit above this spin, n.")
+@click.option("--fission-hours", type=float, default=None,
+              help="Fission rotation period, hours (default: the body's, 3 h).")
+@click.option("--capture-width", type=float, default=2.0, show_default=True,
+              help="Detector band half-width, n.")
+@click.option("--capture-delta", type=float, default=1e-4, show_default=True,
+              help="Detector tracker step, rad/day.")
+@click.option("--n-stuck", type=int, default=200_000, show_default=True,
+              help="Orbits inside the band that count as capture.")
+@click.option("--tol", type=float, default=1e-10, show_default=True,
+              help="Tolerance of the exact method.")
+@executor_options
+@output_option("walk.nc")
+@user_errors
+def walk_cmd(body, e, sigma, method, surrogate, resolution, interpolation, chains, orbits,
+             seed, record_every, omega0_min, omega0_max, threshold, fission_hours,
+             capture_width, capture_delta, n_stuck, tol, workers, scheduler, output):
+    """Run an ensemble of spin histories and print its statistics.
+
+    With no arguments: the paper's fast-method ensemble for 2006 HY51 at sigma = 0.2
+    (100 chains x 5e6 orbits) on the bundled surrogate. An interrupted run resumes from the
+    chains it finished (kept in OUTPUT.parts/).
+    """
+    from spinmodel.bundled import bundled_path
+    from spinmodel.errors import check_count, check_real
+    from spinmodel.executor import make_executor
+    from spinmodel.surrogate import Surrogate, open_store
+    from spinmodel.walk import CaptureDetector, WalkSpec, run_ensemble
+
+    check_output_folder(output)
+    b, e, sigma = bodies.resolve(body, e, sigma)
+    chains = check_count("chains", chains, minimum=1)
+    orbits = check_count("orbits", orbits, minimum=1)
+    n_rad_day = b.n_rad_per_day if b is not None else None
+    if n_rad_day is None and capture_delta is not None:
+        raise click.UsageError("an explicit model has no mean motion: give --body to convert "
+                               "--capture-delta from rad/day")
+    delta_n = check_real("capture_delta", capture_delta, lo=0.0) / n_rad_day
+    if fission_hours is not None:
+        b = b.with_fission_period(fission_hours)
+    sur = None
+    if method != "exact":
+        path = surrogate or bundled_path(b.name if b else None, sigma, KIND_OF[method],
+                                         resolution)
+        sur = Surrogate(open_store(path, e=e, sigma=sigma, kind=KIND_OF[method]),
+                        method=interpolation, outside="nan")
+        sur.ds.attrs["source_path"] = str(path)
+    spec = WalkSpec(
+        method=method, e=e, sigma=sigma, chains=chains, orbits=orbits, seed=seed,
+        record_every=record_every or max(1, orbits // 1000), omega0_min=omega0_min,
+        omega0_max=omega0_max, threshold=threshold,
+        fission_omega=b.fission_omega if b is not None else math.inf,
+        detector=CaptureDetector(width=capture_width, delta=delta_n, n_stuck=n_stuck),
+        interpolation=interpolation, body=b.name if b else "", tol=tol)
+    bar = None
+
+    def on_start(total, done):
+        nonlocal bar
+        bar = progress_bar(total=total, unit="chain", desc=f"walk {method}", initial=done)
+        if done:
+            click.echo(f"resuming: {done} of {total} chains already done", err=True)
+
+    with make_executor(workers, scheduler) as ex:
+        try:
+            ds = run_ensemble(spec, sur, ex, output=output, progress=lambda k: bar.update(k),
+                              on_start=on_start)
+        finally:
+            if bar is not None:
+                bar.close()
+    click.echo(format_summary(ds, b))
+    click.echo(f"wrote {output}")
+
+
+def format_summary(ds, body) -> str:
+    """The walk's statistics as a table (spins in n and as rotation periods)."""
+    def period(w):
+        if body is None or not math.isfinite(w) or w == 0:
+            return ""
+        return f"{body.spin_period_days(w):8.2f} d"
+
+    def row(name, key, unit="n", fmt="{:10.1f}"):
+        v = ds[key]
+        lo, hi = v.attrs["ci95_low"], v.attrs["ci95_high"]
+        val = float(v)
+        text = fmt.format(val) if math.isfinite(val) else f"{'n/a':>10}"
+        ci = (f"[{fmt.format(lo).strip()}, {fmt.format(hi).strip()}]"
+              if math.isfinite(lo) and math.isfinite(hi) else "")
+        extra = period(val) if unit == "n" else ""
+        return f"  {name:<34} {text} {unit:<5} {extra:>11}  95% CI {ci}"
+
+    a = ds.attrs
+    head = (f"{a['method']} walk: {a.get('body', 'explicit model')} e={a['e']} sigma={a['sigma']}, "
+            f"{a['chains']} chains x up to {a['orbits']:.3g} orbits, seed {a['seed']}")
+    reasons = ds.stop_reason.attrs["flag_meanings"].split()
+    counts = [int((ds.stop_reason.values == k).sum()) for k in range(len(reasons))]
+    stops = ", ".join(f"{r.replace('_', ' ')}: {c}" for r, c in zip(reasons, counts) if c)
+    lines = [head,
+             row("median spin (all orbits)", "stat_median_omega"),
+             row("maximum spin", "stat_max_omega"),
+             row("fraction captured", "stat_fraction_captured", "", "{:10.3f}"),
+             row("25 % captured by orbit", "stat_capture_q25", "orb", "{:10.3g}"),
+             row("50 % captured by orbit", "stat_capture_q50", "orb", "{:10.3g}"),
+             row("fission probability", "stat_fission_probability", "", "{:10.3g}"),
+             f"  chains stopped: {stops}"]
+    return "\n".join(lines)

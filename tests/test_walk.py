@@ -1,0 +1,174 @@
+"""The walk engine against things it does not contain."""
+
+import math
+
+import numpy as np
+import pytest
+
+from spinmodel.errors import ParameterError, StoreError
+from spinmodel.executor import ProcessExecutor, SerialExecutor
+from spinmodel.grid import GridSpec, make_dataset
+from spinmodel.surrogate import Surrogate
+from spinmodel.walk import (STOP_REASONS, CaptureDetector, WalkSpec, chain_uniforms,
+                            run_ensemble)
+
+
+def closed_form_store(fn, kind="random-theta", omega_min=0.0, omega_max=2000.0, step=10.0,
+                      theta_points=41, e=0.9, sigma=0.1):
+    spec = GridSpec(kind=kind, e=e, sigma=sigma, omega_min=omega_min, omega_max=omega_max,
+                    omega_step=step, theta_points=theta_points)
+    W, T = np.meshgrid(spec.omega_nodes(), spec.theta_nodes(), indexing="ij")
+    data = {"d_omega": fn(T, W), "d_phi": 0.1 * np.cos(2 * T) + 0 * W}
+    return make_dataset(spec, data, integrator_description="closed form")
+
+
+def triangle(theta, a):
+    """Zero-mean triangle wave of period pi, kinks at 0 and pi/2: bilinear-exact on the nodes."""
+    x = np.mod(theta, np.pi) / np.pi
+    return a * np.where(x < 0.5, 4 * x - 1, 3 - 4 * x)
+
+
+def spec(**kw):
+    base = dict(method="fast", e=0.9, sigma=0.1, chains=6, orbits=20_000, seed=7,
+                record_every=100, omega0_min=900.0, omega0_max=1100.0, hist_min=0.0,
+                hist_max=2000.0, detector=CaptureDetector(width=2.0, delta=0.02, n_stuck=10**9))
+    base.update(kw)
+    return WalkSpec(**base)
+
+
+def test_stationary_distribution_of_a_closed_form_ar1_walk():
+    """omega' = (1-k) omega + k w_c + g(theta): mean w_c, variance <g^2> / (1 - (1-k)^2)."""
+    k, wc, a = 0.01, 1000.0, 10.0
+    ds_store = closed_form_store(lambda T, W: -k * (W - wc) + triangle(T, a))
+    sur = Surrogate(ds_store, method="linear")
+    ds = run_ensemble(spec(chains=20, orbits=200_000, record_every=1), sur)
+    x = ds.omega.values[:, 1000:].ravel()  # burn-in of 10 relaxation times
+    expected_var = (a * a / 3) / (1 - (1 - k) ** 2)
+    assert abs(x.mean() - wc) < 2.0
+    assert x.var() == pytest.approx(expected_var, rel=0.05)
+    assert float(ds.stat_median_omega) == pytest.approx(wc, abs=3.0)
+
+
+def test_random_theta_draws_are_uniform_in_zero_pi():
+    u = chain_uniforms(3, 11, 200_000)
+    assert u.min() >= 0 and u.max() < 1
+    hist, _ = np.histogram(u, bins=20, range=(0, 1))
+    chi2 = ((hist - 10_000) ** 2 / 10_000).sum()
+    assert chi2 < 45  # 19 dof, p ~ 1e-3
+    assert not np.array_equal(chain_uniforms(3, 11, 5), chain_uniforms(3, 12, 5))
+
+
+def test_history_independent_of_workers_and_chunking():
+    sur = Surrogate(closed_form_store(lambda T, W: triangle(T, 20.0) - 0.001 * (W - 1000)))
+    s = spec(chains=7, orbits=5000, record_every=50)
+    a = run_ensemble(s, sur, SerialExecutor(), chunk_chains=7)
+    b = run_ensemble(s, sur, SerialExecutor(), chunk_chains=2)
+    with ProcessExecutor(2) as ex:
+        c = run_ensemble(s, sur, ex, chunk_chains=3)
+    for other in (b, c):
+        for v in ("omega", "omega_final", "omega_max", "omega_hist", "stop_reason"):
+            assert np.array_equal(a[v].values, other[v].values, equal_nan=True), v
+
+
+def test_theta_star_kernel_follows_the_notebook_iteration():
+    # weak updates, so that the map is not chaotic and rounding does not grow
+    store = closed_form_store(lambda T, W: 0.01 * np.sin(2 * T) + 0.002 * np.cos(4 * T) + 0 * W,
+                              kind="theta-star", step=0.5)
+    sur = Surrogate(store)
+    ds = run_ensemble(spec(method="theta-star", chains=1, orbits=50, record_every=1), sur)
+    th, w = float(ds.theta_start[0]), float(ds.omega_start[0])
+    ref = [w]
+    for _ in range(50):  # reference notes, "High-fidelity map iteration", with T = 2 pi
+        ts = np.mod(th + math.pi * w, math.pi)
+        w1 = w + sur.d_omega(ts, w)
+        th = np.mod(th + (w + w1) * math.pi + sur.d_phi(ts, w), 2 * math.pi)
+        w = float(w1)
+        ref.append(w)
+    np.testing.assert_allclose(ds.omega.values[0], ref, rtol=0, atol=1e-9)
+
+
+def test_exact_method_equals_the_fast_engine_trace():
+    from spinmodel import fast
+
+    ds = run_ensemble(WalkSpec(method="exact", e=0.9684, sigma=0.2, chains=2, orbits=30,
+                               record_every=1, seed=1), None)
+    for c in range(2):
+        th, om, _ = fast.iterate(float(ds.theta_start[c]), float(ds.omega_start[c]), 0.9684,
+                                 0.2, 30)
+        assert np.array_equal(ds.omega.values[c], om)
+
+
+def test_capture_detector_and_its_orbit():
+    sur = Surrogate(closed_form_store(lambda T, W: 0 * W))
+    ds = run_ensemble(spec(chains=2, orbits=1000,
+                           detector=CaptureDetector(width=2.0, delta=0.02, n_stuck=100)), sur)
+    assert ds.captured.values.tolist() == [1, 1]
+    assert ds.capture_orbit.values.tolist() == [0, 0]
+    assert ds.orbits_run.values.tolist() == [101, 101]
+    assert STOP_REASONS[int(ds.stop_reason[0])] == "captured"
+    drift = Surrogate(closed_form_store(lambda T, W: 3.0 + 0 * W))
+    ds = run_ensemble(spec(chains=1, orbits=200, omega0_min=100, omega0_max=100,
+                           detector=CaptureDetector(width=2.0, delta=0.02, n_stuck=10)), drift)
+    assert ds.captured.values.tolist() == [0]
+
+
+def test_leaving_the_surrogate_stops_the_chain_with_its_reason():
+    sur = Surrogate(closed_form_store(lambda T, W: 5.0 + 0 * W), outside="nan")
+    ds = run_ensemble(spec(chains=1, orbits=10_000, omega0_min=1000, omega0_max=1000), sur)
+    assert STOP_REASONS[int(ds.stop_reason[0])] == "left surrogate above"
+    # omega = 2000 after 200 orbits is the grid's edge, whose update is still served; the
+    # state 2005 after orbit 201 needs an update from outside, so the chain stops there.
+    assert int(ds.orbits_run[0]) == 201
+    assert float(ds.omega_final[0]) == 2005.0
+
+
+def test_fission_is_a_first_passage():
+    sur = Surrogate(closed_form_store(lambda T, W: 5.0 + 0 * W))
+    ds = run_ensemble(spec(chains=1, orbits=10_000, omega0_min=1000, omega0_max=1000,
+                           fission_omega=1500.0, threshold=1200.0), sur)
+    assert int(ds.fission_orbit[0]) == 101 and int(ds.first_above[0]) == 41
+    assert STOP_REASONS[int(ds.stop_reason[0])] == "fission"
+    assert float(ds.stat_fission_probability) == 1.0
+
+
+def test_no_fission_gives_the_clopper_pearson_bound():
+    sur = Surrogate(closed_form_store(lambda T, W: triangle(T, 5.0) - 0.01 * (W - 1000)))
+    ds = run_ensemble(spec(chains=10, orbits=100), sur)
+    assert float(ds.stat_fission_probability) == 0.0
+    assert ds.stat_fission_probability.attrs["ci95_high"] == pytest.approx(1 - 0.05 ** 0.1)
+
+
+def test_interrupted_ensemble_resumes_without_losing_finished_chains(tmp_path):
+    sur = Surrogate(closed_form_store(lambda T, W: triangle(T, 20.0) - 0.001 * (W - 1000)))
+    s = spec(chains=6, orbits=3000)
+    full = run_ensemble(s, sur, output=tmp_path / "full.nc", chunk_chains=2)
+    calls = []
+
+    def stop_after_first(n):
+        calls.append(n)
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_ensemble(s, sur, output=tmp_path / "w.nc", chunk_chains=2, progress=stop_after_first)
+    assert not (tmp_path / "w.nc").exists()
+    assert len(list((tmp_path / "w.nc.parts").glob("part_*.npz"))) == 1
+    seen = []
+    again = run_ensemble(s, sur, output=tmp_path / "w.nc", chunk_chains=2,
+                         on_start=lambda total, done: seen.append(done))
+    assert seen == [2]
+    for v in full.data_vars:
+        assert np.array_equal(full[v].values, again[v].values, equal_nan=True), v
+
+
+def test_model_mismatch_and_bad_starts_are_refused():
+    sur = Surrogate(closed_form_store(lambda T, W: 0 * W))
+    with pytest.raises(StoreError, match="built for sigma=0.1, not the requested sigma=0.2"):
+        run_ensemble(spec(sigma=0.2), sur)
+    with pytest.raises(ParameterError, match=r"start range \[2100, 2200\] n is outside"):
+        run_ensemble(spec(omega0_min=2100, omega0_max=2200), sur)
+    with pytest.raises(ParameterError, match="chains=0"):
+        spec(chains=0)
+    with pytest.raises(ParameterError, match="orbits=-5"):
+        spec(orbits=-5)
+    with pytest.raises(StoreError, match="needs a 'theta-star' surrogate"):
+        run_ensemble(spec(method="theta-star"), sur)
