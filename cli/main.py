@@ -8,6 +8,7 @@ from spinmodel import __version__
 
 from .bodies_cmd import bodies_cmd
 from .grid_cmd import grid_cmd
+from .resonance_cmd import resonance_cmd
 from .trace_cmd import trace_cmd
 from .walk_cmd import walk_cmd
 
@@ -22,6 +23,7 @@ cli.add_command(bodies_cmd)
 cli.add_command(trace_cmd)
 cli.add_command(grid_cmd)
 cli.add_command(walk_cmd)
+cli.add_command(resonance_cmd)
 
 
 def main() -> None:
