@@ -1,11 +1,11 @@
-"""`spinmodel trace`: exact aphelion states of N orbits."""
+"""`spinmodel trace`: exact aphelion states of N orbits, checkpointed and resumable."""
 
 from __future__ import annotations
 
 import click
 
 from spinmodel import AphelionMap, SpinModel, bodies
-from spinmodel.io import write_netcdf_atomic
+from spinmodel.aphelion import run_trace
 
 from .common import (check_output_folder, integrator_option, model_options, output_option,
                      user_errors)
@@ -19,26 +19,40 @@ from .progress import progress_bar
 @click.option("--omega0", type=float, default=200.0, show_default=True,
               help="Aphelion spin rate, units of n.")
 @click.option("--orbits", type=int, default=400, show_default=True, help="Number of orbits.")
+@click.option("--checkpoint-every", type=int, default=None,
+              help="Orbits per checkpoint (default 10000 fast, 50 CasADi).")
+@click.option("--tol", type=float, default=1e-10, show_default=True,
+              help="Tolerance of the fast engine.")
 @integrator_option("cvodes")
 @output_option("trace.nc")
 @user_errors
-def trace_cmd(body, e, sigma, theta0, omega0, orbits, integrator, output) -> None:
+def trace_cmd(body, e, sigma, theta0, omega0, orbits, checkpoint_every, tol, integrator,
+              output) -> None:
     """Integrate the exact equation of motion for ORBITS orbits, aphelion to aphelion.
 
     Defaults reproduce the setting of the paper's Fig. 1 (2006 HY51, sigma = 0.2, 400 orbits).
+    Long runs (e.g. --integrator fast --orbits 1000000) checkpoint to OUTPUT.parts/ and resume
+    from there when rerun after an interruption.
     """
     check_output_folder(output)
     b, e, sigma = bodies.resolve(body, e, sigma)
-    amap = AphelionMap(SpinModel(e, sigma), backend=integrator)
-    from spinmodel.errors import check_count, check_real
+    amap = AphelionMap(SpinModel(e, sigma), backend=integrator, tol=tol)
+    bar = None
 
-    check_count("orbits", orbits, minimum=1)
-    check_real("theta0", theta0)
-    check_real("omega0", omega0)
-    with progress_bar(total=orbits, unit="orbit", desc="trace") as bar:
-        ds = amap.trace(theta0, omega0, orbits, body=b.name if b else None, callback=bar.update)
-    write_netcdf_atomic(ds, output)
+    def on_start(total, done):
+        nonlocal bar
+        bar = progress_bar(total=total, unit="orbit", desc="trace", initial=done)
+        if done:
+            click.echo(f"resuming: {done} of {total} orbits already done", err=True)
+
+    try:
+        ds = run_trace(amap, theta0, omega0, orbits, output=output,
+                       checkpoint_every=checkpoint_every, body=b.name if b else None,
+                       progress=lambda k: bar.update(k), on_start=on_start)
+    finally:
+        if bar is not None:
+            bar.close()
     om = ds.omega.values
     click.echo(f"{orbits} orbits of {b.name if b else 'e=' + str(e)} (e={e}, sigma={sigma}) "
-               f"with {integrator}: omega from {om[0]:.3f} n to {om[-1]:.3f} n, "
+               f"with {amap.describe()}: omega from {om[0]:.3f} n to {om[-1]:.3f} n, "
                f"range [{om.min():.3f}, {om.max():.3f}] n; wrote {output}")

@@ -270,3 +270,91 @@ def theta_star(theta_ap, omega_ap):
 
 
 __all__ = ["AphelionMap", "theta_star", "trace_dataset", "solve_kepler", "cos_sin_true_anomaly"]
+
+
+def run_trace(amap: AphelionMap, theta0: float, omega0: float, orbits: int, *,
+              output=None, checkpoint_every: int | None = None, body: str | None = None,
+              progress: Callable[[int], None] | None = None,
+              on_start: Callable[[int, int], None] | None = None) -> xr.Dataset:
+    """A long exact trace in checkpointed segments; resumes an interrupted run.
+
+    Parameters
+    ----------
+    amap : AphelionMap
+        Map and backend (the fast engine for long traces).
+    theta0, omega0 : float
+        Start at aphelion (rad, units of n).
+    orbits : int
+        Number of orbits.
+    output : path, optional
+        Final netCDF file. Finished segments are kept in ``OUTPUT.parts/`` (a `PartStore`)
+        until the trace is complete, so an interruption loses at most one segment.
+    checkpoint_every : int, optional
+        Orbits per segment (default 10,000 on the fast engine, 50 on CasADi backends).
+
+    Returns
+    -------
+    xarray.Dataset
+        As `AphelionMap.trace`.
+    """
+    from .parts import PartStore
+
+    orbits = check_count("orbits", orbits, minimum=1)
+    theta0 = check_real("theta0", theta0)
+    omega0 = check_real("omega0", omega0)
+    every = checkpoint_every or (10_000 if amap.backend == "fast" else 50)
+    every = check_count("checkpoint_every", every, minimum=1)
+    n_seg = math.ceil(orbits / every)
+    store = None
+    segments: dict[int, dict] = {}
+    if output is not None:
+        spec = {"kind": "trace", "e": amap.model.e, "sigma": amap.model.sigma,
+                "integrator": amap.describe(), "theta0": theta0, "omega0": omega0,
+                "orbits": orbits, "checkpoint_every": every, "body": body or ""}
+        store = PartStore(output, spec)
+        old = store.existing_spec()
+        if old is not None and old != json_roundtrip(spec):
+            from .errors import StoreError
+
+            raise StoreError(f"{str(store.folder)!r} holds a partial trace with other settings; "
+                             "rerun that command to finish it, or remove the folder")
+        store.open()
+        for k in sorted(store.done(range(n_seg))):
+            if k == len(segments):  # only a contiguous prefix is usable
+                segments[k] = store.load(k)
+    done = sum(seg["omega"].size for seg in segments.values())
+    if on_start is not None:
+        on_start(orbits, done)
+    th, om = theta0, omega0
+    if segments:
+        last = segments[len(segments) - 1]
+        th, om = float(last["theta"][-1]), float(last["omega"][-1])
+    for k in range(len(segments), n_seg):
+        n = min(every, orbits - k * every)
+        t_seg, w_seg = amap.iterate(th, om, n)
+        seg = {"theta": t_seg[1:], "omega": w_seg[1:]}
+        if store is not None:
+            store.save(k, seg)
+        segments[k] = seg
+        th, om = float(t_seg[-1]), float(w_seg[-1])
+        if progress is not None:
+            progress(n)
+    theta = np.concatenate([[theta0]] + [segments[k]["theta"] for k in range(n_seg)])
+    omega = np.concatenate([[omega0]] + [segments[k]["omega"] for k in range(n_seg)])
+    ds = trace_dataset(theta, omega, amap, body=body)
+    if store is not None:
+        from .io import write_netcdf_atomic
+
+        meta = store.meta()
+        ds.attrs["created"] = meta["created"]
+        ds.attrs["command"] = meta["command"]
+        write_netcdf_atomic(ds, output)
+        store.remove()
+    return ds
+
+
+def json_roundtrip(obj):
+    """``obj`` as it reads back from JSON (for comparing with a stored spec)."""
+    import json
+
+    return json.loads(json.dumps(obj, sort_keys=True))

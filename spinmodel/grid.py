@@ -38,7 +38,7 @@ LAYOUT_VERSION = 1
 #: Defaults per kind: the paper's fast-method grid (pi/10 x 20 n from 20 n) and a
 #: theta-star grid small enough to ship (the authors' is -1000..1600 n, 10001 x 151).
 DEFAULTS = {
-    "random-theta": {"omega_min": -100.0, "omega_max": 2000.0, "omega_step": 20.0,
+    "random-theta": {"omega_min": -1000.0, "omega_max": 2000.0, "omega_step": 20.0,
                      "theta_points": 11},
     "theta-star": {"omega_min": -100.0, "omega_max": 1600.0, "omega_step": 0.26,
                    "theta_points": 31},

@@ -20,6 +20,12 @@ def encoding_for(ds: xr.Dataset, *, complevel: int = 4) -> dict:
     return enc
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 def write_netcdf_atomic(ds: xr.Dataset, path, *, compress: bool = True) -> Path:
     """Write ``ds`` to ``path`` as netCDF4 through a temporary file and a rename.
 
@@ -35,6 +41,7 @@ def write_netcdf_atomic(ds: xr.Dataset, path, *, compress: bool = True) -> Path:
     try:
         ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4",
                      encoding=encoding_for(ds) if compress else None)
+        os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

@@ -151,3 +151,28 @@ def test_integrator_failure_is_reported_with_the_node(hy51):
     tiny = IntegratorSettings(max_num_steps=50)
     with pytest.raises(IntegrationError, match="omega=1000.0"):
         AphelionMap(hy51, "cvodes", tiny)(0.0, 1000.0)
+
+
+def test_long_trace_resumes_after_interruption_bit_for_bit(tmp_path, hy51):
+    from spinmodel.aphelion import run_trace
+
+    amap = AphelionMap(hy51, "fast")
+    full = run_trace(amap, 0.2, 300.0, 2000, output=tmp_path / "full.nc", checkpoint_every=300)
+    calls = []
+
+    def interrupt(n):
+        calls.append(n)
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_trace(amap, 0.2, 300.0, 2000, output=tmp_path / "t.nc", checkpoint_every=300,
+                  progress=interrupt)
+    assert not (tmp_path / "t.nc").exists()
+    starts = []
+    again = run_trace(amap, 0.2, 300.0, 2000, output=tmp_path / "t.nc", checkpoint_every=300,
+                      on_start=lambda total, done: starts.append(done))
+    assert starts == [900]
+    assert np.array_equal(full.omega.values, again.omega.values)
+    assert np.array_equal(full.theta.values, again.theta.values)
+    assert full.sizes["orbit"] == 2001
