@@ -201,7 +201,7 @@ def _obs_finish(code, orbit, theta, wmin, wmax, track, count, reset, above, fs, 
 # ----------------------------------------------------------------------------- surrogate kernels
 @nb.njit(cache=True)
 def _walk_kernel(kind, P1, P2, n_w, n_p, w0, dw, method, chains, seed, n_orbits, start_lo,
-                 start_hi, pf, pi_, out_f, out_i, rec, hist, starts):
+                 start_hi, given, pf, pi_, out_f, out_i, rec, hist, starts):
     s = np.empty(4, np.uint64)
     n_stuck = pi_[0]
     rec_every = pi_[1]
@@ -209,6 +209,9 @@ def _walk_kernel(kind, P1, P2, n_w, n_p, w0, dw, method, chains, seed, n_orbits,
         _seed_stream(seed, chains[c], s)
         omega = start_lo + (start_hi - start_lo) * _uniform(s)
         theta = math.pi * _uniform(s)
+        if given[c, 1] == given[c, 1]:  # an explicit start replaces the two draws
+            theta = given[c, 0]
+            omega = given[c, 1]
         starts[c, 0] = omega
         starts[c, 1] = theta
         h = hist[c]
@@ -309,6 +312,8 @@ class WalkSpec:
         Fission spin, units of n.
     detector : CaptureDetector
     interpolation : {"bicubic", "linear"}
+    starts : tuple of (theta, omega)
+        Explicit start states, one per chain (rad, n); empty: drawn from the streams.
     body : str
     tol : float
         Tolerance of the exact method.
@@ -334,6 +339,7 @@ class WalkSpec:
     hist_min: float = -2000.0
     hist_max: float = 4000.0
     hist_bin: float = 1.0
+    starts: tuple = ()
 
     def __post_init__(self) -> None:
         if self.method not in METHODS:
@@ -348,6 +354,9 @@ class WalkSpec:
         if self.omega0_max < self.omega0_min:
             raise ParameterError(f"omega0_max={self.omega0_max!r} is below "
                                  f"omega0_min={self.omega0_min!r}")
+        if self.starts and len(self.starts) != self.chains:
+            raise ParameterError(f"starts has {len(self.starts)} states for "
+                                 f"chains={self.chains}; accepted: one (theta, omega) per chain")
         if self.interpolation not in ("bicubic", "linear"):
             raise ParameterError(f"interpolation={self.interpolation!r} is unknown; accepted: "
                                  "'bicubic', 'linear'")
@@ -367,8 +376,16 @@ class WalkSpec:
         pi_ = np.array([d.n_stuck, self.record_every], dtype=np.int64)
         return pf, pi_
 
+    def given_starts(self, chains: np.ndarray) -> np.ndarray:
+        """(theta, omega) per chain of ``chains``: explicit starts, NaN where drawn."""
+        out = np.full((len(chains), 2), np.nan)
+        if self.starts:
+            out[:] = np.asarray(self.starts, dtype=float)[chains]
+        return out
+
     def to_dict(self) -> dict:
         out = asdict(self)
+        out["starts"] = [list(map(float, x)) for x in self.starts]
         out["fission_omega"] = repr(self.fission_omega)
         return out
 
@@ -392,8 +409,8 @@ def walk_chunk(spec: WalkSpec, tables: tuple | None, chains: np.ndarray) -> dict
         kind = 0 if spec.method == "fast" else 1
         P1, P2, n_w, n_p, w0, dw, method = tables
         _walk_kernel(kind, P1, P2, n_w, n_p, w0, dw, method, chains, np.uint64(spec.seed),
-                     spec.orbits,
-                     spec.omega0_min, spec.omega0_max, pf, pi_, out["f"], out["i"],
+                     spec.orbits, spec.omega0_min, spec.omega0_max, spec.given_starts(chains),
+                     pf, pi_, out["f"], out["i"],
                      out["rec"], out["hist"], out["starts"])
     out["chains"] = chains
     return out
@@ -403,10 +420,13 @@ def _exact_chains(spec, chains, out, pf, pi_, segment: int = 20_000):
     from . import fast
     from .errors import IntegrationError
 
+    given = spec.given_starts(chains)
     for c, chain in enumerate(chains):
         u = chain_uniforms(spec.seed, int(chain), 2)
         omega = spec.omega0_min + (spec.omega0_max - spec.omega0_min) * u[0]
         theta = math.pi * u[1]
+        if np.isfinite(given[c, 1]):
+            theta, omega = given[c]
         out["starts"][c, :2] = omega, theta
         fs, is_, rec, hist = out["f"][c], out["i"][c], out["rec"][c], out["hist"][c]
         _obs_start(omega, theta, fs, is_, rec, hist, pf)
@@ -443,7 +463,11 @@ def check_start_range(spec: WalkSpec, surrogate) -> None:
     if surrogate is None:
         return
     lo, hi = surrogate.omega0, surrogate.omega_max
-    if spec.omega0_min < lo or spec.omega0_max > hi:
+    for theta, omega in spec.starts:
+        if not lo <= omega <= hi:
+            raise ParameterError(f"start omega={omega!r} is outside the surrogate; accepted: "
+                                 f"within [{lo:g}, {hi:g}] n")
+    if not spec.starts and (spec.omega0_min < lo or spec.omega0_max > hi):
         raise ParameterError(
             f"start range [{spec.omega0_min:g}, {spec.omega0_max:g}] n is outside the "
             f"surrogate; accepted: within [{lo:g}, {hi:g}] n")
@@ -666,3 +690,20 @@ def ensemble_statistics(ds: xr.Dataset, hist: np.ndarray, spec: WalkSpec, n_boot
                                        "fraction of chains reaching fission (ci95_high: one-sided "
                                        "95 % Clopper-Pearson upper bound)", "1")
     return out
+
+
+def spec_from_walk(ds: xr.Dataset) -> WalkSpec:
+    """The WalkSpec that reproduces a walk dataset's chains (explicit starts from the file)."""
+    a = ds.attrs
+    if a.get("kind") != "walk":
+        raise ParameterError(f"not a walk dataset (kind={a.get('kind')!r})")
+    starts = tuple(zip(ds.theta_start.values.tolist(), ds.omega_start.values.tolist()))
+    return WalkSpec(
+        method=a["method"], e=float(a["e"]), sigma=float(a["sigma"]), chains=int(a["chains"]),
+        orbits=int(a["orbits"]), seed=int(a["seed"]), record_every=int(a["record_every"]),
+        omega0_min=float(a["omega0_min"]), omega0_max=float(a["omega0_max"]),
+        threshold=float(a["threshold"]), fission_omega=float(a["fission_omega"]),
+        detector=CaptureDetector(width=float(a["capture_width"]), delta=float(a["capture_delta"]),
+                                 n_stuck=int(a["n_stuck"])),
+        interpolation=str(a.get("interpolation", "bicubic")), body=str(a.get("body", "")),
+        tol=float(a.get("tol", 1e-10)), starts=starts)
