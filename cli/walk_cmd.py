@@ -26,8 +26,9 @@ KIND_OF = {"fast": "random-theta", "theta-star": "theta-star"}
               help="Surrogate store (default: the bundled one for body and sigma).")
 @click.option("--resolution", type=click.Choice(["fine", "paper"]), default="fine",
               show_default=True, help="Which bundled random-theta store to use.")
-@click.option("--interpolation", type=click.Choice(["bicubic", "linear"]), default="bicubic",
-              show_default=True)
+@click.option("--interpolation", type=click.Choice(["bicubic", "linear"]), default=None,
+              help="Surrogate interpolation (default: linear for fast, which the convergence "
+                   "study shows robust at low spin; bicubic for theta-star, as the authors).")
 @click.option("--chains", type=int, default=100, show_default=True)
 @click.option("--orbits", type=int, default=5_000_000, show_default=True,
               help="Most orbits per chain.")
@@ -69,6 +70,7 @@ def walk_cmd(body, e, sigma, method, surrogate, resolution, interpolation, chain
     from spinmodel.walk import CaptureDetector, WalkSpec, run_ensemble
 
     check_output_folder(output)
+    interpolation = interpolation or ("linear" if method == "fast" else "bicubic")
     b, e, sigma = bodies.resolve(body, e, sigma)
     chains = check_count("chains", chains, minimum=1)
     orbits = check_count("orbits", orbits, minimum=1)

@@ -11,9 +11,9 @@ from .errors import StoreError
 #: (body, sigma, kind, resolution) -> file name in the package data.
 BUNDLED = {
     ("2006 HY51", 0.2, "random-theta", "paper"): "hy51_sigma0.2_random-theta_20n.nc",
-    ("2006 HY51", 0.2, "random-theta", "fine"): "hy51_sigma0.2_random-theta_10n.nc",
+    ("2006 HY51", 0.2, "random-theta", "fine"): "hy51_sigma0.2_random-theta_5n.nc",
     ("2006 HY51", 0.4, "random-theta", "paper"): "hy51_sigma0.4_random-theta_20n.nc",
-    ("2006 HY51", 0.4, "random-theta", "fine"): "hy51_sigma0.4_random-theta_10n.nc",
+    ("2006 HY51", 0.4, "random-theta", "fine"): "hy51_sigma0.4_random-theta_5n.nc",
     ("2006 HY51", 0.2, "theta-star", "paper"): "hy51_sigma0.2_theta-star_0.26n.nc",
 }
 RESOLUTIONS = ("paper", "fine")
