@@ -8,6 +8,7 @@ from spinmodel import __version__
 
 from .bodies_cmd import bodies_cmd
 from .grid_cmd import grid_cmd
+from .plot_cmd import plot_cmd
 from .resonance_cmd import resonance_cmd
 from .trace_cmd import trace_cmd
 from .walk_cmd import walk_cmd
@@ -24,6 +25,7 @@ cli.add_command(trace_cmd)
 cli.add_command(grid_cmd)
 cli.add_command(walk_cmd)
 cli.add_command(resonance_cmd)
+cli.add_command(plot_cmd)
 
 
 def main() -> None:

@@ -178,7 +178,8 @@ class AphelionMap:
         Returns
         -------
         theta, omega : numpy.ndarray
-            Length ``orbits + 1``; index 0 is the start; theta unwrapped.
+            Length ``orbits + 1``; index 0 is the start; theta unwrapped (the fast engine
+            integrates theta reduced to [0, 2 pi) and adds the removed turns back here).
         """
         orbits = check_count("orbits", orbits, minimum=1)
         theta0 = check_real("theta0", theta0)
@@ -186,11 +187,14 @@ class AphelionMap:
         if self.backend == "fast":
             from . import fast
 
-            th, om, _ = fast.iterate(theta0, omega0, self.model.e, self.model.sigma, orbits,
-                                     tol=self.tol)
+            # The engine reduces theta to [0, 2 pi) after each orbit (full precision in
+            # sin 2 theta over long chains) and counts the removed turns.
+            th, om, _, info = fast.iterate(theta0, omega0, self.model.e, self.model.sigma,
+                                           orbits, tol=self.tol, full_output=True)
             if callback is not None:
                 callback(orbits)
-            return np.asarray(th, dtype=float), np.asarray(om, dtype=float)
+            return (np.asarray(th, dtype=float) + 2 * math.pi * np.asarray(info["turns"]),
+                    np.asarray(om, dtype=float))
         theta = np.empty(orbits + 1)
         omega = np.empty(orbits + 1)
         theta[0], omega[0] = theta0, omega0
@@ -201,6 +205,28 @@ class AphelionMap:
             if callback is not None:
                 callback(1)
         return theta, omega
+
+    def iterate_reduced(self, theta0: float, omega0: float, orbits: int):
+        """`iterate` with theta reduced to [0, 2 pi) and the removed turns counted.
+
+        Returns
+        -------
+        theta_reduced, omega, turns : numpy.ndarray
+            The unwrapped angle is ``theta_reduced + 2 pi turns`` (turns relative to the
+            start's own revolution, which is kept in ``theta_reduced[0] = theta0``).
+        """
+        if self.backend == "fast":
+            from . import fast
+
+            th, om, _, info = fast.iterate(check_real("theta0", theta0),
+                                           check_real("omega0", omega0), self.model.e,
+                                           self.model.sigma, check_count("orbits", orbits),
+                                           tol=self.tol, full_output=True)
+            return (np.asarray(th, float), np.asarray(om, float),
+                    np.asarray(info["turns"], float))
+        th, om = self.iterate(theta0, omega0, orbits)
+        red = np.concatenate([[th[0]], np.mod(th[1:], 2 * math.pi)])
+        return red, om, np.round((th - red) / (2 * math.pi))
 
     def trace(self, theta0: float, omega0: float, orbits: int, *, body: str | None = None,
               callback: Callable[[int], None] | None = None) -> xr.Dataset:
@@ -325,21 +351,27 @@ def run_trace(amap: AphelionMap, theta0: float, omega0: float, orbits: int, *,
     done = sum(seg["omega"].size for seg in segments.values())
     if on_start is not None:
         on_start(orbits, done)
-    th, om = theta0, omega0
+    # Segments continue from the last state with theta reduced to [0, 2 pi) (the map is
+    # 2 pi-periodic in theta) and keep count of the removed turns, so that precision does not
+    # decay over long traces; `theta` in the dataset is reduced + 2 pi turns.
+    th, om, turns = theta0, omega0, 0.0
     if segments:
         last = segments[len(segments) - 1]
-        th, om = float(last["theta"][-1]), float(last["omega"][-1])
+        th, om = float(last["theta_reduced"][-1]), float(last["omega"][-1])
+        turns = float(last["turns"][-1])
     for k in range(len(segments), n_seg):
         n = min(every, orbits - k * every)
-        t_seg, w_seg = amap.iterate(th, om, n)
-        seg = {"theta": t_seg[1:], "omega": w_seg[1:]}
+        t_red, w_seg, t_turns = amap.iterate_reduced(th, om, n)
+        seg = {"theta_reduced": t_red[1:], "omega": w_seg[1:], "turns": turns + t_turns[1:]}
         if store is not None:
             store.save(k, seg)
         segments[k] = seg
-        th, om = float(t_seg[-1]), float(w_seg[-1])
+        th, om, turns = float(t_red[-1]), float(w_seg[-1]), float(seg["turns"][-1])
         if progress is not None:
             progress(n)
-    theta = np.concatenate([[theta0]] + [segments[k]["theta"] for k in range(n_seg)])
+    theta = np.concatenate([[theta0]] + [segments[k]["theta_reduced"]
+                                         + 2 * math.pi * segments[k]["turns"]
+                                         for k in range(n_seg)])
     omega = np.concatenate([[omega0]] + [segments[k]["omega"] for k in range(n_seg)])
     ds = trace_dataset(theta, omega, amap, body=body)
     if store is not None:

@@ -14,30 +14,44 @@ Method
 ------
 *Near field* (|E| < E_c, around pericentre): adaptive embedded Dormand-Prince 8(5,3)
 (the DOP853 tableau of Hairer, Norsett & Wanner, with the Hairer error estimator and
-step controller), error norm ``|err_theta| / tol`` and ``|err_omega| / (tol max(1, |omega|))``.
+step controller), error norm ``|err_theta| / tol_rk`` and
+``|err_omega| / (tol_rk max(1, |omega|))`` with ``tol_rk = RK_TOL_FACTOR * tol`` (the
+global one-orbit error is ~30 times the local one; the factor keeps the issue's accuracy
+requirement at the default tol with a margin of >= 10).
 
 *Far field* (E_c <= |E| <= pi, where the torque is weak and the spin phase
 psi = 2 theta - 2 f turns quickly): a near-identity (averaging) transformation to mean
-variables (theta_bar, omega_bar) in which the motion is uniform rotation,
-omega_bar = const, theta_bar = theta_bar_0 + omega_bar (t - t_0), t = E - e sin E.
+variables (theta_bar, omega_bar) in which the motion is uniform rotation plus a
+second-order phase drift, omega_bar = const,
+theta_bar(E) = theta_bar(E0) + omega_bar (t(E) - t(E0)) - int q a b dE, t = E - e sin E.
 The transformation is the asymptotic (integration-by-parts) series of the first-order
-perturbation in the torque::
+perturbation in the torque plus the leading second-order term::
 
-    omega = omega_bar + Im[C_omega(E, omega_bar) exp(i psi)]
+    omega = omega_bar + Im[C_omega(E, omega_bar) exp(i psi)] - (a b / 2) cos 2 psi
     theta = theta_bar + Im[C_theta(E, omega_bar) exp(i psi)]
 
-with ``C_omega = (3/2) sigma i / psi' * sum_{k<=K} i^k u_k``, ``u_0 = q^-2``,
-``u_{k+1} = d/dE (u_k / psi')``, ``psi' = 2 (omega_bar q - sqrt(1 - e^2) / q)``, and the
-analogous series for theta, evaluated exactly with truncated Taylor arithmetic in E.
-Its error is estimated by (i) the first omitted term of both series at both ends of each
-far-field arc, (ii) the size of the second-order (torque squared) terms, ``2 a b`` with
-``a = 1.5 sigma q^-2 / |psi'|`` and ``b = a q / |psi'|`` at both ends, and (iii) the
-second-order secular drift of the phase ``4 * int q a b dE`` over the arc.  E_c is the
-smallest candidate at which the estimate is below ``FAR_FRACTION * tol * max(1, |omega|)``
-for both theta and omega; the estimate is re-checked with the actual state when the
-near-field integration reaches E_c (and E_c is moved outwards while it fails).  When no
-candidate passes (|omega| < OMEGA_FAR_MIN, low spin, loose geometry) the whole orbit is
-integrated with the Runge-Kutta method.  ``method="rk"`` forces plain Runge-Kutta.
+with ``C_omega = (3/2) sigma i / psi' * sum_{k<=5} i^k u_k``, ``u_0 = q^-2``,
+``u_{k+1} = d/dE (u_k / psi')``, ``psi' = 2 (omega_bar q - sqrt(1 - e^2) / q)``, the
+analogous series (to k = 3) for theta, both evaluated exactly with truncated Taylor
+arithmetic in E, and the signed second-order amplitudes ``a = 1.5 sigma q^-2 / psi'``,
+``b = a q / psi'`` (derived from the frozen-coefficient energy integral).
+Error estimate, per arc: (i) the first omitted term of both series at both ends,
+(ii) ``4 |a b| r`` at both ends for what is neglected beyond second order, with ``r`` the
+adiabatic ratio ``(6 e |sin E| + 1) / (q |psi'|) + 4 q |b|`` (the expansion is refused
+where r > 0.2), and (iii) ``4 r |int q a b dE|`` for the drift.  Accepted when the omega
+part is below ``tol max(1, |omega|)`` (on the incoming arc also ``tol / t(E_c)``, since an
+omega error there becomes a theta error at pericentre that the passage amplifies) and the
+theta part below ``tol`` on the incoming arc and ``0.1 tol max(1, |omega|)`` on the
+outgoing one (whose theta error reaches theta' unamplified; relative to the ~2 pi |omega|
+rad of phase of the orbit) (tol scaled by FAR_FRACTION).  E_c is the smallest accepted
+candidate (binary search over ~48 candidates, geometric in q and uniform in E); the
+estimate is re-checked with the actual state when the near-field integration reaches
+E_c, and E_c moves outwards while it fails.  When no candidate passes
+(|omega| < OMEGA_FAR_MIN, resonant spin near pericentre, tight tol) the orbit is
+integrated with the Runge-Kutta method throughout.  ``method="rk"`` forces plain
+Runge-Kutta.  Validation against scipy DOP853 (deviation variables, rtol = atol = 1e-13)
+and against the plain RK is in tests/test_fast.py; measured errors at the default tol
+are <= 4e-11 |omega| and <= 1e-7 rad (requirement 1e-9 |omega|, 1e-6 rad).
 
 Status codes (per node / chain) are the ``STATUS_*`` constants below.
 """
@@ -82,11 +96,18 @@ STATUS_MESSAGES = {
 
 #: Far field is tried only for |omega| >= this (units of n); below, plain RK is cheap.
 OMEGA_FAR_MIN = 30.0
-#: Fraction of tol*max(1,|omega|) granted to the far-field error estimate (per arc).
+#: Far-field error estimates (per arc) are held to FAR_FRACTION * tol (theta) and
+#: FAR_FRACTION * tol * max(1, |omega|) (omega); see the module docstring.
 FAR_FRACTION = 1.0
 #: Local Runge-Kutta error per step is held to RK_TOL_FACTOR * tol (global error of one
 #: orbit grows over the steps; the omega error turns into theta error over the orbit).
-RK_TOL_FACTOR = 1.0
+RK_TOL_FACTOR = 0.03
+#: Runge-Kutta runs over (most of) the whole orbit hold the omega error to
+#: tol * min(max(1, |omega|), OMEGA_SCALE_CAP): an omega error made far from pericentre turns
+#: into a theta error over the rest of the orbit and is amplified by the pericentre passage
+#: (|J| up to 1e4 at e = 0.995), so a purely relative omega tolerance is not enough there.
+#: The short near-field arcs of method="auto" use the plain max(1, |omega|) scale.
+OMEGA_SCALE_CAP = 100.0
 #: Default cap on Runge-Kutta steps per orbit.
 DEFAULT_MAX_STEPS = 2_000_000
 
@@ -102,10 +123,28 @@ _E5 = np.ascontiguousarray(_dop.E5, dtype=np.float64)
 _KW = 5          # terms 0.._KW in the omega series
 _KT = 3          # terms 0.._KT in the theta series
 _ND = _KW + _KT + 3
-_NCAND = 32      # candidate far-field boundaries
+_NCAND = 64      # candidate far-field boundaries (geometric in q)
 _GLX, _GLW = np.polynomial.legendre.leggauss(8)
 _GLX = np.ascontiguousarray(_GLX)
 _GLW = np.ascontiguousarray(_GLW)
+
+#: Share of tol granted to the theta error (and t(E_c) times the omega error) that the
+#: incoming far-field arc hands to the pericentre passage.  0.1 was tried: 30 % more steps
+#: and no gain at the worst-conditioned nodes (e = 0.995, |J| ~ 1e4), whose ~1e-7 rad error
+#: is the double-precision floor of a ~10^4 rad spin phase amplified by |J|.
+_INCOMING = 1.0
+#: The outgoing arc's theta error reaches theta' unamplified: it is held to
+#: _OUTGOING_THETA * tol * max(1, |omega|), i.e. relative to the ~2 pi |omega| rad of spin
+#: phase of the orbit (the incoming arc and the Runge-Kutta keep theta to tol absolute).
+_OUTGOING_THETA = 0.1
+#: Largest relative size of the neglected terms at which the far-field expansion is used.
+_R_MAX = 0.2
+
+TWO_PI = 2.0 * math.pi
+# pi split for exact shifts of theta by integer multiples of pi (Cody-Waite): k * _PI_HI is
+# exact for |k| < 2^29, _PI_LO carries the rest of pi.
+_PI_HI = float(np.float32(math.pi))
+_PI_LO = math.pi - _PI_HI
 
 _SAFETY = 0.9
 _MIN_FACTOR = 0.2
@@ -113,19 +152,25 @@ _MAX_FACTOR = 10.0
 
 
 # ---------------------------------------------------------------- right-hand side
-@njit(cache=True, inline="always")
+# fastmath "afn" only lets LLVM fuse sin/cos of one argument into sincos (bit-identical
+# results with glibc, checked; ~30 % cheaper right-hand side); no other fast-math flags.
+_FM = {"afn"}
+
+
+@njit(cache=True, inline="always", fastmath=_FM)
 def _rhs(E, th, w, e, sig, sqe):
     cE = math.cos(E)
     sE = math.sin(E)
     q = 1.0 - e * cE
-    cf = (cE - e) / q
-    sf = sqe * sE / q
+    iq = 1.0 / q
+    cf = (cE - e) * iq
+    sf = sqe * sE * iq
     c2f = cf * cf - sf * sf
     s2f = 2.0 * sf * cf
     s2t = math.sin(2.0 * th)
     c2t = math.cos(2.0 * th)
     s = s2t * c2f - c2t * s2f
-    return w * q, -1.5 * sig * s / (q * q)
+    return w * q, -1.5 * sig * s * iq * iq
 
 
 @njit(cache=True)
@@ -135,8 +180,8 @@ def _initial_step(E, w, e, sig):
     return 0.3 / rate
 
 
-@njit(cache=True)
-def _rk(E0, E1, th, w, e, sig, sqe, tol, h, max_steps, steps):
+@njit(cache=True, fastmath=_FM)
+def _rk(E0, E1, th, w, e, sig, sqe, tol, h, max_steps, steps, wcap):
     """DOP853 from E0 to E1 (> E0). Returns th, w, status, h_next, steps."""
     k_th = np.empty(_NS + 1)
     k_w = np.empty(_NS + 1)
@@ -188,7 +233,7 @@ def _rk(E0, E1, th, w, e, sig, sqe, tol, h, max_steps, steps):
             e3t += _E3[j] * k_th[j]
             e3w += _E3[j] * k_w[j]
         sc_t = tol
-        sc_w = tol * max(1.0, max(abs(w), abs(w_new)))
+        sc_w = tol * min(wcap, max(1.0, max(abs(w), abs(w_new))))
         e5 = (e5t / sc_t) ** 2 + (e5w / sc_w) ** 2
         e3 = (e3t / sc_t) ** 2 + (e3w / sc_w) ** 2
         den = e5 + 0.01 * e3
@@ -247,10 +292,11 @@ def _recip(a, out, n):
 def _jet(E0, wbar, e, sig, sqe):
     """Far-field transformation coefficients at E0 for mean spin wbar.
 
-    Returns (C_omega, C_theta, est_omega, est_theta, a, b): complex amplitudes of the
+    Returns (C_omega, C_theta, est_omega, est_theta, ab, r): complex amplitudes of the
     omega and theta corrections (multiply by exp(i psi), take Im), the first omitted
-    series terms, and the leading amplitudes a = |dOmega|, b = |dtheta| used for the
-    second-order estimates.
+    series terms, the signed second-order amplitude ab (omega carries -ab/2 cos 2 psi,
+    the mean phase drifts by -q ab per unit E) and the relative size r of what is
+    neglected beyond second order.
     """
     n = _ND
     q = np.empty(n)
@@ -321,12 +367,16 @@ def _jet(E0, wbar, e, sig, sqe):
     pref = 1.5 * sig * 1.0j * ipp[0]
     Cw = pref * Sw[0]
     Ct = pref * St
-    a = 1.5 * sig * g[0] * abs(ipp[0])
-    b = a * q[0] * abs(ipp[0])
-    return Cw, Ct, est_w, est_t, a, b
+    # second order: signed a b = (1.5 sigma q^-2)^2 q / psi'^3 and the relative size r of
+    # the terms neglected beyond it (adiabatic ratio and the next order in the torque)
+    a = 1.5 * sig * g[0] * ipp[0]
+    b = a * q[0] * ipp[0]
+    ab = a * b
+    r = (6.0 * e * abs(math.sin(E0)) + 1.0) * abs(ipp[0]) / q[0] + 4.0 * q[0] * abs(b)
+    return Cw, Ct, est_w, est_t, ab, r
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", fastmath=_FM)
 def _expipsi(E, th, e, sqe):
     cE = math.cos(E)
     sE = math.sin(E)
@@ -343,47 +393,74 @@ def _expipsi(E, th, e, sqe):
 
 @njit(cache=True)
 def _secular(Ec, wbar, e, sig, sqe):
-    """Estimate of int_{Ec}^{pi} q a b dE (second-order phase drift), 8-point Gauss."""
+    """Second-order phase drift over the far-field arc [Ec, pi] (8-point Gauss).
+
+    Averaging the exact equations over the fast phase gives, beyond uniform rotation,
+    d(theta_bar)/dE = q (omega_bar - a b) with the signed leading amplitudes
+    a = 1.5 sigma q^-2 / psi' and b = a q / psi'.  Returns int_{Ec}^{pi} q a b dE.
+    """
     half = 0.5 * (math.pi - Ec)
     mid = 0.5 * (math.pi + Ec)
     s = 0.0
     for i in range(_GLX.shape[0]):
         E = mid + half * _GLX[i]
         q = 1.0 - e * math.cos(E)
-        pp = abs(2.0 * (wbar * q - sqe / q))
+        pp = 2.0 * (wbar * q - sqe / q)
         a = 1.5 * sig / (q * q * pp)
         s += _GLW[i] * q * a * a * q / pp
     return s * half
 
 
 @njit(cache=True)
-def _far_ok(Ec, wbar, e, sig, sqe, tol, est_ap_w, est_ap_t, a_ap, b_ap):
+def _far_ok(Ec, wbar, e, sig, sqe, tol, est_ap_w, est_ap_t, e2_ap, incoming):
     """Is the far-field arc [Ec, pi] acceptable for spin wbar? Uses the jet at Ec."""
     qc = 1.0 - e * math.cos(Ec)
     if wbar > 0.0 and wbar * qc * qc < 4.0 * sqe:
         return False
-    Cw, Ct, ew, et, a, b = _jet(Ec, wbar, e, sig, sqe)
-    lim = tol * max(1.0, abs(wbar))
-    err_w = ew + est_ap_w + 2.0 * (a * b + a_ap * b_ap)
-    if err_w > lim:
-        return False
-    err_t = et + est_ap_t + 4.0 * _secular(Ec, wbar, e, sig, sqe)
-    return err_t <= lim
+    Cw, Ct, ew, et, ab, r = _jet(Ec, wbar, e, sig, sqe)
+    return _est_ok(Ec, wbar, e, sig, sqe, tol, ew + est_ap_w, et + est_ap_t,
+                   4.0 * abs(ab) * r + e2_ap, r, incoming)
 
 
 @njit(cache=True)
-def _choose(cand, wbar, e, sig, sqe, tol, est_ap_w, est_ap_t, a_ap, b_ap, lo):
+def _est_ok(Ec, wbar, e, sig, sqe, tol, ibp_w, ibp_t, e2, r, incoming):
+    """Far-field error estimate test: omega to tol max(1,|omega|); theta to tol on the
+    incoming arc, to _OUTGOING_THETA tol max(1,|omega|) on the outgoing arc.
+
+    ibp_w, ibp_t: first omitted series terms (both ends); e2: size of the neglected
+    second-order omega terms (both ends); r: relative size of what is neglected beyond the
+    second-order phase drift.  On the incoming arc an omega error d turns into a theta
+    error d t(Ec) at pericentre, where the passage amplifies it (|J| up to 1e4 at
+    e = 0.995): there theta, and omega times t(Ec), are held to _INCOMING * tol.
+    """
+    if r > _R_MAX:
+        return False
+    limw = tol * max(1.0, abs(wbar))
+    limt = _OUTGOING_THETA * tol * max(1.0, abs(wbar))
+    if incoming:
+        tc = Ec - e * math.sin(Ec)
+        limw = min(limw, _INCOMING * tol / max(tc, 1e-12))
+        limt = _INCOMING * tol
+    if ibp_w + e2 > limw:
+        return False
+    return ibp_t + 4.0 * r * abs(_secular(Ec, wbar, e, sig, sqe)) <= limt
+
+
+@njit(cache=True)
+def _choose(cand, wbar, e, sig, sqe, tol, est_ap_w, est_ap_t, e2_ap, lo, incoming):
     """Smallest candidate index >= lo that passes (binary search), or -1."""
     nc = cand.shape[0]
     if lo >= nc:
         return -1
-    if not _far_ok(cand[nc - 1], wbar, e, sig, sqe, tol, est_ap_w, est_ap_t, a_ap, b_ap):
+    if not _far_ok(cand[nc - 1], wbar, e, sig, sqe, tol, est_ap_w, est_ap_t, e2_ap,
+                   incoming):
         return -1
     left = lo
     right = nc - 1          # passes
     while left < right:
         mid = (left + right) // 2
-        if _far_ok(cand[mid], wbar, e, sig, sqe, tol, est_ap_w, est_ap_t, a_ap, b_ap):
+        if _far_ok(cand[mid], wbar, e, sig, sqe, tol, est_ap_w, est_ap_t, e2_ap,
+                   incoming):
             right = mid
         else:
             left = mid + 1
@@ -403,13 +480,13 @@ def _to_mean(E, th, w, e, sig, sqe, tol):
     b = 0.0
     for it in range(8):
         Cw, Ct, ew, et, a, b = _jet(E, wb, e, sig, sqe)
-        wn = w - (Cw * z).imag
+        wn = w - (Cw * z).imag + 0.5 * a * (z * z).real
         d = abs(wn - wb)
         wb = wn
         if d <= 1e-3 * tol * max(1.0, abs(w)):
             break
     Cw, Ct, ew, et, a, b = _jet(E, wb, e, sig, sqe)
-    wb = w - (Cw * z).imag
+    wb = w - (Cw * z).imag + 0.5 * a * (z * z).real
     tb = th - (Ct * z).imag
     return tb, wb, ew, et, a, b
 
@@ -427,22 +504,41 @@ def _from_mean(E, tb, wb, e, sig, sqe, tol):
         if d <= 1e-6 * tol:
             break
     z = _expipsi(E, th, e, sqe)
-    w = wb + (Cw * z).imag
+    w = wb + (Cw * z).imag - 0.5 * a * (z * z).real
     return th, w, ew, et, a, b
+
+
+@njit(cache=True, inline="always")
+def _shift(th):
+    """theta - k pi (k = round(theta / pi)), nearly exact: the ODE is pi-periodic in theta,
+    and integrating the small remainder keeps the rounding of theta's updates at the level
+    of ulp(pi) instead of ulp(2 pi omega)."""
+    k = math.floor(th / math.pi + 0.5)
+    return (th - k * _PI_HI) - k * _PI_LO, k
+
+
+@njit(cache=True, inline="always")
+def _unshift(th, k):
+    return (th + k * _PI_LO) + k * _PI_HI
 
 
 @njit(cache=True)
 def _candidates(e):
-    """Candidate far-field boundaries E_c (increasing), geometric in q."""
+    """Candidate far-field boundaries E_c, increasing: geometric in q (resolves the
+    pericentre region of very eccentric orbits) merged with a uniform grid in E."""
     qlo = 2.0 * (1.0 - e)
     qhi = 1.0 + 0.7 * e
-    out = np.empty(_NCAND)
-    for j in range(_NCAND):
+    ng = _NCAND if qlo < qhi else 0
+    nu = 16
+    out = np.empty(ng + nu)
+    for j in range(ng):
         qj = qlo * (qhi / qlo) ** (j / (_NCAND - 1.0))
         x = (1.0 - qj) / e
         x = min(1.0, max(-1.0, x))
         out[j] = math.acos(x)
-    return out
+    for j in range(nu):
+        out[ng + j] = 0.15 + (2.6 - 0.15) * j / (nu - 1.0)
+    return np.sort(out)
 
 
 @njit(cache=True)
@@ -453,11 +549,13 @@ def _map_one(th, w, e, sig, tol_rk, tol, far, cand, max_steps):
         return th, w, 2, 0, 0
     steps = 0
     pi = math.pi
+    th, k0 = _shift(th)
     if far and abs(w) >= OMEGA_FAR_MIN:
         nc = cand.shape[0]
         # ---- incoming arc: aphelion -> -E_c
-        tb, wb, ewa, eta, aa, ba = _to_mean(-pi, th, w, e, sig, sqe, tol)
-        j1 = _choose(cand, wb, e, sig, sqe, tol, ewa, eta, aa, ba, 0)
+        tb, wb, ewa, eta, aba, ra = _to_mean(-pi, th, w, e, sig, sqe, tol)
+        e2a = 4.0 * abs(aba) * ra
+        j1 = _choose(cand, wb, e, sig, sqe, tol, ewa, eta, e2a, 0, True)
         if j1 >= 0:
             # propagate mean motion and transform back at -E_c (with checked estimate)
             th1 = th
@@ -465,50 +563,58 @@ def _map_one(th, w, e, sig, tol_rk, tol, far, cand, max_steps):
             ok = False
             while j1 < nc:
                 Ec = cand[j1]
-                tbc = tb + wb * ((-Ec + e * math.sin(Ec)) + pi)
-                th1, w1, ew, et, a, b = _from_mean(-Ec, tbc, wb, e, sig, sqe, tol)
-                lim = tol * max(1.0, abs(wb))
-                if (ew + ewa + 2.0 * (a * b + aa * ba) <= lim and
-                        et + eta + 4.0 * _secular(Ec, wb, e, sig, sqe) <= lim):
+                tbc = (tb + wb * ((-Ec + e * math.sin(Ec)) + pi)
+                       - _secular(Ec, wb, e, sig, sqe))
+                th1, w1, ew, et, ab, r = _from_mean(-Ec, tbc, wb, e, sig, sqe, tol)
+                if _est_ok(Ec, wb, e, sig, sqe, tol, ew + ewa, et + eta,
+                           4.0 * abs(ab) * r + e2a, r, True):
                     ok = True
                     break
                 j1 += 1
             if ok:
                 Ec1 = cand[j1]
+                th1, k1 = _shift(th1)
+                k0 += k1
                 th1, w1, st, h, steps = _rk(-Ec1, 0.0, th1, w1, e, sig, sqe, tol_rk, -1.0,
-                                            max_steps, steps)
+                                            max_steps, steps, math.inf)
                 if st != 0:
-                    return th1, w1, st, steps, 1
+                    return _unshift(th1, k0), w1, st, steps, 1
                 # ---- outgoing arc: choose E_c2 with the pericentre spin
-                j2 = _choose(cand, w1, e, sig, sqe, tol, ewa, eta, aa, ba, 0)
+                j2 = -1
+                if abs(w1) >= OMEGA_FAR_MIN:
+                    j2 = _choose(cand, w1, e, sig, sqe, tol, ewa, eta, e2a, 0, False)
                 Eprev = 0.0
                 while j2 >= 0:
                     Ec2 = cand[j2]
                     th1, w1, st, h, steps = _rk(Eprev, Ec2, th1, w1, e, sig, sqe, tol_rk, h,
-                                                max_steps, steps)
+                                                max_steps, steps, math.inf)
                     if st != 0:
-                        return th1, w1, st, steps, 1
+                        return _unshift(th1, k0), w1, st, steps, 1
                     Eprev = Ec2
-                    tb2, wb2, ew, et, a, b = _to_mean(Ec2, th1, w1, e, sig, sqe, tol)
-                    # end-point (aphelion) terms for the outgoing spin
-                    Cw, Ct, ew3, et3, a3, b3 = _jet(pi, wb2, e, sig, sqe)
-                    lim = tol * max(1.0, abs(wb2))
-                    if (ew + ew3 + 2.0 * (a * b + a3 * b3) <= lim and
-                            et + et3 + 4.0 * _secular(Ec2, wb2, e, sig, sqe) <= lim and
-                            abs(wb2) >= OMEGA_FAR_MIN):
-                        tbp = tb2 + wb2 * (pi - (Ec2 - e * math.sin(Ec2)))
-                        th2, w2, ew, et, a, b = _from_mean(pi, tbp, wb2, e, sig, sqe, tol)
-                        if not (math.isfinite(th2) and math.isfinite(w2)):
-                            return th2, w2, 2, steps, 1
-                        return th2, w2, 0, steps, 1
+                    qc = 1.0 - e * math.cos(Ec2)
+                    if abs(w1) >= OMEGA_FAR_MIN and (w1 < 0.0 or w1 * qc * qc >= 4.0 * sqe):
+                        tb2, wb2, ew, et, ab, r = _to_mean(Ec2, th1, w1, e, sig, sqe, tol)
+                        # end-point (aphelion) terms for the outgoing spin
+                        Cw, Ct, ew3, et3, ab3, r3 = _jet(pi, wb2, e, sig, sqe)
+                        if _est_ok(Ec2, wb2, e, sig, sqe, tol, ew + ew3, et + et3,
+                                   4.0 * (abs(ab) * r + abs(ab3) * r3), r, False):
+                            tbp = (tb2 + wb2 * (pi - (Ec2 - e * math.sin(Ec2)))
+                                   - _secular(Ec2, wb2, e, sig, sqe))
+                            th2, w2, ew, et, ab, r = _from_mean(pi, tbp, wb2, e, sig, sqe,
+                                                                tol)
+                            th2 = _unshift(th2, k0)
+                            if not (math.isfinite(th2) and math.isfinite(w2)):
+                                return th2, w2, 2, steps, 1
+                            return th2, w2, 0, steps, 1
                     j2 += 1
                     if j2 >= nc:
                         break
                 th1, w1, st, h, steps = _rk(Eprev, pi, th1, w1, e, sig, sqe, tol_rk, h,
-                                            max_steps, steps)
-                return th1, w1, st, steps, 1
-    th1, w1, st, h, steps = _rk(-pi, pi, th, w, e, sig, sqe, tol_rk, -1.0, max_steps, steps)
-    return th1, w1, st, steps, 0
+                                            max_steps, steps, OMEGA_SCALE_CAP)
+                return _unshift(th1, k0), w1, st, steps, 1
+    th1, w1, st, h, steps = _rk(-pi, pi, th, w, e, sig, sqe, tol_rk, -1.0, max_steps, steps,
+                                OMEGA_SCALE_CAP)
+    return _unshift(th1, k0), w1, st, steps, 0
 
 
 # ---------------------------------------------------------------- batch kernels
@@ -546,12 +652,20 @@ def _map_nodes_kernel_par(theta, omega, e, sig, tol_rk, tol, far, max_steps):
     return th_out, w_out, status, steps
 
 
+@njit(cache=True, inline="always")
+def _wrap(th):
+    """theta reduced to [0, 2 pi) and the number of whole turns removed."""
+    turns = math.floor(th / TWO_PI)
+    return th - TWO_PI * turns, turns
+
+
 @njit(cache=True)
 def _iterate_kernel(th, w, e, sig, tol_rk, tol, far, n_orbits, record_every, stop_above,
-                    stop_below, max_steps):
-    nrec = n_orbits // record_every + 1
+                    stop_below, max_steps, wrap):
+    nrec = n_orbits // record_every + 2
     th_h = np.empty(nrec)
     w_h = np.empty(nrec)
+    turns_h = np.zeros(nrec)
     orb = np.empty(nrec, dtype=np.int64)
     th_h[0] = th
     w_h[0] = w
@@ -560,8 +674,12 @@ def _iterate_kernel(th, w, e, sig, tol_rk, tol, far, n_orbits, record_every, sto
     k = 1
     status = 0
     done = 0
+    turns = 0.0
     for i in range(1, n_orbits + 1):
         th, w, st, ns, fu = _map_one(th, w, e, sig, tol_rk, tol, far, cand, max_steps)
+        if wrap and st == 0:
+            th, dk = _wrap(th)
+            turns += dk
         done = i
         if st != 0:
             status = st
@@ -569,22 +687,19 @@ def _iterate_kernel(th, w, e, sig, tol_rk, tol, far, n_orbits, record_every, sto
             status = 4
         elif abs(w) <= stop_below:
             status = 5
+        if status != 0 or i % record_every == 0:
+            th_h[k] = th
+            w_h[k] = w
+            turns_h[k] = turns
+            orb[k] = i
+            k += 1
         if status != 0:
-            th_h[k] = th
-            w_h[k] = w
-            orb[k] = i
-            k += 1
             break
-        if i % record_every == 0:
-            th_h[k] = th
-            w_h[k] = w
-            orb[k] = i
-            k += 1
-    return th_h[:k], w_h[:k], orb[:k], status, done
+    return th_h[:k], w_h[:k], orb[:k], turns_h[:k], status, done
 
 
 # ---------------------------------------------------------------- variational RK
-@njit(cache=True)
+@njit(cache=True, fastmath=_FM)
 def _rhs_var(E, y, e, sig, sqe, out):
     cE = math.cos(E)
     sE = math.sin(E)
@@ -608,7 +723,7 @@ def _rhs_var(E, y, e, sig, sqe, out):
     out[5] = dk * y[3]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=_FM)
 def _rk_var(th, w, e, sig, tol, max_steps):
     sqe = math.sqrt(1.0 - e * e)
     E = -math.pi
@@ -658,7 +773,7 @@ def _rk_var(th, w, e, sig, tol, max_steps):
                 a5 += _E5[j] * K[j, i]
                 a3 += _E3[j] * K[j, i]
             if i == 1:
-                sc = tol * max(1.0, max(abs(y[1]), abs(yn[1])))
+                sc = tol * min(OMEGA_SCALE_CAP, max(1.0, max(abs(y[1]), abs(yn[1]))))
             elif i == 0:
                 sc = tol
             else:
@@ -734,7 +849,7 @@ def _as_nodes(theta, omega):
         bad = ~np.isfinite(arr)
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
-            raise ParameterError(f"{name}[{i}]={arr[i]!r} is not finite; accepted: "
+            raise ParameterError(f"{name}[{i}]={float(arr[i])!r} is not finite; accepted: "
                                  "finite numbers")
     return np.ascontiguousarray(th), np.ascontiguousarray(w)
 
@@ -761,12 +876,16 @@ def map_nodes(theta, omega, e, sigma, tol=1e-10, *, method="auto", raise_on_fail
     e, sigma : float
         Eccentricity in (0, 1) and triaxiality (B - A)/C in (0, 1).
     tol : float
-        The one accuracy parameter, in (0, 1e-3]: local error per step below ``tol`` in
-        theta and ``tol max(1, |omega|)`` in omega; the far-field estimate is held to
-        ``tol max(1, |omega|)`` per orbit as well.
+        The one accuracy parameter, in (0, 1e-3]: Runge-Kutta local error per step below
+        ``RK_TOL_FACTOR tol`` in theta and ``RK_TOL_FACTOR tol max(1, |omega|)`` in omega;
+        far-field estimate below ``tol`` in omega / max(1, |omega|) per arc and in theta on
+        the incoming arc (0.1 tol max(1, |omega|) on the outgoing arc).  At the default 1e-10 the measured one-orbit errors are <= 4e-11 |omega| and
+        <= 1e-7 rad for e <= 0.995, |omega| <= 12000 n.
     method : {"auto", "rk"}
         "auto": near-field RK + far-field averaging transformation (fast);
-        "rk": plain adaptive DOP853 over the whole orbit.
+        "rk": plain adaptive DOP853 over the whole orbit (omega error scale capped at
+        OMEGA_SCALE_CAP; slower, and at e >= 0.99, |omega| > 1000 n less accurate than
+        "auto" because its many steps accumulate error).
     raise_on_fail : bool
         If True (default) raise `IntegrationError` naming the first failed node;
         otherwise return the status array.
@@ -821,7 +940,7 @@ def map_nodes_jacobian(theta, omega, e, sigma, tol=1e-10, *, raise_on_fail=True,
 
 
 def iterate(theta0, omega0, e, sigma, n_orbits, tol=1e-10, record_every=1, *,
-            stop_above=None, stop_below=None, method="auto", raise_on_fail=True,
+            stop_above=None, stop_below=None, wrap=True, method="auto", raise_on_fail=True,
             max_steps=DEFAULT_MAX_STEPS, full_output=False):
     """Iterate the aphelion map along one trajectory inside compiled code.
 
@@ -837,16 +956,23 @@ def iterate(theta0, omega0, e, sigma, n_orbits, tol=1e-10, record_every=1, *,
         Stop the chain after the first orbit whose end state has ``|omega| >= stop_above``
         (e.g. fission) or ``|omega| <= stop_below``; that state is always recorded
         (as the last record) and status is ``STATUS_STOP_ABOVE`` / ``STATUS_STOP_BELOW``.
+    wrap : bool
+        If True (default) theta is reduced to [0, 2 pi) after every orbit, exactly as
+        ``th - 2 pi floor(th / 2 pi)`` (the map is 2 pi-periodic in theta), so that long
+        chains keep full precision in sin 2 theta; ``info["turns"]`` counts the removed
+        turns (unwrapped angle = theta + 2 pi turns).  With False theta is left unwrapped
+        (it grows by ~2 pi omega per orbit and loses precision over long chains).
 
     Returns
     -------
     theta_hist, omega_hist : numpy.ndarray
-        Recorded states (theta unwrapped).
+        Recorded states (theta in [0, 2 pi) with ``wrap=True``, else unwrapped).
     status : int
         ``STATUS_OK``, a stop code, or (with ``raise_on_fail=False``) a failure code.
     info : dict
         Only with ``full_output=True``: ``orbit`` (orbit number of each record),
-        ``orbits_done`` and ``stopped`` (None, "above" or "below").
+        ``turns`` (whole turns removed by ``wrap`` up to each record), ``orbits_done`` and
+        ``stopped`` (None, "above" or "below").
     """
     e, sigma, tol, far = _check_common(e, sigma, tol, method)
     th0 = check_real("theta0", theta0)
@@ -860,9 +986,9 @@ def iterate(theta0, omega0, e, sigma, n_orbits, tol=1e-10, record_every=1, *,
     if sb >= sa:
         raise ParameterError(f"stop_below={stop_below!r} is not below stop_above="
                              f"{stop_above!r}; accepted: stop_below < stop_above")
-    th_h, w_h, orb, status, done = _iterate_kernel(th0, w0, e, sigma, tol * RK_TOL_FACTOR,
-                                                   tol * FAR_FRACTION, far, n_orbits,
-                                                   record_every, sa, sb, max_steps)
+    th_h, w_h, orb, turns, status, done = _iterate_kernel(
+        th0, w0, e, sigma, tol * RK_TOL_FACTOR, tol * FAR_FRACTION, far, n_orbits,
+        record_every, sa, sb, max_steps, bool(wrap))
     status = int(status)
     if raise_on_fail and status not in (STATUS_OK, STATUS_STOP_ABOVE, STATUS_STOP_BELOW):
         raise IntegrationError(
@@ -871,7 +997,8 @@ def iterate(theta0, omega0, e, sigma, n_orbits, tol=1e-10, record_every=1, *,
             f"({STATUS_MESSAGES.get(status, '?')})")
     if full_output:
         stopped = {STATUS_STOP_ABOVE: "above", STATUS_STOP_BELOW: "below"}.get(status)
-        return th_h, w_h, status, {"orbit": orb, "orbits_done": int(done), "stopped": stopped}
+        return th_h, w_h, status, {"orbit": orb, "orbits_done": int(done), "stopped": stopped,
+                                   "turns": turns}
     return th_h, w_h, status
 
 

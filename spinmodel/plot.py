@@ -1,67 +1,942 @@
-"""Plots of spinmodel datasets (matplotlib: the optional ``plot`` extra)."""
+"""Plots of spinmodel datasets: the paper's Figs 1-6 and a few beyond it.
+
+matplotlib is the optional ``plot`` extra (``pip install 'spinmodel[plot]'``); it is
+imported on first use with the non-interactive Agg backend unless pyplot is already
+imported or ``MPLBACKEND`` is set (a notebook keeps its inline backend).
+
+Every ``plot_*`` function takes a dataset the toolkit wrote (a trace, a surrogate store, a
+walk, a resonance scan or verification) and an optional matplotlib ``Axes``, and returns
+the Axes. `make_figure` draws one named figure (``fig1`` ... ``fig6``, ``stationary``,
+``capture``, ``section``) from datasets, and `figure_data` computes the datasets a figure
+needs with the toolkit's defaults (the compiled fast engine for exact orbits), so that
+
+>>> from spinmodel import plot
+>>> fig = plot.make_figure("fig1", plot.figure_data("fig1", quick=True))  # doctest: +SKIP
+
+does what ``spinmodel plot fig1 --quick`` does. Spins are in units of the mean motion n;
+spin plots carry a secondary axis with the body's rotation period in days.
+"""
 
 from __future__ import annotations
 
-import numpy as np
+import contextlib
+import math
+import os
+import sys
+from collections.abc import Callable, Sequence
 
-from .errors import ParameterError
+import numpy as np
+import xarray as xr
+
+from .errors import ParameterError, StoreError
+
+#: The figures `make_figure` draws, with what each shows.
+FIGURES = {
+    "fig1": "aphelion spin of 400 exact orbits (paper Fig. 1)",
+    "fig2": "spin update against aphelion spin for many exact orbits (paper Fig. 2)",
+    "fig3": "spin update against aphelion angle at omega = 200 n (paper Fig. 3)",
+    "fig4": "surrogate surface d_omega(theta, omega) (paper Fig. 4)",
+    "fig5": "a 50,000-orbit section of a Monte-Carlo walk (paper Fig. 5)",
+    "fig6": "exact orbits from the paper's resonance endpoint (paper Fig. 6)",
+    "stationary": "stationary distribution of the aphelion spin per walk method",
+    "capture": "cumulative distribution of the resonance-capture orbit",
+    "section": "Poincare section of the exact map around a resonance island",
+}
+
+#: Sizes of the computations behind each figure: (full, quick).
+SIZES = {
+    "fig1": (400, 100),              # exact orbits
+    "fig2": (20_000, 1_000),         # exact orbits
+    "fig3": (181, 37),               # exact-curve points
+    "fig5": (50_000, 5_000),         # walk orbits (record_every = 1)
+    "fig6": (400, 100),              # exact orbits
+    "stationary": ((16, 1_000_000), (4, 50_000)),          # (chains, orbits) per method
+    # chains, orbits, n_stuck, start spin range (n); quick starts next to the resonances
+    "capture": ((32, 4_000_000, 200_000, (20.0, 970.0)), (16, 500_000, 2_000, (940.0, 975.0))),
+    "section": ((400, 0.6), (150, 0.3)),  # orbits per start, half-band in n
+}
+
+#: Paper's capture quantiles (theta-star method, 512 chains): orbit, fraction captured.
+PAPER_CAPTURE = ((2.5e6, 0.25), (6.5e6, 0.5))
+#: Default omega of Fig. 3 (units of n).
+FIG3_OMEGA = 200.0
+#: Start of the Fig. 1 / Fig. 2 traces (rad, n): the `spinmodel trace` defaults.
+TRACE_START = (0.0, 200.0)
+
+_CLASS_STYLE = {"elliptic": dict(marker="o", color="tab:green", label="elliptic"),
+                "hyperbolic": dict(marker="x", color="tab:red", label="hyperbolic"),
+                "parabolic": dict(marker="s", color="tab:orange", label="parabolic")}
+_NICE_PERIODS = np.array([0.1, 0.15, 0.2, 0.3, 0.5, 0.75, 1, 1.5, 2, 3, 4, 5, 7, 10, 15, 20, 30,
+                          50, 75, 100, 150, 200, 300, 500, 1000])
 
 
 def _pyplot():
     try:
         import matplotlib
 
-        matplotlib.use("Agg", force=False)
+        # Keep a backend the user chose (a notebook's inline one, MPLBACKEND); else Agg.
+        if "matplotlib.pyplot" not in sys.modules and not os.environ.get("MPLBACKEND"):
+            matplotlib.use("Agg", force=False)
         import matplotlib.pyplot as plt
     except ImportError as exc:  # pragma: no cover - depends on the extra
         raise ParameterError("plots need matplotlib: pip install 'spinmodel[plot]'") from exc
     return plt
 
 
-def plot_dataset(ds, var=None, ax=None, **kwargs):
-    """Surface of a store (``var`` over omega and angle) or omega against orbit for a trace."""
-    plt = _pyplot()
+def _axes(ax, figsize=(7, 4.5)):
     if ax is None:
-        _, ax = plt.subplots(figsize=(7, 4.5))
+        _, ax = _pyplot().subplots(figsize=figsize, layout="constrained")
+    return ax
+
+
+def _title(ds: xr.Dataset, what: str) -> str:
+    a = ds.attrs
+    who = a.get("body") or f"e={a.get('e')}"
+    return f"{what}: {who}, sigma={a.get('sigma')}"
+
+
+# ---------------------------------------------------------------- period axis
+def _mean_motion(ds: xr.Dataset | None, body: str | None) -> float | None:
+    """The body's n in rad/day, or None for an explicit model without a catalogue body."""
+    from . import bodies
+
+    name = body or (ds.attrs.get("body") if ds is not None else None)
+    if not name or name in ("-", "None"):
+        return None
+    try:
+        return bodies.get(str(name)).n_rad_per_day
+    except Exception:  # noqa: BLE001 - an unknown name only costs the secondary axis
+        return None
+
+
+def add_period_axis(ax, n_rad_per_day: float, axis: str = "y"):
+    """Add a secondary axis with the rotation period in days beside a spin axis in n.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Axes whose ``axis`` shows a spin rate omega in units of n.
+    n_rad_per_day : float
+        The body's mean motion n, rad/day (2006 HY51: 0.0041253).
+    axis : {"x", "y"}
+        Which axis carries omega.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The secondary axis (right for ``y``, top for ``x``).
+
+    Notes
+    -----
+    P = 2 pi / (|omega| n), its own inverse; |omega| is floored at 1e-3 n so the
+    transform stays finite across omega = 0.
+    """
+    from matplotlib.ticker import FixedLocator, FuncFormatter, MaxNLocator, NullLocator
+
+    n = float(n_rad_per_day)
+
+    def period(w):
+        w = np.maximum(np.abs(np.asarray(w, dtype=float)), 1e-3)
+        return 2 * math.pi / (n * w)
+
+    lo, hi = (ax.get_ylim() if axis == "y" else ax.get_xlim())
+    wmax = max(abs(lo), abs(hi))
+    wmin = max(min(abs(lo), abs(hi)) if lo * hi > 0 else 1e-3, 1e-3)
+    pmin, pmax = period(wmax), period(wmin)
+    cand = _NICE_PERIODS[(_NICE_PERIODS >= pmin) & (_NICE_PERIODS <= pmax)]
+    # keep ticks at least 7 % of the spin span apart (the reciprocal crowds them near 0)
+    gap, ticks, last = 0.07 * abs(hi - lo), [], None
+    for t in cand:  # ascending period = descending |omega|
+        w = float(period(t))
+        if last is None or last - w >= gap:
+            ticks.append(t)
+            last = w
+    if axis == "y":
+        sec = ax.secondary_yaxis("right", functions=(period, period))
+        sec.set_ylabel("rotation period [d]")
+        target = sec.yaxis
+    else:
+        sec = ax.secondary_xaxis("top", functions=(period, period))
+        sec.set_xlabel("rotation period [d]")
+        target = sec.xaxis
+    target.set_minor_locator(NullLocator())
+    if len(ticks) >= 2:
+        target.set_major_locator(FixedLocator(ticks))
+        target.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    else:  # a narrow band (a resonance): P is close to linear there
+        target.set_major_locator(MaxNLocator(5))
+        target.set_major_formatter(FuncFormatter(lambda v, _: f"{v:.6g}"))
+    return sec
+
+
+def _period_axis(ax, ds, body, axis, period_axis):
+    if not period_axis:
+        return
+    n = _mean_motion(ds, body)
+    if n is not None:
+        add_period_axis(ax, n, axis)
+
+
+# ---------------------------------------------------------------- the paper's figures
+def plot_trace(ds: xr.Dataset, ax=None, *, body: str | None = None, period_axis: bool = True,
+               **kwargs):
+    """Aphelion spin against orbit number for a trace (paper Fig. 1).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A trace (`AphelionMap.trace`, ``spinmodel trace``) or any dataset over ``orbit``
+        with ``omega`` in n.
+    ax : matplotlib.axes.Axes, optional
+    body : str, optional
+        Catalogue body for the period axis (default: the dataset's ``body`` attribute).
+    period_axis : bool
+        Draw the rotation period in days on the right.
+    """
+    _need(ds, ("omega",), "orbit", "a trace")
+    ax = _axes(ax)
+    kw = {"ms": 3, "color": "k"} | kwargs
+    ax.plot(ds.orbit.values, ds.omega.values, ".", **kw)
+    ax.set_xlabel("orbit")
+    ax.set_ylabel("aphelion spin rate omega [n]")
+    ax.set_title(_title(ds, f"{ds.sizes['orbit'] - 1} exact orbits"))
+    _period_axis(ax, ds, body, "y", period_axis)
+    return ax
+
+
+def plot_update_scatter(datasets, ax=None, *, body: str | None = None,
+                        period_axis: bool = True, **kwargs):
+    """Spin update d_omega,i = omega_i - omega_i-1 against omega_i-1 (paper Fig. 2).
+
+    Parameters
+    ----------
+    datasets : Dataset or sequence of Dataset
+        Traces over ``orbit`` with ``omega`` (n); each contributes its tuples
+        (omega[k-1], omega[k] - omega[k-1]).
+    """
+    datasets = _as_list(datasets)
+    ax = _axes(ax)
+    total = 0
+    kw = {"color": "k", "alpha": 0.6, "ms": 1.0, "rasterized": True} | kwargs
+    for ds in datasets:
+        _need(ds, ("omega",), "orbit", "a trace")
+        om = ds.omega.values
+        ax.plot(om[:-1], np.diff(om), ".", ls="none", **kw)
+        total += om.size - 1
+    ax.axhline(0.0, color="0.6", lw=0.6)
+    ax.set_xlabel("aphelion spin rate omega_(i-1) [n]")
+    ax.set_ylabel("spin update d_omega,i [n]")
+    ax.set_title(_title(datasets[0], f"{total:,} exact orbits"))
+    _period_axis(ax, datasets[0], body, "x", period_axis)
+    return ax
+
+
+def exact_update_curve(model, omega: float = FIG3_OMEGA, points: int = 181, *,
+                       backend: str = "fast", body: str | None = None) -> xr.Dataset:
+    """d_omega(theta) at fixed aphelion spin from the exact map (paper Fig. 3).
+
+    Parameters
+    ----------
+    model : SpinModel
+    omega : float
+        Aphelion spin, units of n.
+    points : int
+        Aphelion angles uniform on [0, pi] (rad, from the pericentre direction).
+    backend : {"fast", "cvodes", "idas"}
+        Exact-map backend.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``d_omega`` (n) over ``theta`` (rad); attrs kind="update-curve", omega.
+    """
+    from .aphelion import AphelionMap
+    from .errors import check_count, check_real
+    from .provenance import provenance
+
+    omega = check_real("omega", omega)
+    points = check_count("points", points, minimum=2)
+    amap = AphelionMap(model, backend=backend)
+    theta = np.linspace(0.0, math.pi, points)
+    _, w1 = amap(theta, np.full(points, omega))
+    return xr.Dataset(
+        {"d_omega": ("theta", w1 - omega, {"units": "n", "long_name":
+                                           "spin update omega' - omega after one orbit"})},
+        coords={"theta": ("theta", theta, {"units": "rad",
+                                           "long_name": "aphelion angle from pericentre"})},
+        attrs=provenance(kind="update-curve", body=body, e=model.e, sigma=model.sigma,
+                         omega=omega, integrator=amap.describe()))
+
+
+def plot_update_curve(ds: xr.Dataset | None = None, omega: float = FIG3_OMEGA,
+                      var: str = "d_omega", ax=None, method="bicubic", points: int = 361,
+                      exact: xr.Dataset | None = None):
+    """The update function at fixed omega over the aphelion angle (paper Fig. 3).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset, optional
+        A surrogate store: its interpolant (``method``) and the nodes nearest ``omega``.
+    omega : float
+        Aphelion spin, units of n (the paper's 200 n).
+    exact : xarray.Dataset, optional
+        An `exact_update_curve` to draw as well (or alone when ``ds`` is None).
+    """
+    from .surrogate import Surrogate
+
+    if ds is None and exact is None:
+        raise ParameterError("plot_update_curve needs a store, an exact curve or both")
+    ax = _axes(ax, (6.5, 4.2))
+    tdim = "theta"
+    if exact is not None:
+        _need(exact, ("d_omega",), "theta", "an exact update curve")
+        omega = float(exact.attrs.get("omega", omega))
+        ax.plot(exact.theta.values, exact.d_omega.values, "-", color="k", lw=1.5,
+                label=f"exact map ({exact.sizes['theta']} angles)")
+    if ds is not None:
+        sur = Surrogate(ds, method=method)
+        angle = np.linspace(0, np.pi, points)
+        ax.plot(angle, sur.evaluate(var, angle, np.full(points, float(omega))), "--",
+                color="tab:blue", label=f"store, {method}")
+        tdim = "theta" if sur.kind == "random-theta" else "theta_star"
+        sel = ds[var].sel(omega=omega, method="nearest")
+        ax.plot(ds[tdim].values, sel.values, "o", color="tab:blue", ms=4,
+                label=f"store nodes at {float(sel.omega):g} n")
+    src = ds if ds is not None else exact
+    ax.axhline(0.0, color="0.6", lw=0.6)
+    ax.set_xlabel("aphelion angle theta [rad]" if tdim == "theta" else "theta* [rad]")
+    ax.set_ylabel("spin update d_omega [n]")
+    ax.set_xlim(0, math.pi)
+    ax.set_title(_title(src, f"d_omega at omega = {omega:g} n"))
+    ax.legend(fontsize="small")
+    return ax
+
+
+def plot_surface(ds: xr.Dataset, var: str = "d_omega", ax=None, *,
+                 omega_range: tuple[float, float] | None = (0.0, 1200.0),
+                 clip: float = 2.0, cmap: str = "RdBu_r", interpolation: str | None = "bicubic",
+                 resolution: tuple[int, int] = (600, 91), period_axis: bool = True, **kwargs):
+    """A surrogate store as a map of ``var`` over (omega, angle) (paper Fig. 4).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A random-theta or theta-star store.
+    omega_range : (float, float), optional
+        Spin range to show, n (None: the whole store).
+    clip : float
+        Colour limits at the ``clip`` and ``100 - clip`` percentiles, as the paper clips the
+        extrema to show the structure near the lower spin boundary.
+    interpolation : {"bicubic", "linear"} or None
+        Draw the store's interpolant on a ``resolution`` (omega, angle) grid, as the paper
+        does; None draws the nodes themselves.
+    """
     kind = ds.attrs.get("kind")
+    if kind not in ("random-theta", "theta-star"):
+        raise ParameterError(f"a surface needs a surrogate store, not a {kind!r} dataset")
+    if var not in ds:
+        raise ParameterError(f"store has no variable {var!r}; it has {', '.join(ds.data_vars)}")
+    ax = _axes(ax)
+    tdim = "theta" if kind == "random-theta" else "theta_star"
+    da = ds[var]
+    if omega_range is not None:
+        lo, hi = omega_range
+        da = da.sel(omega=slice(lo, hi))
+        if da.sizes["omega"] < 2:
+            da = ds[var]
+    wgrid, tgrid = da.omega.values, da[tdim].values
+    vals = da.transpose(tdim, "omega").values
+    if interpolation is not None:
+        from .surrogate import Surrogate
+
+        sur = Surrogate(ds, method=interpolation)
+        wgrid = np.linspace(wgrid.min(), wgrid.max(), resolution[0])
+        tgrid = np.linspace(tgrid.min(), tgrid.max(), resolution[1])
+        W, T = np.meshgrid(wgrid, tgrid)
+        vals = np.asarray(sur.evaluate(var, T.ravel(), W.ravel())).reshape(T.shape)
+    finite = vals[np.isfinite(vals)]
+    lim = float(np.percentile(np.abs(finite), 100 - clip)) if finite.size else 1.0
+    kw = {"cmap": cmap, "vmin": -lim, "vmax": lim, "shading": "auto"} | kwargs
+    mesh = ax.pcolormesh(wgrid, tgrid, vals, rasterized=True, **kw)
+    ax.figure.colorbar(mesh, ax=ax, extend="both", pad=0.02,
+                       label=f"{var} [{ds[var].attrs.get('units', '')}] (clipped)")
+    ax.set_xlabel("aphelion spin rate omega [n]")
+    ax.set_ylabel("aphelion angle theta [rad]" if tdim == "theta" else "theta* [rad]")
+    ax.set_title(_title(ds, f"{kind} store"))
+    _period_axis(ax, ds, None, "x", period_axis)
+    return ax
+
+
+def plot_walk(ds: xr.Dataset, ax=None, *, chain: int = 0, start: int = 0,
+              orbits: int = 50_000, body: str | None = None, period_axis: bool = True,
+              **kwargs):
+    """A section of one chain's spin history (paper Fig. 5).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A walk (`run_ensemble`, ``spinmodel walk``); ``record_every = 1`` shows every orbit.
+    chain : int
+        Position of the chain in the dataset.
+    start, orbits : int
+        First orbit and length of the section.
+    """
+    _need_kind(ds, "walk")
+    if not 0 <= chain < ds.sizes["chain"]:
+        raise ParameterError(f"chain={chain} is out of range; accepted: 0..{ds.sizes['chain'] - 1}")
+    ax = _axes(ax, (8, 4))
+    step = ds.step.values
+    sel = (step >= start) & (step <= start + orbits)
+    om = ds.omega.isel(chain=chain).values[sel]
+    kw = {"lw": 0.4, "color": "k"} | kwargs
+    ax.plot(step[sel], om, **kw)
+    a = ds.attrs
+    every = int(a.get("record_every", 1))
+    ax.set_xlabel("orbit" + (f" (every {every}th recorded)" if every > 1 else ""))
+    ax.set_ylabel("aphelion spin rate omega [n]")
+    ax.set_title(_title(ds, f"{a.get('method')} walk, chain {int(ds.chain[chain])}, "
+                            f"{int(step[sel][-1] - step[sel][0]):,} orbits"))
+    _period_axis(ax, ds, body, "y", period_axis)
+    return ax
+
+
+def plot_resonance_run(ds: xr.Dataset, ax=None, *, body: str | None = None,
+                       period_axis: bool = True, **kwargs):
+    """Aphelion spin of exact orbits started at a resonance endpoint (paper Fig. 6).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A trace or a resonance verification (``spinmodel resonance verify``); for the
+        latter the fixed point's spin is drawn as a line.
+    """
+    _need(ds, ("omega",), "orbit", "a trace or resonance verification")
+    ax = _axes(ax)
+    kw = {"ms": 3, "color": "k"} | kwargs
+    ax.plot(ds.orbit.values, ds.omega.values, ".", **kw)
+    a = ds.attrs
+    if "fp_omega" in a:
+        ax.axhline(float(a["fp_omega"]), color="tab:green", lw=1,
+                   label=f"{a.get('fp_stability', '')} point {float(a['fp_omega']):.4f} n")
+        ax.legend(fontsize="small", loc="upper right")
+    ax.ticklabel_format(axis="y", useOffset=False)
+    ax.set_xlabel("orbit")
+    ax.set_ylabel("aphelion spin rate omega [n]")
+    ax.set_title(_title(ds, f"resonance run, {ds.sizes['orbit'] - 1} exact orbits"))
+    _period_axis(ax, ds, body, "y", period_axis)
+    return ax
+
+
+# ---------------------------------------------------------------- beyond the paper
+def _walk_label(ds: xr.Dataset) -> str:
+    a = ds.attrs
+    return (f"{a.get('method')} (sigma={a.get('sigma')}, {int(a.get('chains', ds.sizes['chain']))}"
+            f" x {float(a.get('orbits', 0)):.3g} orbits)")
+
+
+def plot_stationary(datasets, ax=None, *, bin_width: float = 10.0, labels=None,
+                    body: str | None = None, period_axis: bool = True):
+    """Stationary distribution of the aphelion spin, one curve per walk (overlaid).
+
+    Parameters
+    ----------
+    datasets : Dataset or sequence of Dataset
+        Walks; each pooled histogram ``omega_hist`` (all orbits of all chains) is rebinned
+        to ``bin_width`` n and normalised to a probability density per n.
+    labels : sequence of str, optional
+        Legend entries (default: method, sigma and size).
+    """
+    datasets = _as_list(datasets)
+    ax = _axes(ax)
+    lo_all, hi_all = math.inf, -math.inf
+    for k, ds in enumerate(datasets):
+        _need_kind(ds, "walk")
+        centres = ds.omega_bin.values
+        counts = np.asarray(ds.omega_hist.values, dtype=float)
+        width0 = float(centres[1] - centres[0]) if centres.size > 1 else 1.0
+        group = max(1, int(round(bin_width / width0)))
+        m = counts.size // group * group
+        c = counts[:m].reshape(-1, group).sum(1)
+        x = centres[:m].reshape(-1, group).mean(1)
+        total = c.sum()
+        if total == 0:
+            continue
+        dens = c / (total * width0 * group)
+        nz = np.flatnonzero(c)
+        lo_all = min(lo_all, x[nz[0]] - group * width0)
+        hi_all = max(hi_all, x[nz[-1]] + group * width0)
+        label = labels[k] if labels is not None else _walk_label(ds)
+        med = ds["stat_median_omega"].values if "stat_median_omega" in ds else math.nan
+        ax.step(x, dens, where="mid", lw=1.2,
+                label=f"{label}; median {float(med):.0f} n")
+    if not math.isfinite(lo_all):
+        raise ParameterError("the walks hold no histogram counts")
+    ax.set_xlim(lo_all, hi_all)
+    ax.set_ylim(bottom=0)
+    ax.set_xlabel("aphelion spin rate omega [n]")
+    ax.set_ylabel("probability density [1/n]")
+    ax.set_title(_title(datasets[0], "stationary distribution of the spin"))
+    ax.legend(fontsize="small")
+    _period_axis(ax, datasets[0], body, "x", period_axis)
+    return ax
+
+
+def plot_capture_cdf(datasets, ax=None, *, labels=None, paper: bool = True):
+    """Fraction of chains captured in resonance by orbit N, one curve per walk.
+
+    Parameters
+    ----------
+    datasets : Dataset or sequence of Dataset
+        Walks with per-chain ``captured`` and ``capture_orbit``; the fraction is of all
+        chains, so a curve ends at the fraction captured.
+    paper : bool
+        Mark the paper's quantiles (25 % by 2.5e6, 50 % by 6.5e6 orbits, theta-star method).
+    """
+    datasets = _as_list(datasets)
+    ax = _axes(ax)
+    any_captured = False
+    right = 1.0
+    for k, ds in enumerate(datasets):
+        _need_kind(ds, "walk")
+        capt = np.asarray(ds.captured.values, dtype=bool)
+        orb = np.sort(np.asarray(ds.capture_orbit.values, dtype=float)[capt])
+        n = capt.size
+        right = max(right, float(ds.attrs.get("orbits", 1)))
+        label = labels[k] if labels is not None else (
+            f"{_walk_label(ds)}, n_stuck={int(ds.attrs.get('n_stuck', 0)):,}")
+        if orb.size == 0:
+            ax.plot([], [], label=f"{label}: no chain captured")
+            continue
+        any_captured = True
+        x = np.concatenate([orb, [float(ds.attrs.get("orbits", orb[-1]))]])
+        y = np.concatenate([np.arange(1, orb.size + 1) / n, [orb.size / n]])
+        ax.step(np.maximum(x, 1.0), y, where="post", lw=1.5,
+                label=f"{label}: {orb.size}/{n} captured")
+    if paper:
+        px, py = zip(*PAPER_CAPTURE, strict=True)
+        ax.plot(px, py, "D", color="tab:red", label="paper (theta-star, 512 chains)")
+        right = max(right, px[-1] * 1.5)
+    ax.set_xscale("log")
+    ax.set_xlim(left=1e3 if any_captured else 1.0, right=right)
+    ax.set_ylim(0, 1)
+    ax.set_xlabel("orbit N")
+    ax.set_ylabel("fraction of chains captured by N")
+    ax.set_title(_title(datasets[0], "resonance capture"))
+    ax.legend(fontsize="small", loc="upper left")
+    return ax
+
+
+def _theta_x(theta):
+    """theta mod pi in [-pi/4, 3 pi/4): both symmetry lines (0, pi/2) away from the edges."""
+    return np.mod(np.asarray(theta) + math.pi / 4, math.pi) - math.pi / 4
+
+
+def section_traces(model, theta0, omega0, orbits: int = 400, *, tol: float | None = None,
+                   body: str | None = None, callback: Callable[[int], None] | None = None
+                   ) -> xr.Dataset:
+    """Exact-map orbits of many starts at once with the fast engine, for a Poincare section.
+
+    Parameters
+    ----------
+    model : SpinModel
+    theta0, omega0 : array_like
+        Starts at aphelion (rad from pericentre, n).
+    orbits : int
+        Orbits per start.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``theta`` (unwrapped, rad) and ``omega`` (n) over (``start``, ``orbit``);
+        attrs kind="section-traces".
+    """
+    from .aphelion import FAST_TOL, AphelionMap
+    from .errors import check_count
+    from .provenance import provenance
+
+    orbits = check_count("orbits", orbits, minimum=1)
+    th, om = np.broadcast_arrays(np.atleast_1d(np.asarray(theta0, float)),
+                                 np.atleast_1d(np.asarray(omega0, float)))
+    amap = AphelionMap(model, backend="fast", tol=tol or FAST_TOL)
+    theta = np.empty((th.size, orbits + 1))
+    omega = np.empty_like(theta)
+    theta[:, 0], omega[:, 0] = th, om
+    for k in range(orbits):
+        theta[:, k + 1], omega[:, k + 1] = amap(theta[:, k], omega[:, k])
+        if callback is not None:
+            callback(1)
+    return xr.Dataset(
+        {"theta": (("start", "orbit"), theta, {"units": "rad", "long_name":
+                                               "aphelion angle from pericentre, unwrapped"}),
+         "omega": (("start", "orbit"), omega, {"units": "n", "long_name": "aphelion spin rate"})},
+        coords={"start": ("start", np.arange(th.size), {"long_name": "start index"}),
+                "orbit": ("orbit", np.arange(orbits + 1),
+                          {"long_name": "aphelion passage (0 = start)"})},
+        attrs=provenance(kind="section-traces", body=body, e=model.e, sigma=model.sigma,
+                         integrator=amap.describe()))
+
+
+def plot_section(points: xr.Dataset | None = None, traces=(), ax=None, *,
+                 omega_range: tuple[float, float] | None = None, body: str | None = None,
+                 period_axis: bool = True):
+    """Poincare section (theta mod pi, omega) at aphelion with fixed points by class.
+
+    Parameters
+    ----------
+    points : xarray.Dataset, optional
+        Periodic points (``spinmodel resonance scan`` / `fixed_points_dataset`): drawn with
+        a marker per stability class.
+    traces : Dataset or sequence of Dataset
+        Orbits: `section_traces` (start, orbit), traces or verifications (orbit).
+    omega_range : (float, float), optional
+        Spin band to show, n (default: the band of the points, else of the traces).
+    """
+    traces = _as_list(traces) if traces is not None else []
+    if points is None and not traces:
+        raise ParameterError("plot_section needs periodic points, traces or both")
+    ax = _axes(ax, (7, 5))
+    import matplotlib as mpl
+
+    cmap = mpl.colormaps["viridis"]
+    rows = []
+    for ds in traces:
+        if "theta" not in ds or "omega" not in ds:
+            raise ParameterError(f"a {ds.attrs.get('kind')!r} dataset has no theta/omega orbits")
+        th = np.atleast_2d(ds.theta.values)
+        om = np.atleast_2d(ds.omega.values)
+        rows.extend(zip(th, om, strict=True))
+    for k, (th, om) in enumerate(rows):
+        ax.plot(_theta_x(th), om, ".", ms=1.2, color=cmap(k / max(1, len(rows) - 1)),
+                rasterized=True)
+    src = points if points is not None else traces[0]
+    if points is not None:
+        _need_kind(points, "resonances")
+        stab = np.asarray(points.stability.values).astype(str)
+        for kind, style in _CLASS_STYLE.items():
+            sel = stab == kind
+            if sel.any():
+                ax.plot(_theta_x(points.theta.values[sel]), points.omega.values[sel],
+                        ls="none", ms=7, mew=2, mfc="none" if kind != "hyperbolic" else None,
+                        **style)
+        ax.legend(fontsize="small", loc="upper right", framealpha=0.9)
+    if omega_range is None:
+        if points is not None and points.sizes["point"]:
+            w = points.omega.values
+            pad = max(0.15, 0.1 * (w.max() - w.min()))
+            omega_range = (w.min() - pad, w.max() + pad)
+    if omega_range is not None:
+        ax.set_ylim(*omega_range)
+    ax.set_xlim(-math.pi / 4, 3 * math.pi / 4)
+    ax.set_xticks([-math.pi / 4, 0, math.pi / 4, math.pi / 2, 3 * math.pi / 4],
+                  ["-pi/4", "0", "pi/4", "pi/2", "3pi/4"])
+    ax.ticklabel_format(axis="y", useOffset=False)
+    ax.set_xlabel("aphelion angle theta mod pi [rad]")
+    ax.set_ylabel("aphelion spin rate omega [n]")
+    ax.set_title(_title(src, "Poincare section at aphelion"))
+    _period_axis(ax, src, body, "y", period_axis)
+    return ax
+
+
+# ---------------------------------------------------------------- dispatch
+def plot_dataset(ds, var=None, ax=None, *, figure: str | None = None, **kwargs):
+    """Draw a dataset the toolkit wrote, choosing the plot from its ``kind`` attribute.
+
+    trace -> `plot_trace`; random-theta / theta-star store -> `plot_surface`; walk ->
+    `plot_walk`; resonances -> `plot_section`; resonance-verification ->
+    `plot_resonance_run`; section-traces -> `plot_section`; update-curve ->
+    `plot_update_curve`; dense-orbit -> omega against eccentric anomaly. ``figure`` picks
+    another plot of the same data (e.g. ``"fig2"`` for a trace, ``"stationary"`` or
+    ``"capture"`` for a walk, ``"fig3"`` for a store); keyword arguments go to that plot.
+    """
+    kind = ds.attrs.get("kind")
+    if figure is not None:
+        if figure not in FIGURES:
+            raise ParameterError(f"figure={figure!r} is unknown; accepted: "
+                                 + ", ".join(FIGURES))
+        return _draw(figure, [ds], ax=ax, **({"var": var} if var else {}), **kwargs)
     if kind in ("random-theta", "theta-star"):
-        var = var or "d_omega"
-        tdim = "theta" if kind == "random-theta" else "theta_star"
-        da = ds[var]
-        mesh = ax.pcolormesh(ds.omega.values, ds[tdim].values, da.values.T, shading="auto",
-                             **kwargs)
-        ax.figure.colorbar(mesh, ax=ax, label=f"{var} [{da.attrs.get('units', '')}]")
-        ax.set_xlabel("aphelion spin rate omega [n]")
-        ax.set_ylabel(f"{tdim} [rad]")
-        ax.set_title(f"{kind} store, e={ds.attrs.get('e')}, sigma={ds.attrs.get('sigma')}")
-    elif "orbit" in ds.dims and "omega" in ds:
-        ax.plot(ds.orbit.values, ds.omega.values, ".", ms=3, **kwargs)
-        ax.set_xlabel("orbit")
-        ax.set_ylabel("aphelion spin rate omega [n]")
-    elif "E" in ds.dims:
+        return plot_surface(ds, var or "d_omega", ax=ax, **kwargs)
+    if kind == "walk":
+        return plot_walk(ds, ax=ax, **kwargs)
+    if kind == "resonances":
+        return plot_section(ds, ax=ax, **kwargs)
+    if kind == "section-traces":
+        return plot_section(None, [ds], ax=ax, **kwargs)
+    if kind == "resonance-verification":
+        return plot_resonance_run(ds, ax=ax, **kwargs)
+    if kind == "update-curve":
+        return plot_update_curve(None, exact=ds, ax=ax, **kwargs)
+    if "orbit" in ds.dims and "omega" in ds:
+        return plot_trace(ds, ax=ax, **kwargs)
+    if "E" in ds.dims and "omega" in ds:
+        ax = _axes(ax)
         ax.plot(ds.E.values, ds.omega.values, **kwargs)
         ax.set_xlabel("eccentric anomaly E [rad]")
         ax.set_ylabel("spin rate omega [n]")
+        return ax
+    raise ParameterError(f"no default plot for a {kind!r} dataset")
+
+
+def _by_kind(datasets, *kinds):
+    return [d for d in datasets if d.attrs.get("kind") in kinds]
+
+
+def _draw(name: str, datasets: Sequence[xr.Dataset], ax=None, **opts):
+    """Draw figure ``name`` from ``datasets`` on ``ax``; returns the Axes."""
+    ds = list(datasets)
+    if not ds:
+        raise ParameterError(f"figure {name!r} needs at least one dataset")
+    kinds = ", ".join(sorted({str(d.attrs.get("kind")) for d in ds}))
+
+    def one(*accepted):
+        sel = _by_kind(ds, *accepted)
+        if not sel:
+            raise ParameterError(f"figure {name!r} needs a {' or '.join(accepted)} dataset; "
+                                 f"got {kinds}")
+        return sel
+
+    if name == "fig1":
+        return plot_trace(one("trace", "resonance-verification")[0], ax=ax, **opts)
+    if name == "fig2":
+        return plot_update_scatter(one("trace", "resonance-verification"), ax=ax, **opts)
+    if name == "fig3":
+        stores = _by_kind(ds, "random-theta", "theta-star")
+        exact = _by_kind(ds, "update-curve")
+        if not stores and not exact:
+            one("random-theta", "theta-star", "update-curve")
+        return plot_update_curve(stores[0] if stores else None, ax=ax,
+                                 exact=exact[0] if exact else None, **opts)
+    if name == "fig4":
+        return plot_surface(one("random-theta", "theta-star")[0], ax=ax, **opts)
+    if name == "fig5":
+        return plot_walk(one("walk")[0], ax=ax, **opts)
+    if name == "fig6":
+        sel = one("resonance-verification", "trace")
+        ver = _by_kind(sel, "resonance-verification")
+        return plot_resonance_run((ver or sel)[0], ax=ax, **opts)
+    if name == "stationary":
+        return plot_stationary(one("walk"), ax=ax, **opts)
+    if name == "capture":
+        return plot_capture_cdf(one("walk"), ax=ax, **opts)
+    if name == "section":
+        pts = _by_kind(ds, "resonances")
+        tr = _by_kind(ds, "section-traces", "trace", "resonance-verification")
+        if not pts and not tr:
+            one("resonances", "section-traces", "trace")
+        return plot_section(pts[0] if pts else None, tr, ax=ax, **opts)
+    raise ParameterError(f"figure={name!r} is unknown; accepted: " + ", ".join(FIGURES))
+
+
+def make_figure(name: str, datasets, **opts):
+    """Draw the named figure (see `FIGURES`) from datasets; returns the matplotlib Figure.
+
+    Parameters
+    ----------
+    name : str
+        One of ``fig1`` ... ``fig6``, ``stationary``, ``capture``, ``section``.
+    datasets : Dataset or sequence of Dataset
+        What the figure plots (e.g. from `figure_data`); each is used by its ``kind``.
+    **opts
+        Passed to the figure's plot function.
+    """
+    if name not in FIGURES:
+        raise ParameterError(f"figure={name!r} is unknown; accepted: " + ", ".join(FIGURES))
+    return _draw(name, _as_list(datasets), **opts).figure
+
+
+def save_figure(fig, path, *, dpi: int = 110) -> None:
+    """Write a figure as PNG, PDF or SVG (chosen by the file extension) and close it."""
+    from pathlib import Path
+
+    suffix = Path(path).suffix.lower()
+    if suffix not in (".png", ".pdf", ".svg"):
+        raise ParameterError(f"output {str(path)!r} has extension {suffix!r}; accepted: "
+                             ".png, .pdf, .svg")
+    fig.savefig(path, dpi=dpi, metadata={"Software": None} if suffix == ".png" else None)
+    _pyplot().close(fig)
+
+
+# ---------------------------------------------------------------- data for the figures
+@contextlib.contextmanager
+def _null_bar(total: int, unit: str, desc: str):
+    class _Bar:
+        def update(self, k: int = 1) -> None:
+            pass
+
+    yield _Bar()
+
+
+def _fast_trace(model, theta0, omega0, orbits, body, bar_factory, desc, chunk: int = 500):
+    from .aphelion import AphelionMap, trace_dataset
+
+    amap = AphelionMap(model, backend="fast")
+    theta = [np.array([theta0], float)]
+    omega = [np.array([omega0], float)]
+    done = 0
+    with bar_factory(orbits, "orbit", desc) as bar:
+        while done < orbits:
+            k = min(chunk, orbits - done)
+            th, om = amap.iterate(float(theta[-1][-1]), float(omega[-1][-1]), k)
+            theta.append(th[1:])
+            omega.append(om[1:])
+            done += k
+            bar.update(k)
+    return trace_dataset(np.concatenate(theta), np.concatenate(omega), amap, body=body)
+
+
+def _walk(method, body_obj, e, sigma, chains, orbits, *, record_every, seed=0, n_stuck=None,
+          omega0=(20.0, 970.0), resolution="fine", bar_factory=_null_bar):
+    from .bundled import bundled_path
+    from .surrogate import Surrogate, open_store
+    from .walk import CaptureDetector, WalkSpec, run_ensemble
+
+    kind = {"fast": "random-theta", "theta-star": "theta-star"}[method]
+    path = bundled_path(body_obj.name if body_obj else None, sigma, kind, resolution)
+    sur = Surrogate(open_store(path, e=e, sigma=sigma, kind=kind), outside="nan")
+    det = CaptureDetector() if body_obj is None else CaptureDetector(
+        delta=1e-4 / body_obj.n_rad_per_day)
+    if n_stuck is not None:
+        det = CaptureDetector(width=det.width, delta=det.delta, n_stuck=n_stuck)
+    spec = WalkSpec(method=method, e=e, sigma=sigma, chains=chains, orbits=orbits, seed=seed,
+                    record_every=record_every, omega0_min=omega0[0], omega0_max=omega0[1],
+                    fission_omega=body_obj.fission_omega if body_obj else math.inf,
+                    detector=det, body=body_obj.name if body_obj else "")
+    with bar_factory(chains, "chain", f"walk {method}") as bar:
+        return run_ensemble(spec, sur, progress=bar.update)
+
+
+def figure_data(name: str, *, quick: bool = False, body: str | None = None,
+                e: float | None = None, sigma: float | None = None, size=None,
+                datasets: Sequence[xr.Dataset] = (), progress=None) -> list[xr.Dataset]:
+    """Compute the datasets figure ``name`` needs, with the toolkit's defaults.
+
+    Exact orbits use the compiled fast engine; walks use the bundled surrogate stores.
+
+    Parameters
+    ----------
+    name : str
+        A key of `FIGURES`.
+    quick : bool
+        Reduced sizes (`SIZES`), for tests and previews.
+    body, e, sigma
+        The model, as for the CLI (`bodies.resolve`; default 2006 HY51, sigma = 0.2).
+    size : optional
+        Override of the figure's size entry in `SIZES` (orbits, or a tuple).
+    datasets : sequence of Dataset
+        Already given data: for ``section``, a resonance scan whose elliptic points seed
+        the traces.
+    progress : callable, optional
+        ``progress(total, unit, desc)`` returning a context manager with ``update(k)``
+        (e.g. a tqdm bar); default silent.
+
+    Returns
+    -------
+    list of xarray.Dataset
+
+    Raises
+    ------
+    StoreError
+        When a walk figure needs a bundled store that is not installed (``capture`` needs
+        the theta-star store).
+    """
+    from . import bodies
+    from .model import SpinModel
+
+    if name not in FIGURES:
+        raise ParameterError(f"figure={name!r} is unknown; accepted: " + ", ".join(FIGURES))
+    bar = progress or _null_bar
+    b, e, sigma = bodies.resolve(body, e, sigma)
+    bname = b.name if b else None
+    model = SpinModel(e, sigma)
+    n = size if size is not None else SIZES.get(name, (None, None))[1 if quick else 0]
+    if name == "fig1":
+        return [_fast_trace(model, *TRACE_START, n, bname, bar, "trace")]
+    if name == "fig2":
+        return [_fast_trace(model, *TRACE_START, n, bname, bar, "trace")]
+    if name == "fig3":
+        out = [exact_update_curve(model, FIG3_OMEGA, n, body=bname)]
+        with contextlib.suppress(StoreError):  # the store is optional here
+            from .bundled import bundled_path
+            from .surrogate import open_store
+
+            out.append(open_store(bundled_path(bname, sigma, "random-theta", "fine"),
+                                  e=e, sigma=sigma))
+        return out
+    if name == "fig4":
+        from .bundled import bundled_path
+        from .surrogate import open_store
+
+        return [open_store(bundled_path(bname, sigma, "random-theta",
+                                        "paper" if quick else "fine"), e=e, sigma=sigma)]
+    if name == "fig5":
+        return [_walk("fast", b, e, sigma, 1, n, record_every=1, bar_factory=bar)]
+    if name == "fig6":
+        from .resonance import PAPER_OMEGA0, PAPER_THETA0
+
+        return [_fast_trace(model, PAPER_THETA0, PAPER_OMEGA0, n, bname, bar, "trace")]
+    if name == "stationary":
+        chains, orbits = n
+        out = [_walk("fast", b, e, sigma, chains, orbits, record_every=max(1, orbits // 1000),
+                     bar_factory=bar)]
+        with contextlib.suppress(StoreError):  # the store is optional here
+            out.append(_walk("theta-star", b, e, sigma, chains, orbits,
+                             record_every=max(1, orbits // 1000), bar_factory=bar))
+        return out
+    if name == "capture":
+        chains, orbits, n_stuck, omega0 = n
+        return [_walk("theta-star", b, e, sigma, chains, orbits, omega0=omega0,
+                      record_every=max(1, orbits // 1000), n_stuck=n_stuck, bar_factory=bar)]
+    # section
+    orbits, half = n
+    pts = _by_kind(datasets, "resonances")
+    if pts:
+        points = pts[0]
     else:
-        raise ParameterError(f"no default plot for a {kind!r} dataset")
-    return ax
+        from .resonance import PAPER_OMEGA0, fixed_points_dataset, scan_fixed_points
+
+        centre = round(PAPER_OMEGA0 * 2) / 2  # the nearest resonance ~ half-integer n
+        found = scan_fixed_points(model, centre - half, centre + half, step=0.01,
+                                  refine="fast", island=not quick, island_orbits=100)
+        points = fixed_points_dataset(found, model, body=bname, integrator="fast",
+                                      omega_min=centre - half, omega_max=centre + half,
+                                      step=0.01)
+    ell = points.stability.values.astype(str) == "elliptic"
+    th0, om0 = [], []
+    for t, w, isl in zip(points.theta.values[ell], points.omega.values[ell],
+                         points.island.values[ell], strict=True):
+        width = isl if np.isfinite(isl) and isl > 0 else 0.18
+        offs = np.linspace(0.15, 1.3, 4 if quick else 7) * width
+        th0.extend([t] * offs.size)
+        om0.extend(w + offs)
+    if not th0:  # no island in the band: a few starts across it
+        th0 = list(np.zeros(6))
+        om0 = list(np.linspace(points.omega.min(), points.omega.max(), 6))
+    with bar(orbits, "orbit", "section") as pb:
+        traces = section_traces(model, th0, om0, orbits, body=bname, callback=pb.update)
+    return [points, traces]
 
 
-def plot_update_curve(ds, omega: float, var: str = "d_omega", ax=None, method="bicubic",
-                      points: int = 361):
-    """The store's update function at fixed omega over the angle (paper Fig. 3 style)."""
-    from .surrogate import Surrogate
+# ---------------------------------------------------------------- helpers
+def _as_list(datasets) -> list:
+    if isinstance(datasets, xr.Dataset):
+        return [datasets]
+    return list(datasets)
 
-    plt = _pyplot()
-    if ax is None:
-        _, ax = plt.subplots(figsize=(6, 4))
-    sur = Surrogate(ds, method=method)
-    angle = np.linspace(0, np.pi, points)
-    ax.plot(angle, sur.evaluate(var, angle, np.full(points, float(omega))), label=method)
-    tdim = "theta" if sur.kind == "random-theta" else "theta_star"
-    sel = ds[var].sel(omega=omega, method="nearest")
-    ax.plot(ds[tdim].values, sel.values, "o", label=f"nodes at {float(sel.omega):g} n")
-    ax.set_xlabel(f"{tdim} [rad]")
-    ax.set_ylabel(f"{var} [{ds[var].attrs.get('units', '')}]")
-    ax.legend()
-    return ax
+
+def _need(ds, variables, dim, what):
+    if dim not in ds.dims or any(v not in ds for v in variables):
+        raise ParameterError(f"this {ds.attrs.get('kind')!r} dataset is not {what} "
+                             f"(needs {', '.join(variables)} over {dim!r})")
+
+
+def _need_kind(ds, kind):
+    if ds.attrs.get("kind") != kind:
+        raise ParameterError(f"this is a {ds.attrs.get('kind')!r} dataset, not a {kind}")
+
+
+__all__ = [
+    "FIGURES", "SIZES", "add_period_axis", "exact_update_curve", "figure_data",
+    "make_figure", "plot_capture_cdf", "plot_dataset", "plot_resonance_run", "plot_section",
+    "plot_stationary", "plot_surface", "plot_trace", "plot_update_curve",
+    "plot_update_scatter", "plot_walk", "save_figure", "section_traces",
+]

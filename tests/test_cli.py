@@ -57,3 +57,50 @@ def test_trace_bad_inputs_one_line_exit_2_no_file(tmp_path):
     assert res.exit_code == 2 and not out.exists()
     _assert_user_error(run("trace", "--orbits", "1", "-o", str(tmp_path / "no" / "t.nc")),
                        "does not exist", tmp_path / "no" / "t.nc")
+
+
+def _small_store(tmp_path, sigma=0.2):
+    out = tmp_path / f"rt{sigma}.nc"
+    res = run("grid", "--sigma", str(sigma), "--omega-min", "0", "--omega-max", "400",
+              "--omega-step", "20", "--theta-points", "5", "--workers", "1", "-o", str(out))
+    assert res.exit_code == 0, res.output
+    return out
+
+
+def test_grid_then_walk_and_check(tmp_path):
+    store = _small_store(tmp_path)
+    out = tmp_path / "w.nc"
+    res = run("walk", "--surrogate", str(store), "--chains", "3", "--orbits", "2000",
+              "--omega0-min", "50", "--omega0-max", "300", "--workers", "1", "-o", str(out))
+    assert res.exit_code == 0, res.output
+    assert "median spin" in res.output and "fission probability" in res.output
+    with xr.open_dataset(out) as ds:
+        assert ds.sizes["chain"] == 3 and "omega_median" in ds and "captured" in ds
+    res = run("grid", "--check", str(store), "--samples", "3")
+    assert res.exit_code == 0 and "bicubic" in res.output
+
+
+def test_grid_and_walk_bad_inputs(tmp_path):
+    store = _small_store(tmp_path)
+    out = tmp_path / "w.nc"
+    cases = [
+        (["walk", "--surrogate", str(store), "--sigma", "0.4"], "not the requested sigma=0.4"),
+        (["walk", "--surrogate", str(store), "--omega0-max", "900"], "outside the surrogate"),
+        (["walk", "--surrogate", str(store), "--chains", "0"], "chains=0"),
+        (["walk", "--surrogate", str(store), "--orbits", "-3"], "orbits=-3"),
+        (["walk", "--surrogate", str(tmp_path / "none.nc")], "does not exist"),
+        (["walk", "--method", "theta-star", "--surrogate", str(store)], "needs 'theta-star'"),
+        (["grid", "--omega-step", "7", "--omega-max", "100"], "does not divide"),
+        (["grid", "--theta-points", "1"], "theta_points=1"),
+        (["grid", "--omega-max", "600", "--omega-min", "0", "--omega-step", "20",
+          "--theta-points", "5"], "already holds another grid"),
+    ]
+    for args, text in cases:
+        target = store if "already" in text else out
+        before = target.read_bytes() if target.exists() else None
+        res = run(*args, "-o", str(target))
+        assert res.exit_code == 2, (args, res.output)
+        lines = [ln for ln in res.output.splitlines() if ln.strip()]
+        assert len(lines) == 1 and text in lines[0], (args, res.output)
+        after = target.read_bytes() if target.exists() else None
+        assert before == after

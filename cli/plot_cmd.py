@@ -1,0 +1,96 @@
+"""`spinmodel plot`: the paper's figures and a few more, from datasets or computed afresh."""
+
+from __future__ import annotations
+
+import contextlib
+from pathlib import Path
+
+import click
+
+from .common import check_output_folder, model_options, user_errors
+from .progress import progress_bar
+
+FIGURE_NAMES = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "stationary", "capture",
+                "section")
+
+
+@contextlib.contextmanager
+def _bar(total, unit, desc):
+    bar = progress_bar(total=total, unit=unit, desc=desc)
+    try:
+        yield bar
+    finally:
+        bar.close()
+
+
+@click.command("plot")
+@click.argument("figure", type=click.Choice(FIGURE_NAMES), metavar="FIGURE")
+@click.argument("datasets", nargs=-1, type=click.Path(dir_okay=False, path_type=Path))
+@model_options
+@click.option("--quick", is_flag=True,
+              help="Reduced sizes when computing (seconds; for tests and previews).")
+@click.option("--orbits", type=int, default=None,
+              help="Exact orbits (fig1, fig2, fig6) or walk orbits (fig5) when computing.")
+@click.option("--chain", type=int, default=0, show_default=True,
+              help="fig5: position of the chain to show.")
+@click.option("--omega", type=float, default=200.0, show_default=True,
+              help="fig3: aphelion spin of the curve, units of n.")
+@click.option("--dpi", type=int, default=110, show_default=True, help="Resolution of a PNG.")
+@click.option("--output", "-o", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="Image to write: .png, .pdf or .svg by extension (default FIGURE.png).")
+@user_errors
+def plot_cmd(figure, datasets, body, e, sigma, quick, orbits, chain, omega, dpi, output):
+    """Draw FIGURE from DATASETS (netCDF files the toolkit wrote), or compute what it needs.
+
+    \b
+    fig1        aphelion spin of 400 exact orbits         (trace)
+    fig2        spin update vs aphelion spin              (one or more traces)
+    fig3        d_omega(theta) at omega = 200 n           (store and/or exact curve)
+    fig4        surrogate surface d_omega(theta, omega)   (store)
+    fig5        a 50,000-orbit section of a walk          (walk, record_every 1)
+    fig6        orbits from the paper's resonance start   (trace or resonance verify)
+    stationary  spin distribution per method, overlaid    (one or more walks)
+    capture     resonance-capture orbit CDF               (one or more walks)
+    section     Poincare section around a resonance       (resonance scan [+ traces])
+
+    Without DATASETS the data are computed with toolkit defaults: exact orbits with the
+    compiled fast engine, walks on the bundled surrogate stores (capture: the theta-star
+    store). For section a resonance scan alone is completed with fast-engine traces.
+    """
+    from spinmodel import plot
+    from spinmodel.errors import ParameterError, check_count, check_real
+    from spinmodel.io import open_checked
+
+    output = output or Path(f"{figure}.png")
+    if output.suffix.lower() not in (".png", ".pdf", ".svg"):
+        raise ParameterError(f"--output {str(output)!r}: extension {output.suffix!r} is not "
+                             "supported; accepted: .png, .pdf, .svg")
+    check_output_folder(output)
+    check_count("dpi", dpi, minimum=10)
+    check_real("omega", omega)
+    if orbits is not None:
+        check_count("orbits", orbits, minimum=1)
+    loaded = [open_checked(p) for p in datasets]
+    opts = {}
+    if figure == "fig5":
+        opts["chain"] = chain
+    if figure == "fig3":
+        opts["omega"] = omega
+    need_compute = not loaded or (figure == "section" and not plot._by_kind(
+        loaded, "section-traces", "trace", "resonance-verification"))
+    if need_compute:
+        size = None
+        if orbits is not None and figure in ("fig1", "fig2", "fig5", "fig6"):
+            size = orbits
+        data = plot.figure_data(figure, quick=quick, body=body, e=e, sigma=sigma, size=size,
+                                datasets=loaded, progress=_bar)
+        if figure == "fig3" and omega != plot.FIG3_OMEGA:
+            from spinmodel import SpinModel, bodies
+
+            b, e_, s_ = bodies.resolve(body, e, sigma)
+            data[0] = plot.exact_update_curve(SpinModel(e_, s_), omega, data[0].sizes["theta"],
+                                              body=b.name if b else None)
+        loaded = [d for d in loaded if d.attrs.get("kind") != "resonances"] + data
+    fig = plot.make_figure(figure, loaded, **opts)
+    plot.save_figure(fig, output, dpi=dpi)
+    click.echo(f"{figure}: {plot.FIGURES[figure]}; wrote {output}")

@@ -1,0 +1,53 @@
+"""The same starts through the exact engine and through every surrogate.
+
+    python docs/studies/exact_vs_surrogates.py [CHAINS ORBITS N_STUCK]
+
+Defaults: 16 chains x 1e5 orbits, starts uniform in 20..970 n (seed 0), detector band 2 n
+with N_stuck = 1e4 (short enough for the exact budget; the authors' 2e5 needs longer runs).
+Prints, per method: pooled median, max, fraction of orbits below 20 n and retrograde,
+quartiles of the final spin, chains captured, and the wall time.
+"""
+
+import sys
+import time
+
+import numpy as np
+
+from spinmodel.bundled import bundled_path
+from spinmodel.executor import ProcessExecutor
+from spinmodel.surrogate import Surrogate
+from spinmodel.walk import CaptureDetector, WalkSpec, run_ensemble
+
+if __name__ == "__main__":
+    chains = int(sys.argv[1]) if len(sys.argv) > 1 else 16
+    orbits = int(sys.argv[2]) if len(sys.argv) > 2 else 100_000
+    n_stuck = int(sys.argv[3]) if len(sys.argv) > 3 else 10_000
+    det = CaptureDetector(width=2.0, delta=1e-4 / 0.0041253, n_stuck=n_stuck)
+    runs = [("exact", None, None)]
+    for res, interp in (("paper", "linear"), ("paper", "bicubic"), ("fine", "linear"),
+                        ("fine", "bicubic")):
+        runs.append((f"fast {res} {interp}", bundled_path("2006 HY51", 0.2, "random-theta", res),
+                     interp))
+    for interp in ("bicubic", "linear"):
+        runs.append((f"theta-star {interp}", bundled_path("2006 HY51", 0.2, "theta-star"), interp))
+    print(f"{chains} chains x {orbits:.3g} orbits, seed 0, N_stuck={n_stuck}")
+    print(f"{'method':<22} {'median':>7} {'max':>7} {'<20n':>6} {'<0n':>6} "
+          f"{'final q25/q50/q75':>22} {'capt':>4} {'s':>7}")
+    with ProcessExecutor(2) as ex:
+        for name, path, interp in runs:
+            method = name.split()[0]
+            sur = Surrogate(path, method=interp, outside="nan") if path else None
+            spec = WalkSpec(method=method, e=0.9684, sigma=0.2, chains=chains, orbits=orbits,
+                            seed=0, record_every=max(1, orbits // 1000), detector=det,
+                            interpolation=interp or "bicubic", body="2006 HY51")
+            t = time.perf_counter()
+            ds = run_ensemble(spec, sur, ex, chunk_chains=1)
+            dt = time.perf_counter() - t
+            h = ds.omega_hist.values
+            b20 = h[ds.omega_bin.values < 20].sum() / h.sum()
+            b0 = h[ds.omega_bin.values < 0].sum() / h.sum()
+            q = np.percentile(ds.omega_final.values, [25, 50, 75])
+            print(f"{name:<22} {float(ds.stat_median_omega):7.1f} {float(ds.stat_max_omega):7.1f} "
+                  f"{b20:6.3f} {b0:6.3f} {q[0]:7.1f}/{q[1]:6.1f}/{q[2]:6.1f} "
+                  f"{int(ds.captured.sum()):>4} {dt:7.1f}", flush=True)
+            ds.to_netcdf(f"exact_vs_{name.replace(' ', '_')}.nc")
