@@ -9,8 +9,13 @@ import click
 from spinmodel import bodies
 from spinmodel.grid import DEFAULTS, GridBuild, GridSpec
 
-from .common import (check_output_folder, executor_options, integrator_option, model_options,
-                     user_errors)
+from .common import (
+    check_output_folder,
+    executor_options,
+    integrator_option,
+    model_options,
+    user_errors,
+)
 from .progress import progress_bar
 
 

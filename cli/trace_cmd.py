@@ -7,8 +7,13 @@ import click
 from spinmodel import AphelionMap, SpinModel, bodies
 from spinmodel.aphelion import run_trace
 
-from .common import (check_output_folder, integrator_option, model_options, output_option,
-                     user_errors)
+from .common import (
+    check_output_folder,
+    integrator_option,
+    model_options,
+    output_option,
+    user_errors,
+)
 from .progress import progress_bar
 
 

@@ -9,8 +9,7 @@ import click
 
 from spinmodel import bodies
 
-from .common import (check_output_folder, executor_options, model_options, output_option,
-                     user_errors)
+from .common import check_output_folder, executor_options, model_options, output_option, user_errors
 from .progress import progress_bar
 
 KIND_OF = {"fast": "random-theta", "theta-star": "theta-star"}

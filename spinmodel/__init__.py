@@ -8,12 +8,11 @@ from . import accessor as _accessor  # noqa: F401  (registers ds.spin)
 from . import bodies, orbit
 from .aphelion import AphelionMap, theta_star
 from .bodies import Body
-from .errors import (IntegrationError, ParameterError, SpinModelError, StoreError,
-                     UnknownBodyError)
+from .errors import IntegrationError, ParameterError, SpinModelError, StoreError, UnknownBodyError
 from .model import SpinModel
 from .provenance import package_version
-from .surrogate import Surrogate, open_store
 from .settings import IntegratorSettings
+from .surrogate import Surrogate, open_store
 
 __version__ = package_version()
 

@@ -1,6 +1,5 @@
 import xarray as xr
 from click.testing import CliRunner
-
 from spinmodel.cli.main import cli
 
 

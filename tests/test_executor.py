@@ -5,8 +5,14 @@ import os
 import numpy as np
 import pytest
 
-from spinmodel.executor import (Chunk, ChunkFailure, DaskExecutor, ProcessExecutor,
-                                SerialExecutor, make_executor)
+from spinmodel.executor import (
+    Chunk,
+    ChunkFailure,
+    DaskExecutor,
+    ProcessExecutor,
+    SerialExecutor,
+    make_executor,
+)
 from spinmodel.grid import compute_block
 
 

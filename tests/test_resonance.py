@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 import xarray as xr
 from click.testing import CliRunner
+from spinmodel.cli.resonance_cmd import resonance_cmd
 
 from spinmodel import SpinModel
 from spinmodel import resonance as res
-from spinmodel.cli.resonance_cmd import resonance_cmd
 from spinmodel.errors import ParameterError, SpinModelError
 
 PAPER = (res.PAPER_THETA0, res.PAPER_OMEGA0)

@@ -9,8 +9,7 @@ from spinmodel.errors import ParameterError, StoreError
 from spinmodel.executor import ProcessExecutor, SerialExecutor
 from spinmodel.grid import GridSpec, make_dataset
 from spinmodel.surrogate import Surrogate
-from spinmodel.walk import (STOP_REASONS, CaptureDetector, WalkSpec, chain_uniforms,
-                            run_ensemble)
+from spinmodel.walk import STOP_REASONS, CaptureDetector, WalkSpec, chain_uniforms, run_ensemble
 
 
 def closed_form_store(fn, kind="random-theta", omega_min=0.0, omega_max=2000.0, step=10.0,
