@@ -16,7 +16,7 @@ from .common import (
     model_options,
     user_errors,
 )
-from .progress import progress_bar
+from .progress import ResumableProgress
 
 
 @click.command("grid")
@@ -74,20 +74,9 @@ def grid_cmd(body, e, sigma, kind, omega_min, omega_max, omega_step, theta_point
     if state == "done":
         click.echo(f"{output} is complete for this grid; nothing to do")
         return
-    bar = None
-
-    def on_start(total, done):
-        nonlocal bar
-        bar = progress_bar(total=total, unit="node", desc=f"grid {kind}", initial=done)
-        if done:
-            click.echo(f"resuming: {done} of {total} nodes already done", err=True)
-
-    with make_executor(workers, scheduler) as ex:
-        try:
-            ds = build.run(ex, progress=lambda k: bar.update(k), on_start=on_start)
-        finally:
-            if bar is not None:
-                bar.close()
+    with make_executor(workers, scheduler) as ex, \
+            ResumableProgress("node", f"grid {kind}") as bar:
+        ds = build.run(ex, progress=bar.update, on_start=bar.on_start)
     click.echo(f"wrote {output}: {kind} {ds.sizes['omega']} x {spec.theta_points} nodes, "
                f"omega {spec.omega_min:g}..{spec.omega_max:g} n step {spec.omega_step:g}, "
                f"e={e}, sigma={sigma}, {ex.describe()}")

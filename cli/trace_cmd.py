@@ -14,7 +14,7 @@ from .common import (
     output_option,
     user_errors,
 )
-from .progress import progress_bar
+from .progress import ResumableProgress
 
 
 @click.command("trace")
@@ -42,21 +42,10 @@ def trace_cmd(body, e, sigma, theta0, omega0, orbits, checkpoint_every, tol, int
     check_output_folder(output)
     b, e, sigma = bodies.resolve(body, e, sigma)
     amap = AphelionMap(SpinModel(e, sigma), backend=integrator, tol=tol)
-    bar = None
-
-    def on_start(total, done):
-        nonlocal bar
-        bar = progress_bar(total=total, unit="orbit", desc="trace", initial=done)
-        if done:
-            click.echo(f"resuming: {done} of {total} orbits already done", err=True)
-
-    try:
+    with ResumableProgress("orbit", "trace") as bar:
         ds = run_trace(amap, theta0, omega0, orbits, output=output,
                        checkpoint_every=checkpoint_every, body=b.name if b else None,
-                       progress=lambda k: bar.update(k), on_start=on_start)
-    finally:
-        if bar is not None:
-            bar.close()
+                       progress=bar.update, on_start=bar.on_start)
     om = ds.omega.values
     click.echo(f"{orbits} orbits of {b.name if b else 'e=' + str(e)} (e={e}, sigma={sigma}) "
                f"with {amap.describe()}: omega from {om[0]:.3f} n to {om[-1]:.3f} n, "

@@ -10,7 +10,7 @@ import click
 from spinmodel import bodies
 
 from .common import check_output_folder, executor_options, model_options, output_option, user_errors
-from .progress import progress_bar
+from .progress import ResumableProgress
 
 KIND_OF = {"fast": "random-theta", "theta-star": "theta-star"}
 
@@ -94,21 +94,10 @@ def walk_cmd(body, e, sigma, method, surrogate, resolution, interpolation, chain
         fission_omega=b.fission_omega if b is not None else math.inf,
         detector=CaptureDetector(width=capture_width, delta=delta_n, n_stuck=n_stuck),
         interpolation=interpolation, body=b.name if b else "", tol=tol)
-    bar = None
-
-    def on_start(total, done):
-        nonlocal bar
-        bar = progress_bar(total=total, unit="chain", desc=f"walk {method}", initial=done)
-        if done:
-            click.echo(f"resuming: {done} of {total} chains already done", err=True)
-
-    with make_executor(workers, scheduler) as ex:
-        try:
-            ds = run_ensemble(spec, sur, ex, output=output, progress=lambda k: bar.update(k),
-                              on_start=on_start)
-        finally:
-            if bar is not None:
-                bar.close()
+    with make_executor(workers, scheduler) as ex, \
+            ResumableProgress("chain", f"walk {method}") as bar:
+        ds = run_ensemble(spec, sur, ex, output=output, progress=bar.update,
+                          on_start=bar.on_start)
     click.echo(format_summary(ds, b))
     click.echo(f"wrote {output}")
 

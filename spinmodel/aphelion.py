@@ -338,13 +338,7 @@ def run_trace(amap: AphelionMap, theta0: float, omega0: float, orbits: int, *,
                 "integrator": amap.describe(), "theta0": theta0, "omega0": omega0,
                 "orbits": orbits, "checkpoint_every": every, "body": body or ""}
         store = PartStore(output, spec)
-        old = store.existing_spec()
-        if old is not None and old != json_roundtrip(spec):
-            from .errors import StoreError
-
-            raise StoreError(f"{str(store.folder)!r} holds a partial trace with other settings; "
-                             "rerun that command to finish it, or remove the folder")
-        store.open()
+        store.resume("trace")
         for k in sorted(store.done(range(n_seg))):
             if k == len(segments):  # only a contiguous prefix is usable
                 segments[k] = store.load(k)
@@ -383,10 +377,3 @@ def run_trace(amap: AphelionMap, theta0: float, omega0: float, orbits: int, *,
         write_netcdf_atomic(ds, output)
         store.remove()
     return ds
-
-
-def json_roundtrip(obj):
-    """``obj`` as it reads back from JSON (for comparing with a stored spec)."""
-    import json
-
-    return json.loads(json.dumps(obj, sort_keys=True))

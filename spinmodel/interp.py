@@ -36,6 +36,15 @@ def _mirror(k, n):
     return k if k < n else period - k
 
 
+@nb.njit(cache=True, inline="always")
+def _bspline_weights(t):
+    """Uniform cubic B-spline weights of the four nodes i-1 .. i+2 at fraction t."""
+    s = 1 - t
+    t2 = t * t
+    t3 = t2 * t
+    return (s * s * s / 6, (3 * t3 - 6 * t2 + 4) / 6, (-3 * t3 + 3 * t2 + 3 * t + 1) / 6, t3 / 6)
+
+
 @nb.njit(cache=True)
 def interp2(table, omega0, d_omega, method, omega, phi):
     """Interpolate ``table[omega, phi]`` at one point; NaN outside the omega range."""
@@ -63,10 +72,8 @@ def interp2(table, omega0, d_omega, method, omega, phi):
     j = int(math.floor(v))
     tu = u - i
     tv = v - j
-    wu = ((1 - tu) ** 3 / 6, (3 * tu**3 - 6 * tu**2 + 4) / 6,
-          (-3 * tu**3 + 3 * tu**2 + 3 * tu + 1) / 6, tu**3 / 6)
-    wv = ((1 - tv) ** 3 / 6, (3 * tv**3 - 6 * tv**2 + 4) / 6,
-          (-3 * tv**3 + 3 * tv**2 + 3 * tv + 1) / 6, tv**3 / 6)
+    wu = _bspline_weights(tu)
+    wv = _bspline_weights(tv)
     total = 0.0
     for a in range(4):
         ia = _mirror(i - 1 + a, n_w)
@@ -183,20 +190,8 @@ def padded_eval(P, n_w, n_p, omega0, d_omega, method, omega, phi):
     if method == LINEAR:
         return ((1 - tu) * ((1 - tv) * P[i + 1, j + 1] + tv * P[i + 1, j + 2])
                 + tu * ((1 - tv) * P[i + 2, j + 1] + tv * P[i + 2, j + 2]))
-    su = 1 - tu
-    tu2 = tu * tu
-    tu3 = tu2 * tu
-    a0 = su * su * su / 6
-    a1 = (3 * tu3 - 6 * tu2 + 4) / 6
-    a2 = (-3 * tu3 + 3 * tu2 + 3 * tu + 1) / 6
-    a3 = tu3 / 6
-    sv = 1 - tv
-    tv2 = tv * tv
-    tv3 = tv2 * tv
-    b0 = sv * sv * sv / 6
-    b1 = (3 * tv3 - 6 * tv2 + 4) / 6
-    b2 = (-3 * tv3 + 3 * tv2 + 3 * tv + 1) / 6
-    b3 = tv3 / 6
+    a0, a1, a2, a3 = _bspline_weights(tu)
+    b0, b1, b2, b3 = _bspline_weights(tv)
     r0 = b0 * P[i, j] + b1 * P[i, j + 1] + b2 * P[i, j + 2] + b3 * P[i, j + 3]
     r1 = b0 * P[i + 1, j] + b1 * P[i + 1, j + 1] + b2 * P[i + 1, j + 2] + b3 * P[i + 1, j + 3]
     r2 = b0 * P[i + 2, j] + b1 * P[i + 2, j + 1] + b2 * P[i + 2, j + 2] + b3 * P[i + 2, j + 3]
@@ -230,16 +225,8 @@ def padded_eval_pair(P1, P2, n_w, n_p, omega0, d_omega, method, omega, phi):
                 + w11 * P1[i + 2, j + 2],
                 w00 * P2[i + 1, j + 1] + w01 * P2[i + 1, j + 2] + w10 * P2[i + 2, j + 1]
                 + w11 * P2[i + 2, j + 2])
-    su = 1 - tu
-    tu2 = tu * tu
-    tu3 = tu2 * tu
-    a = (su * su * su / 6, (3 * tu3 - 6 * tu2 + 4) / 6,
-         (-3 * tu3 + 3 * tu2 + 3 * tu + 1) / 6, tu3 / 6)
-    sv = 1 - tv
-    tv2 = tv * tv
-    tv3 = tv2 * tv
-    b = (sv * sv * sv / 6, (3 * tv3 - 6 * tv2 + 4) / 6,
-         (-3 * tv3 + 3 * tv2 + 3 * tv + 1) / 6, tv3 / 6)
+    a = _bspline_weights(tu)
+    b = _bspline_weights(tv)
     x = 0.0
     y = 0.0
     for p in range(4):

@@ -50,6 +50,14 @@ class PartStore:
             raise StoreError(f"{str(self.spec_file)!r} is corrupted; remove "
                              f"{str(self.folder)!r} to start afresh") from None
 
+    def resume(self, what: str = "run") -> None:
+        """Open the folder for this spec, refusing a partial ``what`` with other settings."""
+        old = self.existing_spec()
+        if old is not None and old != json.loads(json.dumps(self.spec, sort_keys=True)):
+            raise StoreError(f"{str(self.folder)!r} holds a partial {what} with other settings; "
+                             "rerun that command to finish it, or remove the folder")
+        self.open()
+
     def open(self) -> None:
         """Create the folder and its spec/meta files on a first start."""
         self.folder.mkdir(exist_ok=True)

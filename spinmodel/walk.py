@@ -522,11 +522,7 @@ def run_ensemble(spec: WalkSpec, surrogate=None, executor=None, *, output=None,
         sd["surrogate_checksum"] = surrogate.ds.attrs.get("checksum") if surrogate else ""
         sd["chunk_chains"] = per
         store = PartStore(output, sd)
-        old = store.existing_spec()
-        if old is not None and old != _jsonable(sd):
-            raise StoreError(f"{str(store.folder)!r} holds a partial run with other settings; "
-                             "rerun that command to finish it, or remove the folder")
-        store.open()
+        store.resume("walk")
         for k in store.done(keys):
             results[k] = store.load(k)
     if on_start is not None:
@@ -551,12 +547,6 @@ def run_ensemble(spec: WalkSpec, surrogate=None, executor=None, *, output=None,
         write_netcdf_atomic(ds, output)
         store.remove()
     return ds
-
-
-def _jsonable(d):
-    import json
-
-    return json.loads(json.dumps(d, sort_keys=True))
 
 
 def _hist_median(hist: np.ndarray, lo: float, width: float) -> np.ndarray:

@@ -1,0 +1,841 @@
+"""A theta-star surrogate whose map is area-preserving by construction.
+
+The interpolated theta-star map (`spinmodel.surrogate`, `spinmodel.area.theta_star_step`)
+is not area-preserving, and a small contraction near an elliptic point turns it into a
+spurious attractor. Here the one-orbit map is written as drift, kick, drift in
+``q = theta* = theta + pi omega``, and the kick comes from a generating function of the
+second kind ``F2(q, P) = q P + V(q, P)`` (``P = omega'``)::
+
+    omega  = omega' + V_q(q, omega')       (solved for omega' by Newton)
+    Q      = q + V_P(q, omega')
+    theta' = Q + pi omega'
+
+which is exactly area-preserving (det J = 1) for any smooth V. Compared with a store,
+``d_omega = omega' - omega = -V_q(theta*, omega')`` and ``d_phi = V_P(theta*, omega')``.
+
+V is a tensor-product cubic B-spline (periodic in q with period pi, uniform knots in P on
+the store's omega lattice), fitted by sparse linear least squares to both derivative
+conditions at the scattered points (theta*_j, omega'_ij = omega_i + d_omega_ij) of the
+store's nodes. The fit needs the twist condition d omega'/d omega > 0 at fixed theta*
+(otherwise no type-2 generating function exists); for 2006 HY51 at sigma = 0.2 it fails
+between ~0.2 n and ~190 n, and the default band starts above the highest failure.
+
+Functions and classes
+---------------------
+`fit_generating_function` (store -> dataset of kind "symplectic"), `open_symplectic`,
+`SymplecticSurrogate` (vectorised step, Jacobian, det J - 1, iteration), the numba kernels
+`symplectic_step` / `symplectic_derivatives`, and `accuracy_report` (one-step errors
+against the exact map and the plain bicubic theta-star surrogate, and cost per orbit).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numba as nb
+import numpy as np
+import xarray as xr
+
+from .errors import ParameterError, StoreError, check_count, check_real
+from .grid import content_checksum, spec_from_attrs
+from .interp import padded_eval_pair
+from .provenance import provenance
+
+KIND = "symplectic"
+LAYOUT_VERSION = 1
+#: Newton on omega': stop when the step is below NEWTON_RTOL max(1, |omega'|).
+NEWTON_RTOL = 4.0 * np.finfo(float).eps
+NEWTON_MAX_ITER = 30
+#: Least acceptable d omega'/d omega at fixed theta* over a band's nodes (twist condition).
+TWIST_MIN = 0.05
+#: Margin (units of n) kept above the highest twist failure by the default band.
+DEFAULT_MARGIN = 10.0
+
+
+# ----------------------------------------------------------------------------- numba kernels
+@nb.njit(cache=True, inline="always")
+def _weights(t):
+    s = 1.0 - t
+    t2 = t * t
+    t3 = t2 * t
+    w = (s * s * s / 6, (3 * t3 - 6 * t2 + 4) / 6, (-3 * t3 + 3 * t2 + 3 * t + 1) / 6, t3 / 6)
+    d = (-0.5 * s * s, 0.5 * (3 * t2 - 4 * t), 0.5 * (-3 * t2 + 2 * t + 1), 0.5 * t2)
+    dd = (s, 3 * t - 2, 1 - 3 * t, t)
+    return w, d, dd
+
+
+@nb.njit(cache=True, inline="always")
+def _locate(n_w, n_p, w0, dw, q, P):
+    u = (P - w0) / dw
+    i = int(math.floor(u))
+    if i > n_w - 1:
+        i = n_w - 1
+    elif i < 0:
+        i = 0
+    v = q * (n_p / math.pi)
+    j = int(v)
+    if j > n_p - 1:
+        j = n_p - 1
+    elif j < 0:
+        j = 0
+    return i, u - i, j, v - j
+
+
+@nb.njit(cache=True, inline="always")
+def _vq_vqp(C, n_w, n_p, w0, dw, q, P):
+    """V_q and V_qP at (q in [0, pi), P); outside [w0, w_last] the end cubic continues."""
+    i, tu, j, tv = _locate(n_w, n_p, w0, dw, q, P)
+    a, da, _ = _weights(tu)
+    _, db, _ = _weights(tv)
+    vq = 0.0
+    vqp = 0.0
+    for p in range(4):
+        r = db[0] * C[i + p, j] + db[1] * C[i + p, j + 1] + db[2] * C[i + p, j + 2] \
+            + db[3] * C[i + p, j + 3]
+        vq += a[p] * r
+        vqp += da[p] * r
+    hq = math.pi / n_p
+    return vq / hq, vqp / (hq * dw)
+
+
+@nb.njit(cache=True)
+def symplectic_derivatives(C, n_w, n_p, w0, dw, q, P):
+    """(V, V_q, V_P, V_qq, V_qP, V_PP) of the generating function at (q, P).
+
+    Parameters
+    ----------
+    C : ndarray, shape (n_w + 3, n_p + 3)
+        Padded B-spline coefficients (`SymplecticSurrogate.kernel_args`).
+    q : float
+        theta* in [0, pi), rad.
+    P : float
+        omega', units of n.
+    """
+    i, tu, j, tv = _locate(n_w, n_p, w0, dw, q, P)
+    a, da, dda = _weights(tu)
+    b, db, ddb = _weights(tv)
+    out = np.zeros(6)
+    for p in range(4):
+        r0 = 0.0
+        r1 = 0.0
+        r2 = 0.0
+        for k in range(4):
+            c = C[i + p, j + k]
+            r0 += b[k] * c
+            r1 += db[k] * c
+            r2 += ddb[k] * c
+        out[0] += a[p] * r0
+        out[1] += a[p] * r1
+        out[2] += da[p] * r0
+        out[3] += a[p] * r2
+        out[4] += da[p] * r1
+        out[5] += dda[p] * r0
+    hq = math.pi / n_p
+    out[1] /= hq
+    out[2] /= dw
+    out[3] /= hq * hq
+    out[4] /= hq * dw
+    out[5] /= dw * dw
+    return out
+
+
+@nb.njit(cache=True, inline="always")
+def _solve_p(C, n_w, n_p, w0, dw, q, omega):
+    """Newton for omega' in omega = omega' + V_q(q, omega'): (omega', converged)."""
+    P = omega
+    for _ in range(NEWTON_MAX_ITER):
+        vq, vqp = _vq_vqp(C, n_w, n_p, w0, dw, q, P)
+        g = 1.0 + vqp
+        if not g > 0.0:  # no twist: the generating function defines no map here
+            return P, False
+        step = (P + vq - omega) / g
+        P -= step
+        if abs(step) <= NEWTON_RTOL * max(1.0, abs(P)):
+            return P, True
+    return P, False
+
+
+@nb.njit(cache=True)
+def symplectic_step(C, n_w, n_p, w0, dw, theta, omega):
+    """One orbit of the symplectic surrogate map.
+
+    Parameters
+    ----------
+    C, n_w, n_p, w0, dw
+        `SymplecticSurrogate.kernel_args` (padded coefficients, knots ``w0 + k dw``,
+        k = 0..n_w-1, and n_p periodic knots over [0, pi)).
+    theta : float
+        Aphelion angle, rad (any real value).
+    omega : float
+        Aphelion spin, units of n.
+
+    Returns
+    -------
+    theta_out : float
+        theta' unwrapped (theta' ~ theta + 2 pi omega, as `spinmodel.fast.map_nodes`).
+    omega_out : float
+        omega', units of n.
+    ok : bool
+        False when Newton did not converge, the twist condition failed, or omega' is
+        outside [w0, w0 + (n_w - 1) dw] (then theta_out, omega_out are NaN).
+    """
+    qf = theta + math.pi * omega
+    q = qf - math.pi * math.floor(qf / math.pi)
+    if not (omega == omega) or not (q == q):
+        return np.nan, np.nan, False
+    P, conv = _solve_p(C, n_w, n_p, w0, dw, q, omega)
+    if not conv or not (P >= w0 and P <= w0 + (n_w - 1) * dw):
+        return np.nan, np.nan, False
+    i, tu, j, tv = _locate(n_w, n_p, w0, dw, q, P)
+    _, da, _ = _weights(tu)
+    b, _, _ = _weights(tv)
+    vp = 0.0
+    for p in range(4):
+        vp += da[p] * (b[0] * C[i + p, j] + b[1] * C[i + p, j + 1] + b[2] * C[i + p, j + 2]
+                       + b[3] * C[i + p, j + 3])
+    vp /= dw
+    # unreduced q keeps theta' on the exact map's branch (theta' ~ theta + 2 pi omega)
+    return qf + vp + math.pi * P, P, True
+
+
+@nb.njit(cache=True)
+def _step_many(C, n_w, n_p, w0, dw, theta, omega, t_out, w_out, ok):
+    for k in range(theta.size):
+        t_out[k], w_out[k], ok[k] = symplectic_step(C, n_w, n_p, w0, dw, theta[k], omega[k])
+
+
+@nb.njit(cache=True)
+def _jacobian_many(C, n_w, n_p, w0, dw, theta, omega, jac, dm1):
+    """Jacobian of the map (rows theta', omega'; columns theta, omega) and det J - 1."""
+    pi = math.pi
+    for k in range(theta.size):
+        qf = theta[k] + pi * omega[k]
+        q = qf - pi * math.floor(qf / pi)
+        P, conv = _solve_p(C, n_w, n_p, w0, dw, q, omega[k])
+        if not conv:
+            jac[k, :, :] = np.nan
+            dm1[k] = np.nan
+            continue
+        d = symplectic_derivatives(C, n_w, n_p, w0, dw, q, P)
+        vqq, vqp, vpp = d[3], d[4], d[5]
+        g = 1.0 + vqp
+        # kick (q, omega) -> (Q, P) by implicit differentiation of omega = P + V_q(q, P)
+        p_q = -vqq / g
+        p_w = 1.0 / g
+        q_q = g + vpp * p_q
+        q_w = vpp * p_w
+        # drifts: q = theta + pi omega;  theta' = Q + pi P
+        dP_dth = p_q
+        dP_dw = p_q * pi + p_w
+        dQ_dth = q_q
+        dQ_dw = q_q * pi + q_w
+        jac[k, 0, 0] = dQ_dth + pi * dP_dth
+        jac[k, 0, 1] = dQ_dw + pi * dP_dw
+        jac[k, 1, 0] = dP_dth
+        jac[k, 1, 1] = dP_dw
+        # det of the kick, without forming the 2x2 product: q_q p_w - q_w p_q - 1
+        # = (g + vpp p_q) / g - vpp p_q / g - 1, whose two vpp terms cancel exactly
+        dm1[k] = (q_q * p_w - q_w * p_q) - 1.0
+
+
+@nb.njit(cache=True)
+def _iterate(C, n_w, n_p, w0, dw, theta, omega, n, th_out, w_out):
+    th_out[0] = theta
+    w_out[0] = omega
+    for k in range(n):
+        theta, omega, ok = symplectic_step(C, n_w, n_p, w0, dw, theta, omega)
+        if not ok:
+            return k
+        theta = theta - 2 * math.pi * math.floor(theta / (2 * math.pi))
+        th_out[k + 1] = theta
+        w_out[k + 1] = omega
+    return n
+
+
+@nb.njit(cache=True)
+def _time_symplectic(C, n_w, n_p, w0, dw, theta, omega, reps):
+    acc = 0.0
+    for _ in range(reps):
+        for k in range(theta.size):
+            t1, w1, ok = symplectic_step(C, n_w, n_p, w0, dw, theta[k], omega[k])
+            acc += w1
+    return acc
+
+
+@nb.njit(cache=True)
+def _time_theta_star(P1, P2, n_w, n_p, w0, dw, theta, omega, reps):
+    acc = 0.0
+    for _ in range(reps):
+        for k in range(theta.size):
+            ts = theta[k] + math.pi * omega[k]
+            ts = ts - math.pi * math.floor(ts / math.pi)
+            d, dphi = padded_eval_pair(P1, P2, n_w, n_p, w0, dw, 1, omega[k], ts)
+            new = omega[k] + d
+            t1 = theta[k] + math.pi * (omega[k] + new) + dphi
+            acc += new + 1e-30 * t1
+    return acc
+
+
+# ----------------------------------------------------------------------------- B-spline basis
+def _basis(t: np.ndarray, order: int) -> np.ndarray:
+    """Cubic B-spline weights (order 0) or their first derivatives (order 1), shape (m, 4)."""
+    s = 1.0 - t
+    if order == 0:
+        return np.stack([s**3 / 6, (3 * t**3 - 6 * t**2 + 4) / 6,
+                         (-3 * t**3 + 3 * t**2 + 3 * t + 1) / 6, t**3 / 6], -1)
+    return np.stack([-0.5 * s**2, 0.5 * (3 * t**2 - 4 * t), 0.5 * (-3 * t**2 + 2 * t + 1),
+                     0.5 * t**2], -1)
+
+
+def _locate_np(n_w, n_p, w0, dw, q, P):
+    u = (P - w0) / dw
+    i = np.clip(np.floor(u).astype(np.int64), 0, n_w - 1)
+    v = q * (n_p / math.pi)
+    j = np.clip(v.astype(np.int64), 0, n_p - 1)
+    return i, u - i, j, v - j
+
+
+def pad_coefficients(coef: np.ndarray) -> np.ndarray:
+    """Coefficients (n_w + 3, n_p) padded to (n_w + 3, n_p + 3) by wrapping in theta*."""
+    n_p = coef.shape[1]
+    cols = np.arange(-1, n_p + 2) % n_p
+    return np.ascontiguousarray(coef[:, cols], dtype=np.float64)
+
+
+# ----------------------------------------------------------------------------- the fit
+@dataclass(frozen=True)
+class FitResult:
+    """Residuals of the generating-function fit at the store's scattered points.
+
+    d_omega in n, d_phi in rad; ``rms``/``max`` over every node used.
+    """
+
+    d_omega_rms: float
+    d_omega_max: float
+    d_phi_rms: float
+    d_phi_max: float
+    nodes: int
+    unknowns: int
+    seconds: float
+
+
+def twist_minimum(store_ds: xr.Dataset) -> np.ndarray:
+    """min over theta* of (omega'_{i+1} - omega'_i) / d omega between neighbouring rows.
+
+    Returns shape (n_omega - 1,): the twist d omega'/d omega at fixed theta* (finite
+    difference); a type-2 generating function exists only where it stays positive.
+    """
+    w = store_ds.omega.values
+    P = w[:, None] + store_ds.d_omega.values
+    return (np.diff(P, axis=0) / np.diff(w)[:, None]).min(axis=1)
+
+
+def default_band(store_ds: xr.Dataset, twist_min: float = TWIST_MIN,
+                 margin: float = DEFAULT_MARGIN) -> tuple[float, float]:
+    """The band above the store's highest twist failure (plus ``margin`` n), to its top."""
+    w = store_ds.omega.values
+    g = twist_minimum(store_ds)
+    bad = np.nonzero(g < twist_min)[0]
+    lo = float(w[0]) if bad.size == 0 else float(w[bad[-1] + 1]) + margin
+    if lo >= float(w[-1]):
+        raise ParameterError("the store's map violates the twist condition up to its top "
+                             f"omega={w[-1]:g} n; accepted: a store with a band where "
+                             f"d omega'/d omega > {twist_min:g} at fixed theta*")
+    return lo, float(w[-1])
+
+
+def trig_resample(values: np.ndarray, n_out: int) -> np.ndarray:
+    """Periodic samples (..., n_in) over [0, pi) resampled to n_out points by trigonometric
+    interpolation (the symmetric one: a Nyquist term, for even n_in, as a cosine)."""
+    values = np.asarray(values, float)
+    n_in = values.shape[-1]
+    if n_out == n_in:
+        return values.copy()
+    c = np.fft.rfft(values, axis=-1) / n_in
+    if n_in % 2 == 0:
+        c[..., -1] *= 0.5  # split the Nyquist term between +-n_in/2
+    k = np.arange(c.shape[-1])
+    q = np.arange(n_out) * (2 * math.pi / n_out)
+    basis = np.exp(1j * np.outer(k, q))
+    weight = np.where(k == 0, 1.0, 2.0)
+    return np.real((c * weight) @ basis)
+
+
+def _check_store(store_ds) -> xr.Dataset:
+    if not isinstance(store_ds, xr.Dataset):
+        raise ParameterError(f"store_ds={type(store_ds).__name__} is not a store; accepted: "
+                             "an xarray.Dataset of kind 'theta-star' (spinmodel.open_store)")
+    kind = store_ds.attrs.get("kind")
+    if kind != "theta-star":
+        raise ParameterError(f"store kind={kind!r} cannot be fitted; accepted: 'theta-star' "
+                             "(a deterministic map with d_omega and d_phi)")
+    return store_ds
+
+
+def fit_generating_function(store_ds: xr.Dataset, omega_min: float | None = None,
+                            omega_max: float | None = None, theta_points: int | None = None,
+                            *, upsample: int = 4, omega_step: float | None = None,
+                            weight_omega: float = math.pi,
+                            smoothing: float = 1e-10, twist_min: float = TWIST_MIN
+                            ) -> xr.Dataset:
+    """Fit the generating function V(theta*, omega') of a theta-star store.
+
+    Parameters
+    ----------
+    store_ds : xarray.Dataset
+        A 'theta-star' store (`spinmodel.open_store`).
+    omega_min, omega_max : float, optional
+        Band of the store's omega nodes used, units of n. Default: from above the store's
+        highest twist failure (`default_band`) to its top. A band where
+        d omega'/d omega at fixed theta* drops below ``twist_min`` is refused.
+    theta_points : int, optional
+        Periodic knots of V in theta* over [0, pi); default ``upsample`` times the store's
+        (theta_points - 1).
+    upsample : int
+        Default knot refinement in theta*. The store's columns are resampled onto the knots
+        by trigonometric interpolation (the updates are periodic and, where the store is
+        usable at all, spectrally resolved in theta*), so V_q, a quadratic spline in
+        theta*, is not limited by the store's angle spacing.
+    omega_step : float, optional
+        Knot spacing of V in omega', units of n; default the store's omega step. Knots lie
+        on the store's omega lattice.
+    weight_omega : float
+        Weight of the d_omega conditions (n) relative to the d_phi ones (rad); the default
+        pi converts an omega' error into the theta' error it causes at the next orbit.
+    smoothing : float
+        Weight, relative to the data's, of a second-difference penalty on the coefficients
+        (both directions); it fixes V's additive constant and steadies the band's edges.
+    twist_min : float
+        Least accepted d omega'/d omega at fixed theta* in the band.
+
+    Returns
+    -------
+    xarray.Dataset
+        kind "symplectic": ``V_coef`` on (omega_prime, theta_star), the padded-free
+        B-spline coefficients; attrs carry the model, the source store's checksum, the
+        knot grid, the valid omega' range and the fit residuals.
+
+    Notes
+    -----
+    Unknowns c_kl: V(q, P) = sum_kl c_kl B((P - w0)/dw - k + 1) B(q/h - l + 1) with B the
+    uniform cubic B-spline and l periodic mod n_p. Conditions at every store node
+    (omega_i, theta*_j) with P = omega_i + d_omega_ij inside the knot range:
+    ``weight_omega V_q(theta*_j, P) = -weight_omega d_omega_ij`` and
+    ``V_P(theta*_j, P) = d_phi_ij``. The normal equations (banded, SPD with the penalty)
+    are solved by a sparse direct factorisation.
+    """
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
+
+    t_start = time.perf_counter()
+    ds = _check_store(store_ds)
+    spec = spec_from_attrs(ds.attrs)
+    w_all = ds.omega.values
+    if omega_min is None or omega_max is None:
+        lo_d, hi_d = default_band(ds, twist_min)
+        omega_min = lo_d if omega_min is None else omega_min
+        omega_max = hi_d if omega_max is None else omega_max
+    lo_s, hi_s = float(w_all[0]), float(w_all[-1])
+    omega_min = check_real("omega_min", omega_min, lo=lo_s, hi=hi_s, lo_open=False,
+                           hi_open=False)
+    omega_max = check_real("omega_max", omega_max, lo=lo_s, hi=hi_s, lo_open=False,
+                           hi_open=False)
+    if omega_max <= omega_min:
+        raise ParameterError(f"omega_max={omega_max!r} must exceed omega_min={omega_min!r}")
+    n_store = spec.theta_points - 1
+    upsample = check_count("upsample", upsample, minimum=1)
+    n_q = (upsample * n_store if theta_points is None
+           else check_count("theta_points", theta_points, minimum=4))
+    step = spec.omega_step if omega_step is None else check_real("omega_step", omega_step,
+                                                                 lo=0.0)
+    k_step = step / spec.omega_step
+    if abs(k_step - round(k_step)) > 1e-9:
+        raise ParameterError(f"omega_step={omega_step!r} is not a multiple of the store's step "
+                             f"{spec.omega_step!r}; accepted: a multiple of it")
+    weight_omega = check_real("weight_omega", weight_omega, lo=0.0)
+    smoothing = check_real("smoothing", smoothing, lo=0.0, lo_open=False)
+    twist_min = check_real("twist_min", twist_min, lo=0.0)
+
+    rows = (w_all >= omega_min - 1e-9) & (w_all <= omega_max + 1e-9)
+    if rows.sum() < 8:
+        raise ParameterError(f"band [{omega_min:g}, {omega_max:g}] n holds {rows.sum()} store "
+                             "rows; accepted: at least 8")
+    w = w_all[rows]
+    q_nodes = np.arange(n_q) * math.pi / n_q
+    D = trig_resample(ds.d_omega.values[rows][:, :-1], n_q)
+    F = trig_resample(ds.d_phi.values[rows][:, :-1], n_q)
+    P = w[:, None] + D
+    g = (np.diff(P, axis=0) / np.diff(w)[:, None]).min(axis=1)
+    if g.min() < twist_min:
+        badw = w[:-1][g < twist_min]
+        raise ParameterError(
+            f"band [{omega_min:g}, {omega_max:g}] n violates the twist condition: "
+            f"d omega'/d omega at fixed theta* falls to {g.min():.3g} for omega in "
+            f"[{badw.min():g}, {badw.max():g}] n, so no type-2 generating function exists "
+            f"there; accepted: a band where it stays > {twist_min:g} (default band: "
+            f"omega_min={default_band(ds, twist_min)[0]:g})")
+
+    # knots on the store's lattice, inside the omega' range covered at every theta*
+    P_lo = P.min(axis=0).max()
+    P_hi = P.max(axis=0).min()
+    w0 = lo_s + math.ceil((P_lo - lo_s) / step - 1e-9) * step
+    n_w = int(math.floor((P_hi - w0) / step + 1e-9)) + 1
+    if n_w < 4:
+        raise ParameterError(f"band [{omega_min:g}, {omega_max:g}] n is too narrow for "
+                             "omega_step; accepted: a band of at least 4 knots of omega'")
+    w_last = w0 + (n_w - 1) * step
+    use = (P >= w0) & (P <= w_last)
+    Pu = P[use]
+    qu = np.broadcast_to(q_nodes, P.shape)[use]
+    Du = D[use]
+    Fu = F[use]
+    m = Pu.size
+
+    n_rows = n_w + 3
+    n_unk = n_rows * n_q
+    i, tu, j, tv = _locate_np(n_w, n_q, w0, step, qu, Pu)
+    hq = math.pi / n_q
+    a, da = _basis(tu, 0), _basis(tu, 1) / step
+    b, db = _basis(tv, 0), _basis(tv, 1) / hq
+    ridx = (i[:, None] + np.arange(4))[:, :, None]
+    cidx = ((j[:, None] + np.arange(4) - 1) % n_q)[:, None, :]
+    cols = (ridx * n_q + cidx).reshape(m, 16)
+    val_q = (a[:, :, None] * db[:, None, :]).reshape(m, 16) * weight_omega
+    val_p = (da[:, :, None] * b[:, None, :]).reshape(m, 16)
+    rr = np.repeat(np.arange(2 * m), 16)
+    A = sp.csr_matrix((np.concatenate([val_q.ravel(), val_p.ravel()]),
+                       (rr, np.concatenate([cols.ravel(), cols.ravel()]))),
+                      shape=(2 * m, n_unk))
+    rhs = np.concatenate([-weight_omega * Du, Fu])
+    N = (A.T @ A).tocsc()
+    scale = N.diagonal().mean()
+    # second differences of the coefficients along omega' and theta* (periodic)
+    eye_q = sp.identity(n_q, format="csr")
+    d2w = sp.diags([1.0, -2.0, 1.0], [0, 1, 2], shape=(n_rows - 2, n_rows))
+    d2q = sp.diags([1.0, -2.0, 1.0], [-1, 0, 1], shape=(n_q, n_q), format="lil")
+    d2q[0, n_q - 1] = 1.0
+    d2q[n_q - 1, 0] = 1.0
+    R = sp.vstack([sp.kron(d2w, eye_q), sp.kron(sp.identity(n_rows), d2q.tocsr())])
+    # pin V's additive constant (the data see only its derivatives)
+    pin = sp.csr_matrix(([1.0], ([0], [0])), shape=(n_unk, n_unk))
+    N = (N + smoothing * scale * (R.T @ R) + scale * pin).tocsc()
+    coef = spla.spsolve(N, A.T @ rhs, permc_spec="MMD_AT_PLUS_A").reshape(n_rows, n_q)
+    coef -= coef.mean()
+
+    # residuals at the data
+    C = pad_coefficients(coef)
+    Cg = C[ridx[:, :, 0][:, :, None], (j[:, None] + np.arange(4))[:, None, :]]
+    vq = np.einsum("ma,mb,mab->m", a, db, Cg)
+    vp = np.einsum("ma,mb,mab->m", da, b, Cg)
+    r_w = -vq - Du
+    r_p = vp - Fu
+    fit = FitResult(float(np.sqrt(np.mean(r_w**2))), float(np.abs(r_w).max()),
+                    float(np.sqrt(np.mean(r_p**2))), float(np.abs(r_p).max()), int(m),
+                    int(n_unk), time.perf_counter() - t_start)
+    return make_symplectic_dataset(
+        coef, w0=w0, dw=step, n_w=n_w, e=spec.e, sigma=spec.sigma, body=spec.body,
+        source_checksum=ds.attrs.get("checksum", ""), source_spec=spec.to_json(),
+        band=(float(w[0]), float(w[-1])), fit=fit, weight_omega=weight_omega,
+        smoothing=smoothing)
+
+
+def make_symplectic_dataset(coef: np.ndarray, *, w0: float, dw: float, n_w: int, e: float,
+                            sigma: float, body: str = "", source_checksum: str = "",
+                            source_spec: str = "", band: tuple[float, float] | None = None,
+                            fit: FitResult | None = None, weight_omega: float = math.pi,
+                            smoothing: float = 0.0) -> xr.Dataset:
+    """The self-describing dataset of a fitted generating function (kind "symplectic").
+
+    Parameters
+    ----------
+    coef : ndarray, shape (n_w + 3, n_p)
+        B-spline coefficients; row r is centred on knot omega' = w0 + (r - 1) dw, column l on
+        theta* = l pi / n_p.
+    w0, dw, n_w : float, float, int
+        The valid omega' range is [w0, w0 + (n_w - 1) dw], units of n.
+    """
+    coef = np.ascontiguousarray(coef, dtype=np.float64)
+    n_p = coef.shape[1]
+    if coef.shape[0] != n_w + 3:
+        raise ParameterError(f"coef has {coef.shape[0]} rows; accepted: n_w + 3 = {n_w + 3}")
+    ds = xr.Dataset(
+        {"V_coef": (("omega_prime", "theta_star"), coef, {
+            "units": "rad n",
+            "long_name": "cubic B-spline coefficients of the generating function V(theta*, "
+                         "omega') (F2 = theta* omega' + V); d_omega = -dV/dtheta*, "
+                         "d_phi = dV/domega'"})},
+        coords={
+            "omega_prime": ("omega_prime", w0 + dw * (np.arange(n_w + 3) - 1.0), {
+                "units": "n", "long_name": "B-spline knot in the new aphelion spin omega'"}),
+            "theta_star": ("theta_star", np.arange(n_p) * math.pi / n_p, {
+                "units": "rad", "long_name": "periodic B-spline knot in theta* = theta_ap + "
+                                             "pi omega (period pi)"}),
+        },
+    )
+    fit_attrs = {} if fit is None else {f"fit_{k}": v for k, v in asdict(fit).items()}
+    attrs = provenance(
+        kind=KIND, body=body or None, e=float(e), sigma=float(sigma),
+        source_checksum=source_checksum or None, source_grid_spec=source_spec or None,
+        omega_prime_min=float(w0), omega_prime_step=float(dw), omega_prime_points=int(n_w),
+        omega_prime_max=float(w0 + (n_w - 1) * dw), theta_points=int(n_p),
+        band_omega_min=None if band is None else band[0],
+        band_omega_max=None if band is None else band[1],
+        weight_omega=float(weight_omega), smoothing=float(smoothing),
+        layout_version=LAYOUT_VERSION, **fit_attrs)
+    attrs["checksum"] = content_checksum(ds)
+    ds.attrs = attrs
+    return ds
+
+
+def write_symplectic(ds: xr.Dataset, path) -> Path:
+    """Write a symplectic surrogate atomically (netCDF4)."""
+    from .io import write_netcdf_atomic
+
+    return write_netcdf_atomic(ds, path)
+
+
+def open_symplectic(path, *, e: float | None = None, sigma: float | None = None) -> xr.Dataset:
+    """Open and check a symplectic surrogate file (kind, variable, checksum, model)."""
+    from .io import open_checked
+
+    ds = open_checked(path, required=("V_coef",))
+    where = repr(str(path))
+    if ds.attrs.get("kind") != KIND:
+        raise StoreError(f"{where} is a {ds.attrs.get('kind')!r} file; accepted: a "
+                         f"{KIND!r} surrogate (fit_generating_function)")
+    if ds.attrs.get("checksum") != content_checksum(ds):
+        raise StoreError(f"{where}: content checksum does not match (file altered or corrupted)")
+    for name, want in (("e", e), ("sigma", sigma)):
+        if want is not None and not math.isclose(float(ds.attrs[name]), want, rel_tol=1e-12):
+            raise StoreError(f"{where} was built for {name}={ds.attrs[name]!r}, not the "
+                             f"requested {name}={want!r}")
+    return ds
+
+
+# ----------------------------------------------------------------------------- the surrogate
+class SymplecticSurrogate:
+    """The area-preserving surrogate map of a fitted generating function.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset or path
+        Output of `fit_generating_function` (or a file written from it).
+    """
+
+    def __init__(self, ds) -> None:
+        if not isinstance(ds, xr.Dataset):
+            ds = open_symplectic(Path(ds))
+        if ds.attrs.get("kind") != KIND or "V_coef" not in ds:
+            raise ParameterError(f"dataset kind={ds.attrs.get('kind')!r} is not a symplectic "
+                                 "surrogate; accepted: the output of fit_generating_function")
+        self.ds = ds
+        a = ds.attrs
+        self.n_w = int(a["omega_prime_points"])
+        self.dw = float(a["omega_prime_step"])
+        self.w0 = float(a["omega_prime_min"])
+        coef = ds.V_coef.values
+        self.n_p = coef.shape[1]
+        self.C = pad_coefficients(coef)
+
+    @property
+    def e(self) -> float:
+        return float(self.ds.attrs["e"])
+
+    @property
+    def sigma(self) -> float:
+        return float(self.ds.attrs["sigma"])
+
+    @property
+    def omega_min(self) -> float:
+        """Lowest valid omega' (and, in practice, omega), units of n."""
+        return self.w0
+
+    @property
+    def omega_max(self) -> float:
+        return self.w0 + (self.n_w - 1) * self.dw
+
+    def kernel_args(self) -> tuple:
+        """(C, n_w, n_p, w0, dw): the arguments `symplectic_step` takes before (theta, omega)."""
+        return self.C, self.n_w, self.n_p, self.w0, self.dw
+
+    def _inputs(self, theta, omega):
+        theta, omega = np.broadcast_arrays(np.asarray(theta, float), np.asarray(omega, float))
+        if not (np.all(np.isfinite(theta)) and np.all(np.isfinite(omega))):
+            raise ParameterError("theta and omega must be finite; accepted: finite numbers "
+                                 "(rad, units of n)")
+        return theta, omega
+
+    def step(self, theta, omega, *, raise_outside: bool = True):
+        """One orbit: (theta', omega', ok); theta' unwrapped (~ theta + 2 pi omega).
+
+        Parameters
+        ----------
+        theta : array_like
+            Aphelion angle, rad.
+        omega : array_like
+            Aphelion spin, units of n.
+        raise_outside : bool
+            Raise `ParameterError` when a step fails (omega' outside
+            [omega_min, omega_max] or no convergence); otherwise return NaN with ok False.
+        """
+        theta, omega = self._inputs(theta, omega)
+        shape = theta.shape
+        th = np.ascontiguousarray(theta.ravel())
+        w = np.ascontiguousarray(omega.ravel())
+        t1, w1, ok = np.empty_like(th), np.empty_like(w), np.empty(th.size, np.bool_)
+        _step_many(*self.kernel_args(), th, w, t1, w1, ok)
+        if raise_outside and not ok.all():
+            k = int(np.nonzero(~ok)[0][0])
+            raise ParameterError(f"step from theta={th[k]!r}, omega={w[k]!r} leaves the "
+                                 f"symplectic surrogate; accepted: omega' in "
+                                 f"[{self.omega_min:g}, {self.omega_max:g}] n")
+        return t1.reshape(shape), w1.reshape(shape), ok.reshape(shape)
+
+    def jacobian(self, theta, omega):
+        """Exact Jacobian of the map: (jac (..., 2, 2) rows (theta', omega'), det J - 1).
+
+        Notes
+        -----
+        From omega = P + V_q(q, P): dP = (domega - V_qq dq) / (1 + V_qP); then
+        dQ = (1 + V_qP) dq + V_PP dP, with q = theta + pi omega and theta' = Q + pi P.
+        det J - 1 is that of the kick, evaluated from its entries (the drifts have det 1).
+        """
+        theta, omega = self._inputs(theta, omega)
+        shape = theta.shape
+        th = np.ascontiguousarray(theta.ravel())
+        w = np.ascontiguousarray(omega.ravel())
+        jac = np.empty((th.size, 2, 2))
+        dm1 = np.empty(th.size)
+        _jacobian_many(*self.kernel_args(), th, w, jac, dm1)
+        return jac.reshape(shape + (2, 2)), dm1.reshape(shape)
+
+    def det_minus_1(self, theta, omega):
+        """det J - 1 of the map at (theta, omega) (rad, n); zero to rounding by construction."""
+        return self.jacobian(theta, omega)[1]
+
+    def derivatives(self, theta_star, omega_prime) -> np.ndarray:
+        """(V, V_q, V_P, V_qq, V_qP, V_PP) at (theta*, omega'), shape (..., 6)."""
+        q, P = np.broadcast_arrays(np.asarray(theta_star, float) % math.pi,
+                                   np.asarray(omega_prime, float))
+        out = np.array([symplectic_derivatives(*self.kernel_args(), float(a), float(b))
+                        for a, b in zip(q.ravel(), P.ravel())])
+        return out.reshape(q.shape + (6,))
+
+    def iterate(self, theta0: float, omega0: float, n_orbits: int):
+        """n_orbits steps from (theta0, omega0): arrays theta (mod 2 pi), omega, stopping
+        early (shorter arrays) when a step leaves the surrogate."""
+        n = check_count("n_orbits", n_orbits, minimum=1)
+        th = np.empty(n + 1)
+        w = np.empty(n + 1)
+        done = _iterate(*self.kernel_args(), check_real("theta0", theta0),
+                        check_real("omega0", omega0), n, th, w)
+        return th[:done + 1], w[:done + 1]
+
+
+# ----------------------------------------------------------------------------- accuracy
+def _wrap_pi(x):
+    """x reduced to [-pi/2, pi/2): angle errors modulo the body's half-turn symmetry."""
+    return (x + math.pi / 2) % math.pi - math.pi / 2
+
+
+def _stats(x) -> dict:
+    x = np.abs(np.asarray(x, float))
+    return {"max": float(x.max()), "p99": float(np.percentile(x, 99)),
+            "median": float(np.median(x))}
+
+
+def accuracy_report(sym: SymplecticSurrogate, store_ds: xr.Dataset, *, omega_min=None,
+                    omega_max=None, points: int = 2000, seed: int = 0, tol: float = 1e-10,
+                    timing_points: int = 20000, timing_reps: int = 20) -> dict:
+    """One-step errors against the exact map, beside the bicubic theta-star surrogate.
+
+    Parameters
+    ----------
+    sym : SymplecticSurrogate
+    store_ds : xarray.Dataset
+        The theta-star store it was fitted to (the bicubic comparison).
+    omega_min, omega_max : float, optional
+        Band of random start spins, units of n; default the surrogate's valid range less
+        2 n at each end.
+    points : int
+        Random off-node starts: theta_ap uniform in [0, 2 pi), omega uniform in the band.
+
+    Returns
+    -------
+    dict
+        ``symplectic`` and ``bicubic``: max/p99/median of |omega' error| (n) and of
+        |theta' error| modulo pi (rad), plus |det J - 1|; ``cost``: seconds per orbit of
+        each compiled step and their ratio; the band, points and seed.
+    """
+    from . import fast
+    from .area import surrogate_det_minus_1, theta_star_step
+    from .interp import pad_table
+    from .surrogate import Surrogate
+
+    points = check_count("points", points, minimum=10)
+    lo = sym.omega_min + 2.0 if omega_min is None else check_real("omega_min", omega_min)
+    hi = sym.omega_max - 2.0 if omega_max is None else check_real("omega_max", omega_max)
+    if not sym.omega_min <= lo < hi <= sym.omega_max:
+        raise ParameterError(f"band [{lo:g}, {hi:g}] n; accepted: within the surrogate's "
+                             f"[{sym.omega_min:g}, {sym.omega_max:g}] n")
+    rng = np.random.default_rng(seed)
+    th = rng.uniform(0, 2 * math.pi, points)
+    w = rng.uniform(lo, hi, points)
+    t_ex, w_ex, _ = fast.map_nodes(th, w, sym.e, sym.sigma, tol=tol)
+    t_s, w_s, ok = sym.step(th, w, raise_outside=False)
+    sur = Surrogate(store_ds)
+    t_b, w_b = theta_star_step(sur, th, w)
+    dm1_s = sym.det_minus_1(th, w)
+    dm1_b = surrogate_det_minus_1(sur, th, w)
+    rep = {
+        "band": (lo, hi), "points": points, "seed": seed, "failed_steps": int((~ok).sum()),
+        "symplectic": {"omega": _stats((w_s - w_ex)[ok]),
+                       "theta_mod_pi": _stats(_wrap_pi(t_s - t_ex)[ok]),
+                       "det_minus_1": _stats(dm1_s[ok])},
+        "bicubic": {"omega": _stats(w_b - w_ex), "theta_mod_pi": _stats(_wrap_pi(t_b - t_ex)),
+                    "det_minus_1": _stats(dm1_b)},
+    }
+    # cost: the same random states, many passes, both compiled steps
+    tp = rng.uniform(0, 2 * math.pi, timing_points)
+    wp = rng.uniform(lo, hi, timing_points)
+    P1 = pad_table(sur.tables["d_omega"])
+    P2 = pad_table(sur.tables["d_phi"])
+    nw, npp = sur.tables["d_omega"].shape
+    args_b = (P1, P2, nw, npp, sur.omega0, sur.d_omega_step)
+    _time_symplectic(*sym.kernel_args(), tp[:10], wp[:10], 1)
+    _time_theta_star(*args_b, tp[:10], wp[:10], 1)
+    t0 = time.perf_counter()
+    _time_symplectic(*sym.kernel_args(), tp, wp, timing_reps)
+    t_sym = (time.perf_counter() - t0) / (timing_points * timing_reps)
+    t0 = time.perf_counter()
+    _time_theta_star(*args_b, tp, wp, timing_reps)
+    t_ts = (time.perf_counter() - t0) / (timing_points * timing_reps)
+    rep["cost"] = {"symplectic_s_per_orbit": t_sym, "theta_star_s_per_orbit": t_ts,
+                   "ratio": t_sym / t_ts}
+    return rep
+
+
+def format_report(rep: dict) -> str:
+    """The accuracy report as a short plain-text table."""
+    lines = [f"band {rep['band'][0]:g}..{rep['band'][1]:g} n, {rep['points']} random starts "
+             f"(seed {rep['seed']}), failed symplectic steps: {rep['failed_steps']}",
+             f"{'':12s}{'quantity':>16s}{'max':>11s}{'p99':>11s}{'median':>11s}"]
+    for name in ("symplectic", "bicubic"):
+        for q, label in (("omega", "|omega' err| n"), ("theta_mod_pi", "|theta' err| rad"),
+                         ("det_minus_1", "|det J - 1|")):
+            s = rep[name][q]
+            lines.append(f"{name:12s}{label:>16s}{s['max']:11.3e}{s['p99']:11.3e}"
+                         f"{s['median']:11.3e}")
+    c = rep["cost"]
+    lines.append(f"cost per orbit: symplectic {c['symplectic_s_per_orbit'] * 1e9:.1f} ns, "
+                 f"theta-star bicubic {c['theta_star_s_per_orbit'] * 1e9:.1f} ns "
+                 f"(ratio {c['ratio']:.2f})")
+    return "\n".join(lines)
+
+
+def report_json(rep: dict) -> str:
+    return json.dumps(rep, indent=1)
