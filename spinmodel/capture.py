@@ -44,7 +44,7 @@ def state_at(spec: WalkSpec, surrogate, chain: int, orbit: int) -> tuple[float, 
 
 def exact_verdict(walk: xr.Dataset, spec: WalkSpec, surrogate, *, leads=(1000, 20_000),
                   orbits: int = 200_000, stick_min: int = 1000, executor=None,
-                  max_chains: int | None = None) -> xr.Dataset:
+                  max_chains: int | None = None, chains=None) -> xr.Dataset:
     """Exact runs from states ``lead`` orbits before each surrogate capture.
 
     Parameters
@@ -61,6 +61,10 @@ def exact_verdict(walk: xr.Dataset, spec: WalkSpec, surrogate, *, leads=(1000, 2
         Exact orbits per run.
     stick_min : int
         Orbits within the band around the surrogate's resonance spin that count as sticking.
+    max_chains : int, optional
+        Check only the first so many captured chains.
+    chains : sequence of int, optional
+        Check these captured chains (indices along ``chain``) instead.
 
     Returns
     -------
@@ -69,6 +73,11 @@ def exact_verdict(walk: xr.Dataset, spec: WalkSpec, surrogate, *, leads=(1000, 2
     the exact run's own detector result.
     """
     captured = np.flatnonzero(walk.captured.values.astype(bool))
+    if chains is not None:
+        chains = np.asarray(chains, dtype=int)
+        if not np.all(walk.captured.values[chains].astype(bool)):
+            raise ParameterError("chains must all be captured ones")
+        captured = chains
     if max_chains is not None:
         captured = captured[:max_chains]
     if captured.size == 0:

@@ -365,6 +365,119 @@ def trig_resample(values: np.ndarray, n_out: int) -> np.ndarray:
     return np.real((c * weight) @ basis)
 
 
+def _solve_window(i, j, a, da, b, db, D, F, n_rows, n_q, weight_omega, smoothing):
+    """Least-squares coefficients (n_rows, n_q) from data whose stencils start at rows i."""
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
+
+    m = i.size
+    n_unk = n_rows * n_q
+    ridx = (i[:, None] + np.arange(4))[:, :, None]
+    cidx = ((j[:, None] + np.arange(4) - 1) % n_q)[:, None, :]
+    cols = (ridx * n_q + cidx).reshape(m, 16)
+    val_q = (a[:, :, None] * db[:, None, :]).reshape(m, 16) * weight_omega
+    val_p = (da[:, :, None] * b[:, None, :]).reshape(m, 16)
+    rr = np.repeat(np.arange(2 * m), 16)
+    A = sp.csr_matrix((np.concatenate([val_q.ravel(), val_p.ravel()]),
+                       (rr, np.concatenate([cols.ravel(), cols.ravel()]))),
+                      shape=(2 * m, n_unk))
+    rhs = np.concatenate([-weight_omega * D, F])
+    N = (A.T @ A).tocsc()
+    scale = N.diagonal().mean()
+    # second differences of the coefficients along omega' and theta* (periodic)
+    eye_q = sp.identity(n_q, format="csr")
+    d2w = sp.diags([1.0, -2.0, 1.0], [0, 1, 2], shape=(n_rows - 2, n_rows))
+    d2q = sp.diags([1.0, -2.0, 1.0], [-1, 0, 1], shape=(n_q, n_q), format="lil")
+    d2q[0, n_q - 1] = 1.0
+    d2q[n_q - 1, 0] = 1.0
+    R = sp.vstack([sp.kron(d2w, eye_q), sp.kron(sp.identity(n_rows), d2q.tocsr())])
+    # pin V's additive constant (the data see only its derivatives)
+    pin = sp.csr_matrix(([1.0], ([0], [0])), shape=(n_unk, n_unk))
+    N = (N + smoothing * scale * (R.T @ R) + scale * pin).tocsc()
+    return spla.spsolve(N, A.T @ rhs, permc_spec="MMD_AT_PLUS_A").reshape(n_rows, n_q)
+
+
+def _solve_windows(i, j, a, da, b, db, D, F, n_rows, n_q, weight_omega, smoothing,
+                   window_rows):
+    """Coefficients from overlapping windows of coefficient rows, stitched.
+
+    Each window solves for rows [r0, r1) from the data whose 4 x 4 stencil lies inside it;
+    V is fixed by its derivatives only up to a constant, so a window's rows are shifted by
+    the mean difference from the previous window over their overlap before its interior
+    is kept (any coefficients give an area-preserving map; the splice only costs accuracy
+    at the level of the fit's noise).
+    """
+    if n_rows <= window_rows:
+        c = _solve_window(i, j, a, da, b, db, D, F, n_rows, n_q, weight_omega, smoothing)
+        return c - c.mean()
+    overlap = window_rows // 4
+    coef = np.empty((n_rows, n_q))
+    r0 = 0
+    filled = 0  # rows [0, filled) hold values; the last `overlap` of them may be blended
+    while filled < n_rows:
+        r1 = min(n_rows, r0 + window_rows)
+        sel = (i >= r0) & (i + 3 < r1)
+        c = _solve_window(i[sel] - r0, j[sel], a[sel], da[sel], b[sel], db[sel], D[sel],
+                          F[sel], r1 - r0, n_q, weight_omega, smoothing)
+        if r0 > 0:
+            # align V's constant, then blend linearly across the middle half of the overlap
+            # (a window's edge rows are poorly determined and get no weight)
+            ov = slice(r0, filled)
+            c += np.mean(coef[ov] - c[:filled - r0])
+            x = (np.arange(filled - r0) + 0.5) / (filled - r0)
+            s = np.clip(2.0 * x - 0.5, 0.0, 1.0)[:, None]  # outer quarters: one window only
+            coef[ov] = (1 - s) * coef[ov] + s * c[:filled - r0]
+        coef[filled:r1] = c[filled - r0:]
+        filled = r1
+        r0 = r1 - overlap
+    return coef - coef.mean()
+
+
+def zero_flux(store_ds: xr.Dataset, omega_min: float | None = None,
+              omega_max: float | None = None) -> xr.Dataset:
+    """The zero-flux check: the theta*-mean of d_omega at fixed omega' (and at fixed omega).
+
+    An exact symplectic map of the cylinder carries no net flux, so for the kick
+    (theta*, omega) -> (Q, omega') the mean over theta* of d_omega at fixed omega' vanishes
+    (it is -mean V_q, and V is periodic). At fixed omega it need not (second order).
+
+    Returns a dataset on omega_prime (the store's lattice inside the band's covered range):
+    ``flux_fixed_omega_prime``, ``flux_fixed_omega`` (same lattice, read as omega) and
+    ``amplitude`` = max |d_omega| over theta* there, all in n.
+    """
+    from scipy.interpolate import CubicSpline
+
+    ds = _check_store(store_ds)
+    if omega_min is None or omega_max is None:
+        lo_d, hi_d = default_band(ds)
+        omega_min = lo_d if omega_min is None else omega_min
+        omega_max = hi_d if omega_max is None else omega_max
+    w_all = ds.omega.values
+    rows = (w_all >= omega_min - 1e-9) & (w_all <= omega_max + 1e-9)
+    w = w_all[rows]
+    D = ds.d_omega.values[rows][:, :-1]
+    P = w[:, None] + D
+    if (np.diff(P, axis=0) <= 0).any():
+        raise ParameterError(f"band [{omega_min:g}, {omega_max:g}] n violates the twist "
+                             "condition (omega' not increasing with omega at fixed theta*); "
+                             "accepted: a band where it increases (see default_band)")
+    grid = w[(w >= P.min(axis=0).max()) & (w <= P.max(axis=0).min())]
+    Dp = np.stack([CubicSpline(P[:, k], D[:, k])(grid) for k in range(D.shape[1])], -1)
+    Dw = D[np.searchsorted(w, grid)] if grid.size else D[:0]
+    attrs = {"units": "n"}
+    return xr.Dataset(
+        {"flux_fixed_omega_prime": ("omega_prime", Dp.mean(-1), {
+            **attrs, "long_name": "theta*-mean of d_omega at fixed omega' (zero for an exact "
+                                  "symplectic map)"}),
+         "flux_fixed_omega": ("omega_prime", Dw.mean(-1), {
+             **attrs, "long_name": "theta*-mean of d_omega at fixed omega (same lattice)"}),
+         "amplitude": ("omega_prime", np.abs(Dp).max(-1), {
+             **attrs, "long_name": "max over theta* of |d_omega| at fixed omega'"})},
+        coords={"omega_prime": ("omega_prime", grid, {"units": "n",
+                                                      "long_name": "new aphelion spin"})},
+        attrs={"source_checksum": ds.attrs.get("checksum", "")})
+
+
 def _check_store(store_ds) -> xr.Dataset:
     if not isinstance(store_ds, xr.Dataset):
         raise ParameterError(f"store_ds={type(store_ds).__name__} is not a store; accepted: "
@@ -380,8 +493,8 @@ def fit_generating_function(store_ds: xr.Dataset, omega_min: float | None = None
                             omega_max: float | None = None, theta_points: int | None = None,
                             *, upsample: int = 4, omega_step: float | None = None,
                             weight_omega: float = math.pi,
-                            smoothing: float = 1e-10, twist_min: float = TWIST_MIN
-                            ) -> xr.Dataset:
+                            smoothing: float = 1e-10, twist_min: float = TWIST_MIN,
+                            window_rows: int = 480) -> xr.Dataset:
     """Fit the generating function V(theta*, omega') of a theta-star store.
 
     Parameters
@@ -411,6 +524,9 @@ def fit_generating_function(store_ds: xr.Dataset, omega_min: float | None = None
         (both directions); it fixes V's additive constant and steadies the band's edges.
     twist_min : float
         Least accepted d omega'/d omega at fixed theta* in the band.
+    window_rows : int
+        Coefficient rows (omega' knots) per least-squares window; windows overlap and are
+        stitched (`_solve_windows`), so the cost grows linearly with the band.
 
     Returns
     -------
@@ -428,8 +544,6 @@ def fit_generating_function(store_ds: xr.Dataset, omega_min: float | None = None
     ``V_P(theta*_j, P) = d_phi_ij``. The normal equations (banded, SPD with the penalty)
     are solved by a sparse direct factorisation.
     """
-    import scipy.sparse as sp
-    import scipy.sparse.linalg as spla
 
     t_start = time.perf_counter()
     ds = _check_store(store_ds)
@@ -459,6 +573,7 @@ def fit_generating_function(store_ds: xr.Dataset, omega_min: float | None = None
     weight_omega = check_real("weight_omega", weight_omega, lo=0.0)
     smoothing = check_real("smoothing", smoothing, lo=0.0, lo_open=False)
     twist_min = check_real("twist_min", twist_min, lo=0.0)
+    window_rows = check_count("window_rows", window_rows, minimum=48)
 
     rows = (w_all >= omega_min - 1e-9) & (w_all <= omega_max + 1e-9)
     if rows.sum() < 8:
@@ -502,29 +617,8 @@ def fit_generating_function(store_ds: xr.Dataset, omega_min: float | None = None
     a, da = _basis(tu, 0), _basis(tu, 1) / step
     b, db = _basis(tv, 0), _basis(tv, 1) / hq
     ridx = (i[:, None] + np.arange(4))[:, :, None]
-    cidx = ((j[:, None] + np.arange(4) - 1) % n_q)[:, None, :]
-    cols = (ridx * n_q + cidx).reshape(m, 16)
-    val_q = (a[:, :, None] * db[:, None, :]).reshape(m, 16) * weight_omega
-    val_p = (da[:, :, None] * b[:, None, :]).reshape(m, 16)
-    rr = np.repeat(np.arange(2 * m), 16)
-    A = sp.csr_matrix((np.concatenate([val_q.ravel(), val_p.ravel()]),
-                       (rr, np.concatenate([cols.ravel(), cols.ravel()]))),
-                      shape=(2 * m, n_unk))
-    rhs = np.concatenate([-weight_omega * Du, Fu])
-    N = (A.T @ A).tocsc()
-    scale = N.diagonal().mean()
-    # second differences of the coefficients along omega' and theta* (periodic)
-    eye_q = sp.identity(n_q, format="csr")
-    d2w = sp.diags([1.0, -2.0, 1.0], [0, 1, 2], shape=(n_rows - 2, n_rows))
-    d2q = sp.diags([1.0, -2.0, 1.0], [-1, 0, 1], shape=(n_q, n_q), format="lil")
-    d2q[0, n_q - 1] = 1.0
-    d2q[n_q - 1, 0] = 1.0
-    R = sp.vstack([sp.kron(d2w, eye_q), sp.kron(sp.identity(n_rows), d2q.tocsr())])
-    # pin V's additive constant (the data see only its derivatives)
-    pin = sp.csr_matrix(([1.0], ([0], [0])), shape=(n_unk, n_unk))
-    N = (N + smoothing * scale * (R.T @ R) + scale * pin).tocsc()
-    coef = spla.spsolve(N, A.T @ rhs, permc_spec="MMD_AT_PLUS_A").reshape(n_rows, n_q)
-    coef -= coef.mean()
+    coef = _solve_windows(i, j, a, da, b, db, Du, Fu, n_rows, n_q, weight_omega, smoothing,
+                          window_rows)
 
     # residuals at the data
     C = pad_coefficients(coef)

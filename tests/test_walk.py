@@ -171,3 +171,29 @@ def test_model_mismatch_and_bad_starts_are_refused():
         spec(orbits=-5)
     with pytest.raises(StoreError, match="needs a 'theta-star' surrogate"):
         run_ensemble(spec(method="theta-star"), sur)
+
+
+@pytest.mark.slow
+def test_dask_walk_is_bit_identical_to_serial():
+    from distributed import Client, LocalCluster
+
+    from spinmodel.executor import DaskExecutor
+
+    sur = Surrogate(closed_form_store(lambda T, W: triangle(T, 20.0) - 0.001 * (W - 1000)))
+    s = spec(chains=5, orbits=4000, record_every=40)
+    a = run_ensemble(s, sur, SerialExecutor())
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster, Client(cluster) as client:
+        b = run_ensemble(s, sur, DaskExecutor(client=client), chunk_chains=2)
+    for v in a.data_vars:
+        assert np.array_equal(a[v].values, b[v].values, equal_nan=True), v
+
+
+def test_explicit_starts_are_used_by_every_method():
+    sur = Surrogate(closed_form_store(lambda T, W: triangle(T, 20.0) - 0.001 * (W - 1000)))
+    starts = ((0.1, 950.0), (2.0, 1010.0))
+    ds = run_ensemble(spec(chains=2, orbits=10, starts=starts), sur)
+    np.testing.assert_array_equal(ds.omega_start.values, [950.0, 1010.0])
+    np.testing.assert_array_equal(ds.theta_start.values, [0.1, 2.0])
+    with pytest.raises(ParameterError, match="starts has 2 states for chains=3"):
+        spec(chains=3, starts=starts)
