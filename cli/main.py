@@ -6,6 +6,7 @@ import click
 
 from spinmodel import __version__
 
+from .area_cmd import area_cmd
 from .bodies_cmd import bodies_cmd
 from .grid_cmd import grid_cmd
 from .plot_cmd import plot_cmd
@@ -26,6 +27,7 @@ cli.add_command(grid_cmd)
 cli.add_command(walk_cmd)
 cli.add_command(resonance_cmd)
 cli.add_command(plot_cmd)
+cli.add_command(area_cmd)
 
 
 def main() -> None:

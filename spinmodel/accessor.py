@@ -80,6 +80,15 @@ class SpinAccessor:
                                            for v in diff.data_vars))}
         return diff
 
+    def area(self, omega_min: float, omega_max: float, method: str = "bicubic",
+             omega_points: int = 201, theta_points: int = 32) -> xr.Dataset:
+        """det J - 1 of this theta-star store's map over an omega band (see `spinmodel.area`)."""
+        from .area import det_map
+
+        return det_map("surrogate", sur=self.surrogate(method), omega_min=omega_min,
+                       omega_max=omega_max, omega_points=omega_points,
+                       theta_points=theta_points)
+
     def plot(self, var: str | None = None, ax=None, **kwargs):
         """Draw the dataset: a surface for a store, omega against orbit for a trace."""
         from . import plot as _plot

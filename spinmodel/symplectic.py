@@ -520,8 +520,10 @@ def fit_generating_function(store_ds: xr.Dataset, omega_min: float | None = None
         Weight of the d_omega conditions (n) relative to the d_phi ones (rad); the default
         pi converts an omega' error into the theta' error it causes at the next orbit.
     smoothing : float
-        Weight, relative to the data's, of a second-difference penalty on the coefficients
-        (both directions); it fixes V's additive constant and steadies the band's edges.
+        Weight (> 0), relative to the data's, of a second-difference penalty on the
+        coefficients (both directions). The data, all on theta* knots, do not see the
+        alternating (Nyquist) coefficient pattern in theta*; the penalty sets it to zero
+        and steadies the band's edges. V's additive constant is pinned separately.
     twist_min : float
         Least accepted d omega'/d omega at fixed theta* in the band.
     window_rows : int
@@ -571,7 +573,7 @@ def fit_generating_function(store_ds: xr.Dataset, omega_min: float | None = None
         raise ParameterError(f"omega_step={omega_step!r} is not a multiple of the store's step "
                              f"{spec.omega_step!r}; accepted: a multiple of it")
     weight_omega = check_real("weight_omega", weight_omega, lo=0.0)
-    smoothing = check_real("smoothing", smoothing, lo=0.0, lo_open=False)
+    smoothing = check_real("smoothing", smoothing, lo=0.0)
     twist_min = check_real("twist_min", twist_min, lo=0.0)
     window_rows = check_count("window_rows", window_rows, minimum=48)
 
@@ -784,7 +786,7 @@ class SymplecticSurrogate:
         _step_many(*self.kernel_args(), th, w, t1, w1, ok)
         if raise_outside and not ok.all():
             k = int(np.nonzero(~ok)[0][0])
-            raise ParameterError(f"step from theta={th[k]!r}, omega={w[k]!r} leaves the "
+            raise ParameterError(f"step from theta={float(th[k])!r}, omega={float(w[k])!r} leaves the "
                                  f"symplectic surrogate; accepted: omega' in "
                                  f"[{self.omega_min:g}, {self.omega_max:g}] n")
         return t1.reshape(shape), w1.reshape(shape), ok.reshape(shape)

@@ -103,3 +103,15 @@ def test_grid_and_walk_bad_inputs(tmp_path):
         assert len(lines) == 1 and text in lines[0], (args, res.output)
         after = target.read_bytes() if target.exists() else None
         assert before == after
+
+
+def test_area_command_reports_departure_and_writes(tmp_path):
+    out = tmp_path / "a.nc"
+    res = run("area", "--omega-points", "5", "--theta-points", "4", "-o", str(out))
+    assert res.exit_code == 0, res.output
+    assert "max |det J - 1|" in res.output
+    with xr.open_dataset(out) as ds:
+        assert ds.det_minus_1.dims == ("omega", "theta")
+    bad = tmp_path / "b.nc"
+    _assert_user_error(run("area", "--omega-min", "5", "--omega-max", "1", "-o", str(bad)),
+                       "omega_max=1.0 must exceed", bad)
