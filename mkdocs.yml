@@ -13,7 +13,7 @@ nav:
   - Method: method.md
   - Architecture: architecture.md
   - Resonances: resonance.md
-  # "Validation: validation.md" is added here by docs/gen_cli.py when that page exists
+  - Validation: validation.md
   - CLI reference: cli.md
   - API reference: api.md
   - Figures: figures/README.md

@@ -384,13 +384,12 @@ def _solve_window(i, j, a, da, b, db, D, F, n_rows, n_q, weight_omega, smoothing
     rhs = np.concatenate([-weight_omega * D, F])
     N = (A.T @ A).tocsc()
     scale = N.diagonal().mean()
-    # second differences of the coefficients along omega' and theta* (periodic)
-    eye_q = sp.identity(n_q, format="csr")
-    d2w = sp.diags([1.0, -2.0, 1.0], [0, 1, 2], shape=(n_rows - 2, n_rows))
+    # periodic second differences of the coefficients along theta*: they see the
+    # alternating pattern the data miss and hardly touch the resolved low harmonics
     d2q = sp.diags([1.0, -2.0, 1.0], [-1, 0, 1], shape=(n_q, n_q), format="lil")
     d2q[0, n_q - 1] = 1.0
     d2q[n_q - 1, 0] = 1.0
-    R = sp.vstack([sp.kron(d2w, eye_q), sp.kron(sp.identity(n_rows), d2q.tocsr())])
+    R = sp.kron(sp.identity(n_rows), d2q.tocsr())
     # pin V's additive constant (the data see only its derivatives)
     pin = sp.csr_matrix(([1.0], ([0], [0])), shape=(n_unk, n_unk))
     N = (N + smoothing * scale * (R.T @ R) + scale * pin).tocsc()
@@ -520,8 +519,8 @@ def fit_generating_function(store_ds: xr.Dataset, omega_min: float | None = None
         Weight of the d_omega conditions (n) relative to the d_phi ones (rad); the default
         pi converts an omega' error into the theta' error it causes at the next orbit.
     smoothing : float
-        Weight (> 0), relative to the data's, of a second-difference penalty on the
-        coefficients (both directions). The data, all on theta* knots, do not see the
+        Weight (> 0), relative to the data's, of a periodic second-difference penalty on
+        the coefficients along theta*. The data, all on theta* knots, do not see the
         alternating (Nyquist) coefficient pattern in theta*; the penalty sets it to zero
         and steadies the band's edges. V's additive constant is pinned separately.
     twist_min : float
