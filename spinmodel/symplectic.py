@@ -52,6 +52,10 @@ NEWTON_RTOL = 4.0 * np.finfo(float).eps
 NEWTON_MAX_ITER = 30
 #: Least acceptable d omega'/d omega at fixed theta* over a band's nodes (twist condition).
 TWIST_MIN = 0.05
+#: theta* knots of V at (l + KNOT_OFFSET) pi / n_p. Data on the knots would not see V's
+#: alternating (Nyquist) pattern through V_q (the B-spline derivative vanishes on it there),
+#: leaving near-null modes; half a spacing off, V_q sees it and the fit is well posed.
+KNOT_OFFSET = 0.5
 #: Margin (units of n) kept above the highest twist failure by the default band.
 DEFAULT_MARGIN = 10.0
 
@@ -76,7 +80,10 @@ def _locate(n_w, n_p, w0, dw, q, P):
         i = n_w - 1
     elif i < 0:
         i = 0
-    v = q * (n_p / math.pi)
+    # knots sit half a spacing off the store's theta* nodes (see KNOT_OFFSET)
+    v = q * (n_p / math.pi) - KNOT_OFFSET
+    if v < 0.0:
+        v += n_p
     j = int(v)
     if j > n_p - 1:
         j = n_p - 1
@@ -294,7 +301,8 @@ def _basis(t: np.ndarray, order: int) -> np.ndarray:
 def _locate_np(n_w, n_p, w0, dw, q, P):
     u = (P - w0) / dw
     i = np.clip(np.floor(u).astype(np.int64), 0, n_w - 1)
-    v = q * (n_p / math.pi)
+    v = q * (n_p / math.pi) - KNOT_OFFSET
+    v = np.where(v < 0.0, v + n_p, v)
     j = np.clip(v.astype(np.int64), 0, n_p - 1)
     return i, u - i, j, v - j
 
@@ -492,7 +500,7 @@ def fit_generating_function(store_ds: xr.Dataset, omega_min: float | None = None
                             omega_max: float | None = None, theta_points: int | None = None,
                             *, upsample: int = 4, omega_step: float | None = None,
                             weight_omega: float = math.pi,
-                            smoothing: float = 1e-10, twist_min: float = TWIST_MIN,
+                            smoothing: float = 1e-12, twist_min: float = TWIST_MIN,
                             window_rows: int = 480) -> xr.Dataset:
     """Fit the generating function V(theta*, omega') of a theta-star store.
 
@@ -538,7 +546,7 @@ def fit_generating_function(store_ds: xr.Dataset, omega_min: float | None = None
 
     Notes
     -----
-    Unknowns c_kl: V(q, P) = sum_kl c_kl B((P - w0)/dw - k + 1) B(q/h - l + 1) with B the
+    Unknowns c_kl: V(q, P) = sum_kl c_kl B((P - w0)/dw - k + 1) B(q/h - 1/2 - l + 1) with B the
     uniform cubic B-spline and l periodic mod n_p. Conditions at every store node
     (omega_i, theta*_j) with P = omega_i + d_omega_ij inside the knot range:
     ``weight_omega V_q(theta*_j, P) = -weight_omega d_omega_ij`` and
@@ -649,7 +657,7 @@ def make_symplectic_dataset(coef: np.ndarray, *, w0: float, dw: float, n_w: int,
     ----------
     coef : ndarray, shape (n_w + 3, n_p)
         B-spline coefficients; row r is centred on knot omega' = w0 + (r - 1) dw, column l on
-        theta* = l pi / n_p.
+        theta* = (l + KNOT_OFFSET) pi / n_p.
     w0, dw, n_w : float, float, int
         The valid omega' range is [w0, w0 + (n_w - 1) dw], units of n.
     """
@@ -666,7 +674,7 @@ def make_symplectic_dataset(coef: np.ndarray, *, w0: float, dw: float, n_w: int,
         coords={
             "omega_prime": ("omega_prime", w0 + dw * (np.arange(n_w + 3) - 1.0), {
                 "units": "n", "long_name": "B-spline knot in the new aphelion spin omega'"}),
-            "theta_star": ("theta_star", np.arange(n_p) * math.pi / n_p, {
+            "theta_star": ("theta_star", (np.arange(n_p) + KNOT_OFFSET) * math.pi / n_p, {
                 "units": "rad", "long_name": "periodic B-spline knot in theta* = theta_ap + "
                                              "pi omega (period pi)"}),
         },
@@ -680,7 +688,7 @@ def make_symplectic_dataset(coef: np.ndarray, *, w0: float, dw: float, n_w: int,
         band_omega_min=None if band is None else band[0],
         band_omega_max=None if band is None else band[1],
         weight_omega=float(weight_omega), smoothing=float(smoothing),
-        layout_version=LAYOUT_VERSION, **fit_attrs)
+        theta_knot_offset=KNOT_OFFSET, layout_version=LAYOUT_VERSION, **fit_attrs)
     attrs["checksum"] = content_checksum(ds)
     ds.attrs = attrs
     return ds
@@ -785,8 +793,8 @@ class SymplecticSurrogate:
         _step_many(*self.kernel_args(), th, w, t1, w1, ok)
         if raise_outside and not ok.all():
             k = int(np.nonzero(~ok)[0][0])
-            raise ParameterError(f"step from theta={float(th[k])!r}, omega={float(w[k])!r} leaves the "
-                                 f"symplectic surrogate; accepted: omega' in "
+            raise ParameterError(f"step from theta={float(th[k])!r}, omega={float(w[k])!r} "
+                                 "leaves the symplectic surrogate; accepted: omega' in "
                                  f"[{self.omega_min:g}, {self.omega_max:g}] n")
         return t1.reshape(shape), w1.reshape(shape), ok.reshape(shape)
 
@@ -817,7 +825,7 @@ class SymplecticSurrogate:
         q, P = np.broadcast_arrays(np.asarray(theta_star, float) % math.pi,
                                    np.asarray(omega_prime, float))
         out = np.array([symplectic_derivatives(*self.kernel_args(), float(a), float(b))
-                        for a, b in zip(q.ravel(), P.ravel())])
+                        for a, b in zip(q.ravel(), P.ravel(), strict=True)])
         return out.reshape(q.shape + (6,))
 
     def iterate(self, theta0: float, omega0: float, n_orbits: int):

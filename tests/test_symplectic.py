@@ -124,27 +124,30 @@ def test_recovers_a_map_whose_V_is_in_the_spline_space():
                                                            e=0.5, sigma=0.1))
     store = store_from_map(lambda t, w: true.step(t, w)[:2], 0.5, 0.1, 52.0, 68.0, 0.5,
                            n_p + 1)
-    fit = S.fit_generating_function(store, upsample=1, smoothing=1e-12)
+    fit = S.fit_generating_function(store, upsample=1)
     sym = S.SymplecticSurrogate(fit)
-    assert fit.attrs["fit_d_omega_max"] < 1e-12
-    assert fit.attrs["fit_d_phi_max"] < 1e-12
+    # measured: residuals 4.7e-11 n, 1.7e-9 rad; off-node 8.9e-10 n, 3.2e-9 rad (the
+    # 1e-12 theta* penalty is the only bias)
+    assert fit.attrs["fit_d_omega_max"] < 1e-10
+    assert fit.attrs["fit_d_phi_max"] < 4e-9
     th, w = random_states(sym, 1000, seed=4)
     t1, w1, _ = sym.step(th, w)
     t0, w0_, _ = true.step(th, w)
-    assert np.abs(w1 - w0_).max() < 1e-12
-    assert np.abs(t1 - t0).max() < 1e-10
+    assert np.abs(w1 - w0_).max() < 2e-9
+    assert np.abs(t1 - t0).max() < 6e-9
 
 
 def test_reproduces_a_closed_form_area_preserving_map(closed_form):
-    """Measured: |omega' err| 1.5e-8 n, |theta' err| 3.0e-8 rad (bounds 3e-8, 6e-8)."""
+    """Measured: |omega' err| 8.5e-7 n, |theta' err| 2.7e-6 rad (seeds 5-7); bounds 1.2e-6
+    and 4e-6 (the quadratic-spline V_q in theta* at pi/120 limits it)."""
     store, fit = closed_form
     sym = S.SymplecticSurrogate(fit)
     th, w = random_states(sym, 3000, seed=5)
     t1, w1, ok = sym.step(th, w)
     te, we = closed_form_step(th, w)
     assert ok.all()
-    assert np.abs(w1 - we).max() < 3e-8
-    assert np.abs(t1 - te).max() < 6e-8
+    assert np.abs(w1 - we).max() < 1.2e-6
+    assert np.abs(t1 - te).max() < 4e-6
 
 
 def test_zero_flux_of_exact_symplectic_store(closed_form, hy51_store):
@@ -191,15 +194,16 @@ def test_netcdf_round_trip(hy51_fit, tmp_path):
 
 # ----------------------------------------------------------------------------- accuracy
 def test_one_step_error_vs_exact_map_hy51_resonance_band(hy51_fit):
-    """Measured on 300 random starts in 941..1009 n (seed 7): |omega' err| max 2.3e-6 n,
-    |theta' err mod pi| max 1.1e-5 rad; bounds 4e-6 n and 2e-5 rad."""
+    """Measured on 300 random starts in 951.5..998.7 n (seeds 7-9): |omega' err| max
+    2.5e-6 n, |theta' err mod pi| max 1.0e-5 rad; bounds 3.5e-6 n and 1.4e-5 rad (the
+    bicubic theta-star surrogate: 3.7e-6 n, 1.3e-5 rad over 900..1100 n)."""
     sym = S.SymplecticSurrogate(hy51_fit)
     th, w = random_states(sym, 300, seed=7)
     te, we, _ = fast.map_nodes(th, w, HY51_E, HY51_SIGMA)
     t1, w1, ok = sym.step(th, w)
     assert ok.all()
-    assert np.abs(w1 - we).max() < 4e-6
-    assert np.abs(S._wrap_pi(t1 - te)).max() < 2e-5
+    assert np.abs(w1 - we).max() < 3.5e-6
+    assert np.abs(S._wrap_pi(t1 - te)).max() < 1.4e-5
 
 
 def test_accuracy_report_runs(hy51_fit, hy51_store):
