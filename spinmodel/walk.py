@@ -34,8 +34,9 @@ import xarray as xr
 
 from .errors import ParameterError, StoreError, check_count, check_real
 from .interp import pad_table, padded_eval, padded_eval_pair
+from .symplectic import symplectic_step
 
-METHODS = ("fast", "theta-star", "exact")
+METHODS = ("fast", "theta-star", "symplectic", "exact")
 STOP_REASONS = ("completed", "captured", "fission", "left surrogate below",
                 "left surrogate above", "integration failure")
 (COMPLETED, CAPTURED, FISSION, LEFT_BELOW, LEFT_ABOVE, FAILED) = range(6)
@@ -235,6 +236,13 @@ def _walk_kernel(kind, P1, P2, n_w, n_p, w0, dw, method, chains, seed, n_orbits,
                     break
                 omega = omega + d
                 theta = math.pi * _uniform(s)
+            elif kind == 2:
+                th1, w1, ok = symplectic_step(P1, n_w, n_p, w0, dw, theta, omega)
+                if not ok:
+                    code = LEFT_BELOW if omega < w0 + 0.5 * (n_w - 1) * dw else LEFT_ABOVE
+                    break
+                theta = th1 - 2 * math.pi * math.floor(th1 / (2 * math.pi))
+                omega = w1
             else:
                 ts = theta + math.pi * omega
                 ts = ts - math.pi * math.floor(ts / math.pi)
@@ -406,7 +414,7 @@ def walk_chunk(spec: WalkSpec, tables: tuple | None, chains: np.ndarray) -> dict
     if spec.method == "exact":
         _exact_chains(spec, chains, out, pf, pi_)
     else:
-        kind = 0 if spec.method == "fast" else 1
+        kind = {"fast": 0, "theta-star": 1, "symplectic": 2}[spec.method]
         P1, P2, n_w, n_p, w0, dw, method = tables
         _walk_kernel(kind, P1, P2, n_w, n_p, w0, dw, method, chains, np.uint64(spec.seed),
                      spec.orbits, spec.omega0_min, spec.omega0_max, spec.given_starts(chains),
@@ -448,7 +456,18 @@ def _exact_chains(spec, chains, out, pf, pi_, segment: int = 20_000):
 
 # ----------------------------------------------------------------------------- the ensemble
 def surrogate_tables(surrogate, method: str):
-    """Padded tables, grid shape and method code for the kernels, from a `Surrogate`."""
+    """Padded tables, grid shape and method code for the kernels, from a `Surrogate`
+    (or the coefficients of a `SymplecticSurrogate`)."""
+    if method == "symplectic":
+        if not hasattr(surrogate, "kernel_args"):
+            raise StoreError("method 'symplectic' needs a symplectic surrogate "
+                             "(`spinmodel grid --kind symplectic`)")
+        C, n_w, n_p, w0, dw = surrogate.kernel_args()
+        return (C, C, n_w, n_p, w0, dw, 0)
+    if hasattr(surrogate, "kernel_args"):
+        raise StoreError(f"method {method!r} needs a store of kind "
+                         f"{'random-theta' if method == 'fast' else 'theta-star'}, not a "
+                         "symplectic surrogate")
     need = "random-theta" if method == "fast" else "theta-star"
     if surrogate.kind != need:
         raise StoreError(f"method {method!r} needs a {need!r} surrogate, not {surrogate.kind!r}")
@@ -462,7 +481,9 @@ def surrogate_tables(surrogate, method: str):
 def check_start_range(spec: WalkSpec, surrogate) -> None:
     if surrogate is None:
         return
-    lo, hi = surrogate.omega0, surrogate.omega_max
+    lo = getattr(surrogate, "omega0", None)
+    lo = surrogate.omega_min if lo is None else lo
+    hi = surrogate.omega_max
     for theta, omega in spec.starts:
         if not lo <= omega <= hi:
             raise ParameterError(f"start omega={omega!r} is outside the surrogate; accepted: "
