@@ -21,8 +21,12 @@ from .progress import ResumableProgress
 
 @click.command("grid")
 @model_options
-@click.option("--kind", type=click.Choice(["random-theta", "theta-star"]), default="random-theta",
-              show_default=True, help="Surrogate kind: the paper's fast or high-fidelity method.")
+@click.option("--kind", type=click.Choice(["random-theta", "theta-star", "symplectic"]),
+              default="random-theta", show_default=True,
+              help="Surrogate kind: the paper's fast or high-fidelity method, or the "
+                   "area-preserving generating-function fit of a theta-star store (--from).")
+@click.option("--from", "from_store", type=click.Path(dir_okay=False, path_type=Path),
+              default=None, help="symplectic: the theta-star store to fit (default: bundled).")
 @click.option("--omega-min", type=float, default=None, help="Lowest spin node, n (default per kind).")
 @click.option("--omega-max", type=float, default=None, help="Highest spin node, n.")
 @click.option("--omega-step", type=float, default=None, help="Spin node spacing, n.")
@@ -42,7 +46,7 @@ from .progress import ResumableProgress
               help="Off-node points recomputed by --check.")
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of --check's sample.")
 @user_errors
-def grid_cmd(body, e, sigma, kind, omega_min, omega_max, omega_step, theta_points, tol,
+def grid_cmd(body, e, sigma, kind, from_store, omega_min, omega_max, omega_step, theta_points, tol,
              block_rows, integrator, workers, scheduler, output, check_path, samples, seed):
     """Build a gridded update function (surrogate store) from the exact map.
 
@@ -59,6 +63,9 @@ def grid_cmd(body, e, sigma, kind, omega_min, omega_max, omega_step, theta_point
         click.echo(format_check(report))
         return
     b, e, sigma = bodies.resolve(body, e, sigma)
+    if kind == "symplectic":
+        _symplectic(b, e, sigma, from_store, omega_min, omega_max, output)
+        return
     d = DEFAULTS[kind]
     spec = GridSpec(
         kind=kind, e=e, sigma=sigma,
@@ -80,3 +87,25 @@ def grid_cmd(body, e, sigma, kind, omega_min, omega_max, omega_step, theta_point
     click.echo(f"wrote {output}: {kind} {ds.sizes['omega']} x {spec.theta_points} nodes, "
                f"omega {spec.omega_min:g}..{spec.omega_max:g} n step {spec.omega_step:g}, "
                f"e={e}, sigma={sigma}, {ex.describe()}")
+
+
+def _symplectic(body, e, sigma, from_store, omega_min, omega_max, output) -> None:
+    """Fit the generating function of a theta-star store and write it."""
+    import time
+
+    from spinmodel.bundled import bundled_path
+    from spinmodel.surrogate import open_store
+    from spinmodel.symplectic import fit_generating_function, write_symplectic
+
+    output = output or Path("symplectic.nc")
+    check_output_folder(output)
+    src = from_store or bundled_path(body.name if body else None, sigma, "theta-star")
+    store = open_store(src, e=e, sigma=sigma, kind="theta-star")
+    t = time.perf_counter()
+    click.echo(f"fitting V(theta*, omega') to {src} ...", err=True)
+    ds = fit_generating_function(store, omega_min, omega_max)
+    write_symplectic(ds, output)
+    a = ds.attrs
+    top = a["omega_prime_min"] + (a["omega_prime_points"] - 1) * a["omega_prime_step"]
+    click.echo(f"wrote {output}: symplectic surrogate over omega' {a['omega_prime_min']:g}.."
+               f"{top:g} n from {src} in {time.perf_counter() - t:.1f} s")

@@ -9,7 +9,8 @@ import click
 
 from spinmodel import bodies
 
-from .common import check_output_folder, executor_options, model_options, output_option, user_errors
+from .common import (UserError, check_output_folder, executor_options, model_options,
+                     output_option, user_errors)
 from .progress import ResumableProgress
 
 KIND_OF = {"fast": "random-theta", "theta-star": "theta-star"}
@@ -17,10 +18,11 @@ KIND_OF = {"fast": "random-theta", "theta-star": "theta-star"}
 
 @click.command("walk")
 @model_options
-@click.option("--method", type=click.Choice(["fast", "theta-star", "exact"]), default="fast",
-              show_default=True,
-              help="fast = random-theta surrogate; theta-star = high-fidelity map; exact = "
-                   "compiled exact map.")
+@click.option("--method", type=click.Choice(["fast", "theta-star", "symplectic", "exact"]),
+              default="fast", show_default=True,
+              help="fast = random-theta surrogate; theta-star = high-fidelity map; symplectic = "
+                   "area-preserving surrogate (--surrogate from `grid --kind symplectic`); "
+                   "exact = compiled exact map.")
 @click.option("--surrogate", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Surrogate store (default: the bundled one for body and sigma).")
 @click.option("--resolution", type=click.Choice(["fine", "paper"]), default="fine",
@@ -75,13 +77,21 @@ def walk_cmd(body, e, sigma, method, surrogate, resolution, interpolation, chain
     orbits = check_count("orbits", orbits, minimum=1)
     n_rad_day = b.n_rad_per_day if b is not None else None
     if n_rad_day is None and capture_delta is not None:
-        raise click.UsageError("an explicit model has no mean motion: give --body to convert "
+        raise UserError("an explicit model has no mean motion: give --body to convert "
                                "--capture-delta from rad/day")
     delta_n = check_real("capture_delta", capture_delta, lo=0.0) / n_rad_day
     if fission_hours is not None:
         b = b.with_fission_period(fission_hours)
     sur = None
-    if method != "exact":
+    if method == "symplectic":
+        from spinmodel.symplectic import SymplecticSurrogate, open_symplectic
+
+        if surrogate is None:
+            raise UserError("--method symplectic needs --surrogate FILE (build one with "
+                                   "`spinmodel grid --kind symplectic`)")
+        sur = SymplecticSurrogate(open_symplectic(surrogate, e=e, sigma=sigma))
+        sur.ds.attrs["source_path"] = str(surrogate)
+    elif method != "exact":
         path = surrogate or bundled_path(b.name if b else None, sigma, KIND_OF[method],
                                          resolution)
         sur = Surrogate(open_store(path, e=e, sigma=sigma, kind=KIND_OF[method]),

@@ -115,3 +115,19 @@ def test_area_command_reports_departure_and_writes(tmp_path):
     bad = tmp_path / "b.nc"
     _assert_user_error(run("area", "--omega-min", "5", "--omega-max", "1", "-o", str(bad)),
                        "omega_max=1.0 must exceed", bad)
+
+
+def test_symplectic_grid_and_walk(tmp_path):
+    sym = tmp_path / "sym.nc"
+    res = run("grid", "--kind", "symplectic", "--omega-min", "960", "--omega-max", "980",
+              "-o", str(sym))
+    assert res.exit_code == 0, res.output
+    out = tmp_path / "w.nc"
+    res = run("walk", "--method", "symplectic", "--surrogate", str(sym), "--chains", "2",
+              "--orbits", "500", "--omega0-min", "965", "--omega0-max", "975", "--workers", "1",
+              "-o", str(out))
+    assert res.exit_code == 0, res.output
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["method"] == "symplectic"
+    _assert_user_error(run("walk", "--method", "symplectic", "--workers", "1", "-o", str(out)),
+                       "needs --surrogate", tmp_path / "none.nc")
