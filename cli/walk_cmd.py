@@ -134,7 +134,7 @@ def format_summary(ds, body) -> str:
             f"{a['chains']} chains x up to {a['orbits']:.3g} orbits, seed {a['seed']}")
     reasons = ds.stop_reason.attrs["flag_meanings"].split()
     counts = [int((ds.stop_reason.values == k).sum()) for k in range(len(reasons))]
-    stops = ", ".join(f"{r.replace('_', ' ')}: {c}" for r, c in zip(reasons, counts) if c)
+    stops = ", ".join(f"{r.replace('_', ' ')}: {c}" for r, c in zip(reasons, counts, strict=True) if c)
     lines = [head,
              row("median spin (all orbits)", "stat_median_omega"),
              row("maximum spin", "stat_max_omega"),

@@ -484,7 +484,7 @@ def check_start_range(spec: WalkSpec, surrogate) -> None:
     lo = getattr(surrogate, "omega0", None)
     lo = surrogate.omega_min if lo is None else lo
     hi = surrogate.omega_max
-    for theta, omega in spec.starts:
+    for _theta, omega in spec.starts:
         if not lo <= omega <= hi:
             raise ParameterError(f"start omega={omega!r} is outside the surrogate; accepted: "
                                  f"within [{lo:g}, {hi:g}] n")
@@ -708,7 +708,7 @@ def spec_from_walk(ds: xr.Dataset) -> WalkSpec:
     a = ds.attrs
     if a.get("kind") != "walk":
         raise ParameterError(f"not a walk dataset (kind={a.get('kind')!r})")
-    starts = tuple(zip(ds.theta_start.values.tolist(), ds.omega_start.values.tolist()))
+    starts = tuple(zip(ds.theta_start.values.tolist(), ds.omega_start.values.tolist(), strict=True))
     return WalkSpec(
         method=a["method"], e=float(a["e"]), sigma=float(a["sigma"]), chains=int(a["chains"]),
         orbits=int(a["orbits"]), seed=int(a["seed"]), record_every=int(a["record_every"]),
