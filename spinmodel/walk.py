@@ -46,6 +46,8 @@ RUNNING = -1
 _F_MIN, _F_MAX, _F_TRACK, _F_LAST_THETA = range(4)
 _I_DONE, _I_COUNT, _I_CAPT, _I_CAPT_ORBIT, _I_ABOVE, _I_FISSION, _I_STOP, _I_RESET = range(8)
 NF, NI = 4, 8
+_INV_PI = 1.0 / math.pi
+_INV_2PI = 0.5 / math.pi
 
 
 @dataclass(frozen=True)
@@ -206,6 +208,7 @@ def _walk_kernel(kind, P1, P2, n_w, n_p, w0, dw, method, chains, seed, n_orbits,
     s = np.empty(4, np.uint64)
     n_stuck = pi_[0]
     rec_every = pi_[1]
+    pt = (pf[0], pf[1], pf[2], pf[3], pf[4], pf[5])  # in registers for the hot loop
     for c in range(chains.size):
         _seed_stream(seed, chains[c], s)
         omega = start_lo + (start_hi - start_lo) * _uniform(s)
@@ -244,15 +247,17 @@ def _walk_kernel(kind, P1, P2, n_w, n_p, w0, dw, method, chains, seed, n_orbits,
                 theta = th1 - 2 * math.pi * math.floor(th1 / (2 * math.pi))
                 omega = w1
             else:
+                # multiplying by 1/pi instead of dividing changes floor() only within
+                # rounding of a multiple of pi, and is off the critical path's divider
                 ts = theta + math.pi * omega
-                ts = ts - math.pi * math.floor(ts / math.pi)
+                ts = ts - math.pi * math.floor(ts * _INV_PI)
                 d, dphi = padded_eval_pair(P1, P2, n_w, n_p, w0, dw, method, omega, ts)
                 if d != d:
                     code = LEFT_BELOW if omega < w0 else LEFT_ABOVE
                     break
                 new = omega + d
                 theta = theta + math.pi * (omega + new) + dphi
-                theta = theta - 2 * math.pi * math.floor(theta / (2 * math.pi))
+                theta = theta - 2 * math.pi * math.floor(theta * _INV_2PI)
                 omega = new
             orbit = i + 1
             countdown -= 1
@@ -261,7 +266,7 @@ def _walk_kernel(kind, P1, P2, n_w, n_p, w0, dw, method, chains, seed, n_orbits,
                 r[slot] = omega
                 countdown = rec_every
             wmin, wmax, track, count, reset, above, code = _obs(
-                omega, orbit, wmin, wmax, track, count, reset, above, h, pf, n_stuck)
+                omega, orbit, wmin, wmax, track, count, reset, above, h, pt, n_stuck)
             if code != RUNNING:
                 break
         if code == RUNNING:
