@@ -168,14 +168,11 @@ def pad_table(table: np.ndarray) -> np.ndarray:
 
 
 @nb.njit(cache=True, inline="always")
-def padded_eval(P, n_w, n_p, omega0, d_omega, method, omega, phi):
-    """`interp2` on a `pad_table` table, for phi in [0, pi); NaN outside the omega range.
-
-    Gives the same value as `interp2` on the unpadded table to rounding.
-    """
+def _padded_locate(n_w, n_p, omega0, d_omega, omega, phi):
+    """(inside, i, j, tu, tv): the stencil of a padded table at (omega, phi in [0, pi))."""
     u = (omega - omega0) / d_omega
     if not (u >= -1e-9 and u <= (n_w - 1) + 1e-9):
-        return np.nan
+        return False, 0, 0, 0.0, 0.0
     v = phi * (n_p / math.pi)
     i = int(u)
     if i > n_w - 1:
@@ -185,8 +182,18 @@ def padded_eval(P, n_w, n_p, omega0, d_omega, method, omega, phi):
     j = int(v)
     if j > n_p - 1:
         j = n_p - 1
-    tu = u - i
-    tv = v - j
+    return True, i, j, u - i, v - j
+
+
+@nb.njit(cache=True, inline="always")
+def padded_eval(P, n_w, n_p, omega0, d_omega, method, omega, phi):
+    """`interp2` on a `pad_table` table, for phi in [0, pi); NaN outside the omega range.
+
+    Gives the same value as `interp2` on the unpadded table to rounding.
+    """
+    inside, i, j, tu, tv = _padded_locate(n_w, n_p, omega0, d_omega, omega, phi)
+    if not inside:
+        return np.nan
     if method == LINEAR:
         return ((1 - tu) * ((1 - tv) * P[i + 1, j + 1] + tv * P[i + 1, j + 2])
                 + tu * ((1 - tv) * P[i + 2, j + 1] + tv * P[i + 2, j + 2]))
@@ -202,20 +209,9 @@ def padded_eval(P, n_w, n_p, omega0, d_omega, method, omega, phi):
 @nb.njit(cache=True, inline="always")
 def padded_eval_pair(P1, P2, n_w, n_p, omega0, d_omega, method, omega, phi):
     """`padded_eval` of two tables on one grid with shared weights: (value1, value2)."""
-    u = (omega - omega0) / d_omega
-    if not (u >= -1e-9 and u <= (n_w - 1) + 1e-9):
+    inside, i, j, tu, tv = _padded_locate(n_w, n_p, omega0, d_omega, omega, phi)
+    if not inside:
         return np.nan, np.nan
-    v = phi * (n_p / math.pi)
-    i = int(u)
-    if i > n_w - 1:
-        i = n_w - 1
-    elif i < 0:
-        i = 0
-    j = int(v)
-    if j > n_p - 1:
-        j = n_p - 1
-    tu = u - i
-    tv = v - j
     if method == LINEAR:
         w00 = (1 - tu) * (1 - tv)
         w01 = (1 - tu) * tv
