@@ -197,3 +197,30 @@ def test_explicit_starts_are_used_by_every_method():
     np.testing.assert_array_equal(ds.theta_start.values, [0.1, 2.0])
     with pytest.raises(ParameterError, match="starts has 2 states for chains=3"):
         spec(chains=3, starts=starts)
+
+
+@pytest.mark.slow
+def test_theta_star_walk_follows_the_exact_map_over_a_short_horizon(tmp_path):
+    """A fine theta-star store around 200 n reproduces the exact map for the first orbits.
+
+    Beyond a few orbits the two separate at the chaotic rate |J| ~ 1e2-1e3 per orbit, so
+    only the first two aphelia are compared: after one orbit the difference is the store's
+    interpolation error (measured ~2e-4 n at this spacing), after two that error amplified
+    once (measured 6e-3 .. 0.3 n).
+    """
+    from spinmodel import fast
+    from spinmodel.executor import SerialExecutor
+    from spinmodel.grid import GridBuild, GridSpec
+
+    spec_g = GridSpec(kind="theta-star", e=0.9684, sigma=0.2, omega_min=60.0,
+                      omega_max=340.0, omega_step=0.2, theta_points=41, integrator="fast")
+    store = GridBuild(spec_g, tmp_path / "ts.nc", block_rows=200).run(SerialExecutor())
+    sur = Surrogate(store)
+    starts = ((0.4, 200.0), (2.2, 201.3), (1.1, 199.7))
+    ds = run_ensemble(WalkSpec(method="theta-star", e=0.9684, sigma=0.2, chains=3, orbits=2,
+                               record_every=1, starts=starts, hist_min=0.0, hist_max=400.0),
+                      sur)
+    for c, (th, om) in enumerate(starts):
+        _, w_exact, _ = fast.iterate(th, om, 0.9684, 0.2, 2)
+        assert abs(ds.omega.values[c, 1] - w_exact[1]) < 1e-3
+        assert abs(ds.omega.values[c, 2] - w_exact[2]) < 0.5
