@@ -52,8 +52,10 @@ def test_trace_bad_inputs_one_line_exit_2_no_file(tmp_path):
     ]
     for args, text in cases:
         _assert_user_error(run("trace", *args, "-o", str(out)), text, out)
-    res = run("trace", "--orbits", "abc", "-o", str(out))
-    assert res.exit_code == 2 and not out.exists()
+    # click's own usage errors are one line too
+    _assert_user_error(run("trace", "--orbits", "abc", "-o", str(out)), "'abc' is not a valid", out)
+    _assert_user_error(run("trace", "--integrator", "rk4", "-o", str(out)), "'rk4' is not one of",
+                       out)
     _assert_user_error(run("trace", "--orbits", "1", "-o", str(tmp_path / "no" / "t.nc")),
                        "does not exist", tmp_path / "no" / "t.nc")
 
