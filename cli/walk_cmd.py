@@ -46,8 +46,9 @@ KIND_OF = {"fast": "random-theta", "theta-star": "theta-star"}
               help="Fission rotation period, hours (default: the body's, 3 h).")
 @click.option("--capture-width", type=float, default=2.0, show_default=True,
               help="Detector band half-width, n.")
-@click.option("--capture-delta", type=float, default=1e-4, show_default=True,
-              help="Detector tracker step, rad/day.")
+@click.option("--capture-delta", type=float, default=None,
+              help="Detector tracker step, rad/day (needs --body; default 1e-4 rad/day, the "
+                   "authors' value; for an explicit model 0.0242 n, its value for 2006 HY51).")
 @click.option("--n-stuck", type=int, default=200_000, show_default=True,
               help="Orbits inside the band that count as capture.")
 @click.option("--tol", type=float, default=1e-10, show_default=True,
@@ -68,18 +69,21 @@ def walk_cmd(body, e, sigma, method, surrogate, resolution, interpolation, chain
     from spinmodel.errors import check_count, check_real
     from spinmodel.executor import make_executor
     from spinmodel.surrogate import Surrogate, open_store
-    from spinmodel.walk import CaptureDetector, WalkSpec, run_ensemble
+    from spinmodel.walk import DEFAULT_DELTA_RAD_DAY, CaptureDetector, WalkSpec, run_ensemble
 
     check_output_folder(output)
     interpolation = interpolation or ("linear" if method == "fast" else "bicubic")
     b, e, sigma = bodies.resolve(body, e, sigma)
     chains = check_count("chains", chains, minimum=1)
     orbits = check_count("orbits", orbits, minimum=1)
-    n_rad_day = b.n_rad_per_day if b is not None else None
-    if n_rad_day is None and capture_delta is not None:
-        raise UserError("an explicit model has no mean motion: give --body to convert "
-                               "--capture-delta from rad/day")
-    delta_n = check_real("capture_delta", capture_delta, lo=0.0) / n_rad_day
+    if capture_delta is None:
+        delta_n = (DEFAULT_DELTA_RAD_DAY / b.n_rad_per_day if b is not None
+                   else CaptureDetector.delta)
+    elif b is None:
+        raise UserError(f"--capture-delta={capture_delta!r} is in rad/day and an explicit "
+                        "model has no mean motion; accepted: --capture-delta with --body")
+    else:
+        delta_n = check_real("capture_delta", capture_delta, lo=0.0) / b.n_rad_per_day
     if fission_hours is not None:
         b = b.with_fission_period(fission_hours)
     sur = None
@@ -93,7 +97,7 @@ def walk_cmd(body, e, sigma, method, surrogate, resolution, interpolation, chain
         sur.ds.attrs["source_path"] = str(surrogate)
     elif method != "exact":
         path = surrogate or bundled_path(b.name if b else None, sigma, KIND_OF[method],
-                                         resolution)
+                                         resolution, e=e)
         sur = Surrogate(open_store(path, e=e, sigma=sigma, kind=KIND_OF[method]),
                         method=interpolation, outside="nan")
         sur.ds.attrs["source_path"] = str(path)

@@ -19,8 +19,12 @@ BUNDLED = {
 RESOLUTIONS = ("paper", "fine")
 
 
-def bundled_path(body: str | None, sigma: float, kind: str, resolution: str = "fine") -> Path:
+def bundled_path(body: str | None, sigma: float, kind: str, resolution: str = "fine",
+                 e: float | None = None) -> Path:
     """Path of the bundled store for (body, sigma, kind, resolution).
+
+    With ``body=None`` an explicit model uses the store of a catalogue body whose
+    eccentricity equals ``e`` (the store records e and sigma; `open_store` checks them).
 
     Raises
     ------
@@ -29,6 +33,10 @@ def bundled_path(body: str | None, sigma: float, kind: str, resolution: str = "f
     """
     if kind == "theta-star":
         resolution = "paper"
+    if body is None and e is not None:
+        from . import bodies
+
+        body = next((b for (b, *_rest) in BUNDLED if math.isclose(bodies.get(b).e, e)), None)
     for (b, s, k, r), name in BUNDLED.items():
         if b == body and math.isclose(s, sigma) and k == kind and r == resolution:
             path = Path(str(resources.files("spinmodel.data").joinpath(name)))

@@ -7,10 +7,15 @@ import math
 import numpy as np
 import xarray as xr
 
+from .aphelion import AphelionMap
 from .errors import check_count
-from .grid import compute_block, variables
+from .grid import compute_points, variables
+from .model import SpinModel
 from .interp import METHODS
 from .surrogate import Surrogate, open_store
+
+#: Points per exact-map call (one progress-bar step).
+CHECK_CHUNK = 25
 
 
 def check_store(path, *, samples: int = 200, seed: int = 0, integrator: str | None = None,
@@ -42,16 +47,24 @@ def check_store(path, *, samples: int = 200, seed: int = 0, integrator: str | No
     omega = rng.uniform(spec.omega_min, spec.omega_max, samples)
     angle = rng.uniform(0.0, math.pi, samples)
     exact = {v: np.empty(samples) for v in variables(spec.kind)}
-    it = range(samples)
+    integrator = integrator or spec.integrator
+    tol = tol or spec.tol
+    amap = AphelionMap(SpinModel(spec.e, spec.sigma), backend=integrator, tol=tol)
+    starts = range(0, samples, CHECK_CHUNK)
     if progress:
         from tqdm.auto import tqdm
 
-        it = tqdm(it, desc="check", unit="point", disable=None)
-    for k in it:
-        out = compute_block(spec.kind, spec.e, spec.sigma, omega[k:k + 1], angle[k:k + 1],
-                            integrator or spec.integrator, tol or spec.tol)
+        bar = tqdm(total=samples, desc="check", unit="point", disable=None)
+    for k in starts:
+        sl = slice(k, min(samples, k + CHECK_CHUNK))
+        out = compute_points(spec.kind, spec.e, spec.sigma, omega[sl], angle[sl], integrator,
+                             tol, amap=amap)
         for v in exact:
-            exact[v][k] = out[v][0, 0]
+            exact[v][sl] = out[v]
+        if progress:
+            bar.update(sl.stop - sl.start)
+    if progress:
+        bar.close()
     rows = []
     for v in exact:
         for m, s in sur.items():

@@ -125,25 +125,37 @@ class GridSpec:
         return json.dumps(asdict(self), sort_keys=True)
 
 
+def compute_points(kind: str, e: float, sigma: float, omegas: np.ndarray, angles: np.ndarray,
+                   integrator: str, tol: float, amap=None) -> dict[str, np.ndarray]:
+    """Exact map at paired points (omegas[k], angles[k]); the angle is theta for the
+    random-theta kind and theta* for theta-star. ``amap`` reuses a built `AphelionMap`.
+
+    Returns 1-D arrays for each variable of the kind.
+    """
+    if amap is None:
+        from .aphelion import AphelionMap
+        from .model import SpinModel
+
+        amap = AphelionMap(SpinModel(e, sigma), backend=integrator, tol=tol)
+    W = np.asarray(omegas, float)
+    TH = np.asarray(angles, float)
+    theta_ap = TH if kind == "random-theta" else TH - math.pi * W
+    t1, w1 = amap(theta_ap, W)
+    out = {"d_omega": w1 - W}
+    if kind == "theta-star":
+        out["d_phi"] = t1 - theta_ap - math.pi * (W + w1)
+    return out
+
+
 def compute_block(kind: str, e: float, sigma: float, omegas: np.ndarray, thetas: np.ndarray,
                   integrator: str, tol: float) -> dict[str, np.ndarray]:
     """Exact map at every (omega, theta) node of a block: the grid's unit of work.
 
     Returns arrays of shape (len(omegas), len(thetas)) for each variable of the kind.
     """
-    from .aphelion import AphelionMap
-    from .model import SpinModel
-
-    amap = AphelionMap(SpinModel(e, sigma), backend=integrator, tol=tol)
     W, TH = np.meshgrid(np.asarray(omegas, float), np.asarray(thetas, float), indexing="ij")
-    theta_ap = TH if kind == "random-theta" else TH - math.pi * W
-    t1, w1 = amap(theta_ap.ravel(), W.ravel())
-    t1 = t1.reshape(W.shape)
-    w1 = w1.reshape(W.shape)
-    out = {"d_omega": w1 - W}
-    if kind == "theta-star":
-        out["d_phi"] = t1 - theta_ap - math.pi * (W + w1)
-    return out
+    out = compute_points(kind, e, sigma, W.ravel(), TH.ravel(), integrator, tol)
+    return {v: x.reshape(W.shape) for v, x in out.items()}
 
 
 def content_checksum(ds: xr.Dataset) -> str:

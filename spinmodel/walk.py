@@ -50,6 +50,12 @@ _INV_PI = 1.0 / math.pi
 _INV_2PI = 0.5 / math.pi
 
 
+#: The authors' tracker step, rad/day, and the mean motion of 2006 HY51 their notebook
+#: converts it with, 2 pi / (4.17 yr x 365.25 d) rad/day (reference notes).
+DEFAULT_DELTA_RAD_DAY = 1e-4
+NOTEBOOK_N_RAD_DAY = 2 * math.pi / (4.17 * 365.25)
+
+
 @dataclass(frozen=True)
 class CaptureDetector:
     """The authors' "stuck in resonance" detector (reference notes).
@@ -70,7 +76,7 @@ class CaptureDetector:
     """
 
     width: float = 2.0
-    delta: float = 1e-4 / 0.0041253
+    delta: float = DEFAULT_DELTA_RAD_DAY / NOTEBOOK_N_RAD_DAY
     n_stuck: int = 200_000
 
     def __post_init__(self) -> None:

@@ -81,6 +81,16 @@ def test_grid_then_walk_and_check(tmp_path):
     assert res.exit_code == 0 and "bicubic" in res.output
 
 
+def test_walk_explicit_model_uses_the_matching_bundled_store(tmp_path):
+    out = tmp_path / "w.nc"
+    res = run("walk", "--e", "0.9684", "--sigma", "0.2", "--method", "theta-star", "--chains",
+              "2", "--orbits", "500", "-o", str(out))
+    assert res.exit_code == 0, res.output
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["e"] == 0.9684 and not ds.attrs.get("body")
+        assert "theta-star_0.26n" in ds.attrs["surrogate"]
+
+
 def test_grid_and_walk_bad_inputs(tmp_path):
     store = _small_store(tmp_path)
     out = tmp_path / "w.nc"
@@ -91,6 +101,9 @@ def test_grid_and_walk_bad_inputs(tmp_path):
         (["walk", "--surrogate", str(store), "--orbits", "-3"], "orbits=-3"),
         (["walk", "--surrogate", str(tmp_path / "none.nc")], "does not exist"),
         (["walk", "--method", "theta-star", "--surrogate", str(store)], "needs 'theta-star'"),
+        (["walk", "--e", "0.9684", "--sigma", "0.2", "--capture-delta", "1e-4"],
+         "--capture-delta=0.0001 is in rad/day"),
+        (["walk", "--e", "0.95", "--sigma", "0.2"], "no bundled random-theta store"),
         (["grid", "--omega-step", "7", "--omega-max", "100"], "does not divide"),
         (["grid", "--theta-points", "1"], "theta_points=1"),
         (["grid", "--omega-max", "600", "--omega-min", "0", "--omega-step", "20",
