@@ -47,7 +47,7 @@ if __name__ == "__main__":
                  "sticking_orbits", "orbits_near", "exact_omega_final"]].to_dataframe()
               .to_string())
         v.to_netcdf("capture_verdict.nc")
-        det = CaptureDetector(width=2.0, delta=1e-4 / 0.0041253, n_stuck=10_000)
+        det = CaptureDetector(width=2.0, delta=CaptureDetector.delta, n_stuck=10_000)
         print("\nstarts uniform in 955..1000 n, 32 chains x 1e5 orbits, N_stuck = 1e4")
         for method, interp in (("exact", "bicubic"), ("theta-star", "bicubic"),
                                ("theta-star", "linear")):

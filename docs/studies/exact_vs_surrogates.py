@@ -22,7 +22,7 @@ if __name__ == "__main__":
     chains = int(sys.argv[1]) if len(sys.argv) > 1 else 16
     orbits = int(sys.argv[2]) if len(sys.argv) > 2 else 100_000
     n_stuck = int(sys.argv[3]) if len(sys.argv) > 3 else 10_000
-    det = CaptureDetector(width=2.0, delta=1e-4 / 0.0041253, n_stuck=n_stuck)
+    det = CaptureDetector(width=2.0, delta=CaptureDetector.delta, n_stuck=n_stuck)
     runs = [("exact", None, None)]
     for res, interp in (("paper", "linear"), ("paper", "bicubic"), ("fine", "linear"),
                         ("fine", "bicubic")):
