@@ -6,7 +6,10 @@ Times, in one run: (1) the paper's fast ensemble, 100 chains x 5e6 orbits on the
 paper-resolution random-theta store, on all cores; (2) theta-star walks in orbits per second
 per core (one process, capture detector off so that no chain stops early); (3) a
 side-by-side baseline: the same theta-star iteration in numpy-vectorised Python over chains
-(scipy's RectBivariateSpline is too slow per orbit to be a fair baseline at this scale).
+(scipy's RectBivariateSpline is too slow per orbit to be a fair baseline at this scale);
+(4) the symplectic surrogate's walk against the theta-star walk, side by side in the same
+process and interleaved, from the same starts (one inside the 966.5 n island, one in the
+chaotic sea), on a symplectic store given with --symplectic or fitted here to 900-1100 n.
 Medians of repeated timings are quoted (the machine is noisy).
 """
 
@@ -16,6 +19,7 @@ import argparse
 import math
 import statistics
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -48,14 +52,60 @@ def numpy_theta_star(sur, chains, orbits, seed=0):
     return w
 
 
+def symplectic_vs_theta_star(ts, sym_path, orbits, repeats):
+    """Median walk rates (orbits/s, one core) of theta-star and symplectic from two starts."""
+    from spinmodel.symplectic import SymplecticSurrogate, open_symplectic
+
+    sy = SymplecticSurrogate(open_symplectic(sym_path))
+    off = CaptureDetector(n_stuck=10**12)
+    rows = []
+    for label, start in (("island 966.5 n", (1.5 * math.pi, 966.4998)),
+                         ("sea 1000 n", (0.3, 1000.0))):
+        rates = {"theta-star": [], "symplectic": []}
+        for m, s in (("theta-star", ts), ("symplectic", sy)):  # compile and warm up
+            run_ensemble(WalkSpec(method=m, e=ts.e, sigma=0.2, chains=1, orbits=10,
+                                  starts=(start,)), s)
+        for _ in range(repeats):
+            for m, s in (("theta-star", ts), ("symplectic", sy)):
+                spec = WalkSpec(method=m, e=ts.e, sigma=0.2, chains=1, orbits=orbits,
+                                detector=off, record_every=orbits, starts=(start,))
+                t = time.perf_counter()
+                ds = run_ensemble(spec, s, SerialExecutor())
+                rates[m].append(int(ds.orbits_run.sum()) / (time.perf_counter() - t))
+        a = statistics.median(rates["theta-star"])
+        b = statistics.median(rates["symplectic"])
+        rows.append((label, a, b))
+        print(f"walk from {label}: theta-star {a:.3g} orbits/s, symplectic {b:.3g} orbits/s; "
+              f"symplectic is {a / b:.2f}x slower (medians of {repeats}, interleaved)")
+    return rows
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--symplectic", default=None,
+                    help="symplectic store (default: fit one to 900-1100 n here, ~15 s)")
+    ap.add_argument("--only-symplectic", action="store_true")
     args = ap.parse_args()
     reps = 1 if args.quick else 3
     rt = Surrogate(bundled_path("2006 HY51", 0.2, "random-theta", "paper"), outside="nan")
     ts = Surrogate(bundled_path("2006 HY51", 0.2, "theta-star"), outside="nan")
     off = CaptureDetector(n_stuck=10**12)
+
+    sym_path = args.symplectic
+    if sym_path is None:
+        import tempfile
+
+        from spinmodel.surrogate import open_store
+        from spinmodel.symplectic import fit_generating_function, write_symplectic
+
+        sym_path = Path(tempfile.mkdtemp()) / "sym_900_1100.nc"
+        store = open_store(bundled_path("2006 HY51", 0.2, "theta-star"))
+        write_symplectic(fit_generating_function(store, 900, 1100), sym_path)
+    symplectic_vs_theta_star(ts, sym_path, 1_000_000 if args.quick else 5_000_000,
+                             3 if args.quick else 5)
+    if args.only_symplectic:
+        return
 
     chains, orbits = (20, 1_000_000) if args.quick else (100, 5_000_000)
     spec = WalkSpec(method="fast", e=rt.e, sigma=0.2, chains=chains, orbits=orbits,

@@ -26,7 +26,8 @@ from .progress import ResumableProgress
               help="Surrogate kind: the paper's fast or high-fidelity method, or the "
                    "area-preserving generating-function fit of a theta-star store (--from).")
 @click.option("--from", "from_store", type=click.Path(dir_okay=False, path_type=Path),
-              default=None, help="symplectic: the theta-star store to fit (default: bundled).")
+              default=None, help="symplectic: the theta-star store to fit, or --check's source store "
+                   "for a symplectic file (default: bundled).")
 @click.option("--omega-min", type=float, default=None, help="Lowest spin node, n (default per kind).")
 @click.option("--omega-max", type=float, default=None, help="Highest spin node, n.")
 @click.option("--omega-step", type=float, default=None, help="Spin node spacing, n.")
@@ -56,8 +57,14 @@ def grid_cmd(body, e, sigma, kind, from_store, omega_min, omega_max, omega_step,
     from spinmodel.executor import make_executor
 
     if check_path is not None:
-        from spinmodel.check import check_store, format_check
+        from spinmodel.check import check_store, check_symplectic, format_check, is_symplectic_file
 
+        if is_symplectic_file(check_path):
+            from spinmodel.symplectic import format_report
+
+            click.echo(format_report(check_symplectic(check_path, from_store, samples=samples,
+                                                      seed=seed)))
+            return
         report = check_store(check_path, samples=samples, seed=seed, integrator=integrator,
                              tol=tol, progress=True)
         click.echo(format_check(report))

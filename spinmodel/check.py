@@ -104,3 +104,46 @@ def format_check(res: xr.Dataset) -> str:
                      f"{res.max_error.values[k]:>11.3e} {res.p99_error.values[k]:>11.3e} "
                      f"{res.median_error.values[k]:>11.3e} {unit[v]}")
     return "\n".join(lines)
+
+
+def check_symplectic(path, source=None, *, samples: int = 200, seed: int = 0) -> dict:
+    """Accuracy of a symplectic surrogate against the exact map, beside its source store.
+
+    Parameters
+    ----------
+    path : path
+        The symplectic surrogate (`spinmodel grid --kind symplectic`).
+    source : path, optional
+        The theta-star store it was fitted to (default: the bundled store, which must be its
+        source: the recorded checksum is compared).
+    samples, seed
+        Random off-node starts over its valid band (`spinmodel.symplectic.accuracy_report`).
+
+    Returns
+    -------
+    dict
+        `spinmodel.symplectic.accuracy_report`'s report.
+    """
+    from .bundled import bundled_path
+    from .errors import StoreError
+    from .symplectic import SymplecticSurrogate, accuracy_report, open_symplectic
+
+    samples = check_count("samples", samples, minimum=10)
+    sym = SymplecticSurrogate(open_symplectic(path))
+    src = source or bundled_path(sym.ds.attrs.get("body") or None, sym.sigma, "theta-star",
+                                 e=sym.e)
+    store = open_store(src, e=sym.e, sigma=sym.sigma, kind="theta-star")
+    want = sym.ds.attrs.get("source_checksum", "")
+    if want and store.attrs.get("checksum") != want:
+        raise StoreError(f"{str(src)!r} is not the store {str(path)!r} was fitted to "
+                         "(checksums differ); accepted: its source store, given with --from")
+    return accuracy_report(sym, store, points=samples, seed=seed)
+
+
+def is_symplectic_file(path) -> bool:
+    """True when ``path`` holds a symplectic surrogate (by its ``kind`` attribute)."""
+    try:
+        with xr.open_dataset(path) as ds:
+            return ds.attrs.get("kind") == "symplectic"
+    except (OSError, ValueError):
+        return False  # the regular check reports the unreadable file

@@ -56,6 +56,9 @@ TWIST_MIN = 0.05
 #: alternating (Nyquist) pattern through V_q (the B-spline derivative vanishes on it there),
 #: leaving near-null modes; half a spacing off, V_q sees it and the fit is well posed.
 KNOT_OFFSET = 0.5
+#: Ridges tried in turn on the normal equations' diagonal, relative to its mean (the
+#: smallest that factorises is used; 1e-14 leaves the fit's residuals as an exact solve's).
+RIDGES = (1e-14, 1e-12, 1e-10)
 #: Margin (units of n) kept above the highest twist failure by the default band.
 DEFAULT_MARGIN = 10.0
 
@@ -373,38 +376,138 @@ def trig_resample(values: np.ndarray, n_out: int) -> np.ndarray:
     return np.real((c * weight) @ basis)
 
 
-def _solve_window(i, j, a, da, b, db, D, F, n_rows, n_q, weight_omega, smoothing):
-    """Least-squares coefficients (n_rows, n_q) from data whose stencils start at rows i."""
-    import scipy.sparse as sp
-    import scipy.sparse.linalg as spla
+@nb.njit(cache=True)
+def _assemble_normal(i, tu, j, tv, D, F, r0, r1, n_q, dw, weight_omega, Nb, rhs):
+    """Normal equations of the fit in block-banded form, from the data whose 4 x 4 stencil
+    rows lie in [r0, r1).
 
-    m = i.size
-    n_unk = n_rows * n_q
-    ridx = (i[:, None] + np.arange(4))[:, :, None]
-    cidx = ((j[:, None] + np.arange(4) - 1) % n_q)[:, None, :]
-    cols = (ridx * n_q + cidx).reshape(m, 16)
-    val_q = (a[:, :, None] * db[:, None, :]).reshape(m, 16) * weight_omega
-    val_p = (da[:, :, None] * b[:, None, :]).reshape(m, 16)
-    rr = np.repeat(np.arange(2 * m), 16)
-    A = sp.csr_matrix((np.concatenate([val_q.ravel(), val_p.ravel()]),
-                       (rr, np.concatenate([cols.ravel(), cols.ravel()]))),
-                      shape=(2 * m, n_unk))
-    rhs = np.concatenate([-weight_omega * D, F])
-    N = (A.T @ A).tocsc()
-    scale = N.diagonal().mean()
-    # periodic second differences of the coefficients along theta*: they see the
-    # alternating pattern the data miss and hardly touch the resolved low harmonics
-    d2q = sp.diags([1.0, -2.0, 1.0], [-1, 0, 1], shape=(n_q, n_q), format="lil")
-    d2q[0, n_q - 1] = 1.0
-    d2q[n_q - 1, 0] = 1.0
-    R = sp.kron(sp.identity(n_rows), d2q.tocsr())
-    # pin V's additive constant (the data see only its derivatives)
-    pin = sp.csr_matrix(([1.0], ([0], [0])), shape=(n_unk, n_unk))
-    N = (N + smoothing * scale * (R.T @ R) + scale * pin).tocsc()
-    return spla.spsolve(N, A.T @ rhs, permc_spec="MMD_AT_PLUS_A").reshape(n_rows, n_q)
+    Unknowns (row r - r0, column l); Nb[r, s] is the n_q x n_q block coupling coefficient
+    rows r and r + s (s = 0..3; a cubic stencil spans 4 rows, so the block half-bandwidth is
+    3), rhs has shape (r1 - r0, n_q). Each datum gives the rows
+    ``weight_omega V_q = -weight_omega d_omega`` and ``V_P = d_phi``.
+    """
+    hq = math.pi / n_q
+    ri = np.empty(16, np.int64)
+    ci = np.empty(16, np.int64)
+    vq = np.empty(16)
+    vp = np.empty(16)
+    for m in range(i.size):
+        if i[m] < r0 or i[m] + 3 >= r1:
+            continue
+        a, da, _ = _weights(tu[m])
+        bq, dbq, _ = _weights(tv[m])
+        n = 0
+        for p in range(4):
+            for k in range(4):
+                ri[n] = i[m] + p - r0
+                ci[n] = (j[m] + k - 1) % n_q
+                vq[n] = weight_omega * a[p] * dbq[k] / hq
+                vp[n] = da[p] * bq[k] / dw
+                n += 1
+        tq = -weight_omega * D[m]
+        tp = F[m]
+        for s in range(16):
+            rhs[ri[s], ci[s]] += vq[s] * tq + vp[s] * tp
+            for t in range(16):
+                if ri[s] <= ri[t]:
+                    Nb[ri[s], ri[t] - ri[s], ci[s], ci[t]] += vq[s] * vq[t] + vp[s] * vp[t]
 
 
-def _solve_windows(i, j, a, da, b, db, D, F, n_rows, n_q, weight_omega, smoothing,
+@nb.njit(cache=True)
+def _add_smoothing(Nb, lam):
+    """lam x (periodic second differences of every coefficient row along theta*)^2: they
+    see the alternating pattern the data miss and hardly touch the resolved harmonics."""
+    n_rows, _, n_q, _ = Nb.shape
+    c = (1.0, -2.0, 1.0)
+    for r in range(n_rows):
+        for l in range(n_q):
+            cols = ((l - 1) % n_q, l, (l + 1) % n_q)
+            for s in range(3):
+                for t in range(3):
+                    Nb[r, 0, cols[s], cols[t]] += lam * c[s] * c[t]
+
+
+def _block_cholesky_factor(Nb):
+    """In-place block Cholesky factorisation N = U^T U of a symmetric positive definite
+    block-banded matrix (block half-bandwidth 3) given by its upper blocks
+    Nb[r, s] = N(r, r + s): afterwards Nb[r, 0] holds the lower factor L_r of the diagonal
+    block and Nb[r, s] = L_r^-1 N(r, r + s) the off-diagonal blocks of U."""
+    from scipy.linalg import cholesky, solve_triangular
+
+    n_rows, _, n_q, _ = Nb.shape
+    for r in range(n_rows):
+        L = cholesky(Nb[r, 0], lower=True, overwrite_a=True, check_finite=False)
+        Nb[r, 0] = L
+        k = min(3, n_rows - 1 - r)
+        if k == 0:
+            continue
+        B = np.concatenate([Nb[r, s] for s in range(1, k + 1)], axis=1)
+        M = solve_triangular(L, B, lower=True, check_finite=False, overwrite_b=True)
+        G = M.T @ M
+        for s in range(1, k + 1):
+            Nb[r, s] = M[:, (s - 1) * n_q:s * n_q]
+            for t in range(s, k + 1):
+                Nb[r + s, t - s] -= G[(s - 1) * n_q:s * n_q, (t - 1) * n_q:t * n_q]
+
+
+def _block_cholesky_apply(U, rhs):
+    """Solve N x = rhs with the factor from `_block_cholesky_factor`."""
+    from scipy.linalg import solve_triangular
+
+    n_rows = U.shape[0]
+    z = rhs.copy()
+    for r in range(n_rows):
+        z[r] = solve_triangular(U[r, 0], z[r], lower=True, check_finite=False)
+        for s in range(1, min(3, n_rows - 1 - r) + 1):
+            z[r + s] -= U[r, s].T @ z[r]
+    for r in range(n_rows - 1, -1, -1):
+        acc = z[r].copy()
+        for s in range(1, min(3, n_rows - 1 - r) + 1):
+            acc -= U[r, s] @ z[r + s]
+        z[r] = solve_triangular(U[r, 0], acc, lower=True, trans="T", check_finite=False)
+    return z
+
+
+def _block_matvec(Nb, x):
+    """N x for N given by its upper blocks (symmetric)."""
+    n_rows = Nb.shape[0]
+    y = np.einsum("rij,rj->ri", Nb[:, 0], x)
+    for s in range(1, 4):
+        if s < n_rows:
+            y[:-s] += np.einsum("rij,rj->ri", Nb[:-s, s], x[s:])
+            y[s:] += np.einsum("rji,rj->ri", Nb[:-s, s], x[:-s])
+    return y
+
+
+def _solve_window(i, tu, j, tv, D, F, r0, r1, n_q, dw, weight_omega, smoothing):
+    """Least-squares coefficients (r1 - r0, n_q) of rows [r0, r1), by a block-banded
+    Cholesky factorisation of the normal equations (O(rows n_q^3), no fill-in)."""
+    n_rows = r1 - r0
+    Nb = np.zeros((n_rows, 4, n_q, n_q))
+    rhs = np.zeros((n_rows, n_q))
+    _assemble_normal(i, tu, j, tv, D, F, r0, r1, n_q, dw, weight_omega, Nb, rhs)
+    scale = np.einsum("rii->", Nb[:, 0]) / (n_rows * n_q)
+    _add_smoothing(Nb, smoothing * scale)
+    Nb[0, 0, 0, 0] += scale  # pin V's additive constant (the data see only derivatives)
+    # a ridge far below the data's weight keeps the rows that few data reach (the band's
+    # edges) positive definite in floating point; raised only if the factorisation fails
+    from scipy.linalg import LinAlgError
+
+    for ridge in RIDGES:
+        U = Nb.copy()
+        U[:, 0] += ridge * scale * np.eye(n_q)
+        try:
+            _block_cholesky_factor(U)
+        except LinAlgError:
+            continue
+        # one step of iterative refinement against the unridged equations
+        x = _block_cholesky_apply(U, rhs)
+        return x + _block_cholesky_apply(U, rhs - _block_matvec(Nb, x))
+    raise ParameterError("the generating-function fit is singular even with a ridge of "
+                         f"{RIDGES[-1]:g}; accepted: a band with data in every knot interval")
+
+
+def _solve_windows(i, tu, j, tv, D, F, n_rows, n_q, dw, weight_omega, smoothing,
                    window_rows):
     """Coefficients from overlapping windows of coefficient rows, stitched.
 
@@ -415,7 +518,7 @@ def _solve_windows(i, j, a, da, b, db, D, F, n_rows, n_q, weight_omega, smoothin
     at the level of the fit's noise).
     """
     if n_rows <= window_rows:
-        c = _solve_window(i, j, a, da, b, db, D, F, n_rows, n_q, weight_omega, smoothing)
+        c = _solve_window(i, tu, j, tv, D, F, 0, n_rows, n_q, dw, weight_omega, smoothing)
         return c - c.mean()
     overlap = window_rows // 4
     coef = np.empty((n_rows, n_q))
@@ -423,9 +526,7 @@ def _solve_windows(i, j, a, da, b, db, D, F, n_rows, n_q, weight_omega, smoothin
     filled = 0  # rows [0, filled) hold values; the last `overlap` of them may be blended
     while filled < n_rows:
         r1 = min(n_rows, r0 + window_rows)
-        sel = (i >= r0) & (i + 3 < r1)
-        c = _solve_window(i[sel] - r0, j[sel], a[sel], da[sel], b[sel], db[sel], D[sel],
-                          F[sel], r1 - r0, n_q, weight_omega, smoothing)
+        c = _solve_window(i, tu, j, tv, D, F, r0, r1, n_q, dw, weight_omega, smoothing)
         if r0 > 0:
             # align V's constant, then blend linearly across the middle half of the overlap
             # (a window's edge rows are poorly determined and get no weight)
@@ -551,7 +652,7 @@ def fit_generating_function(store_ds: xr.Dataset, omega_min: float | None = None
     (omega_i, theta*_j) with P = omega_i + d_omega_ij inside the knot range:
     ``weight_omega V_q(theta*_j, P) = -weight_omega d_omega_ij`` and
     ``V_P(theta*_j, P) = d_phi_ij``. The normal equations (banded, SPD with the penalty)
-    are solved by a sparse direct factorisation.
+    are solved by a block-banded Cholesky factorisation.
     """
 
     t_start = time.perf_counter()
@@ -626,7 +727,7 @@ def fit_generating_function(store_ds: xr.Dataset, omega_min: float | None = None
     a, da = _basis(tu, 0), _basis(tu, 1) / step
     b, db = _basis(tv, 0), _basis(tv, 1) / hq
     ridx = (i[:, None] + np.arange(4))[:, :, None]
-    coef = _solve_windows(i, j, a, da, b, db, Du, Fu, n_rows, n_q, weight_omega, smoothing,
+    coef = _solve_windows(i, tu, j, tv, Du, Fu, n_rows, n_q, step, weight_omega, smoothing,
                           window_rows)
 
     # residuals at the data

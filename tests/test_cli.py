@@ -144,5 +144,12 @@ def test_symplectic_grid_and_walk(tmp_path):
     assert res.exit_code == 0, res.output
     with xr.open_dataset(out) as ds:
         assert ds.attrs["method"] == "symplectic"
+    # --check on a symplectic file: accuracy against the exact map beside the bicubic store
+    res = run("grid", "--check", str(sym), "--samples", "50")
+    assert res.exit_code == 0, res.output
+    assert "|det J - 1|" in res.output and "cost per orbit" in res.output
+    other = _small_store(tmp_path)
+    _assert_user_error(run("grid", "--check", str(sym), "--from", str(other)),
+                       "this method needs 'theta-star'", tmp_path / "none.nc")
     _assert_user_error(run("walk", "--method", "symplectic", "--workers", "1", "-o", str(out)),
                        "needs --surrogate", tmp_path / "none.nc")
