@@ -9,7 +9,10 @@ side-by-side baseline: the same theta-star iteration in numpy-vectorised Python 
 (scipy's RectBivariateSpline is too slow per orbit to be a fair baseline at this scale);
 (4) the symplectic surrogate's walk against the theta-star walk, side by side in the same
 process and interleaved, from the same starts (one inside the 966.5 n island, one in the
-chaotic sea), on a symplectic store given with --symplectic or fitted here to 900-1100 n.
+chaotic sea; 2e7 orbits each, so that the ~0.25 s of ensemble bookkeeping per run is a few
+per cent), and an ensemble of sea chains run until they leave the symplectic band (the
+theta-star store cut to the same band), on a symplectic store given with --symplectic or
+fitted here to 900-1100 n.
 Medians of repeated timings are quoted (the machine is noisy).
 """
 
@@ -77,6 +80,30 @@ def symplectic_vs_theta_star(ts, sym_path, orbits, repeats):
         rows.append((label, a, b))
         print(f"walk from {label}: theta-star {a:.3g} orbits/s, symplectic {b:.3g} orbits/s; "
               f"symplectic is {a / b:.2f}x slower (medians of {repeats}, interleaved)")
+    # an ensemble in the symplectic band: 1024 chains from the sea (600..970 n), each until
+    # it leaves the band, on the symplectic surrogate and on the theta-star store cut to it
+    from spinmodel.surrogate import open_store
+
+    store = open_store(bundled_path("2006 HY51", 0.2, "theta-star"))
+    band = store.isel(omega=(store.omega.values >= sy.omega_min)
+                      & (store.omega.values <= sy.omega_max))
+    cut = Surrogate(band, outside="nan")
+    rates = {"theta-star": [], "symplectic": []}
+    for _ in range(repeats):
+        for m, s in (("theta-star", cut), ("symplectic", sy)):
+            spec = WalkSpec(method=m, e=ts.e, sigma=0.2, chains=256 if orbits < 5e6 else 1024,
+                            orbits=20_000_000, seed=11, record_every=20_000_000,
+                            omega0_min=max(600.0, sy.omega_min), omega0_max=970.0,
+                            hist_min=0.0, hist_max=1700.0, hist_bin=5.0)
+            t = time.perf_counter()
+            ds = run_ensemble(spec, s, SerialExecutor())
+            rates[m].append(float(ds.orbits_run.sum()) / (time.perf_counter() - t))
+    a = statistics.median(rates["theta-star"])
+    b = statistics.median(rates["symplectic"])
+    rows.append(("band ensemble", a, b))
+    print(f"ensemble of {spec.chains} sea chains in the band {sy.omega_min:.0f}..{sy.omega_max:.0f} "
+          f"n, one core: theta-star {a:.3g} orbits/s, symplectic {b:.3g} orbits/s; symplectic "
+          f"is {a / b:.2f}x slower (medians of {repeats})")
     return rows
 
 
@@ -102,7 +129,7 @@ def main() -> None:
         sym_path = Path(tempfile.mkdtemp()) / "sym_900_1100.nc"
         store = open_store(bundled_path("2006 HY51", 0.2, "theta-star"))
         write_symplectic(fit_generating_function(store, 900, 1100), sym_path)
-    symplectic_vs_theta_star(ts, sym_path, 1_000_000 if args.quick else 5_000_000,
+    symplectic_vs_theta_star(ts, sym_path, 5_000_000 if args.quick else 20_000_000,
                              3 if args.quick else 5)
     if args.only_symplectic:
         return

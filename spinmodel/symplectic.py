@@ -50,6 +50,12 @@ LAYOUT_VERSION = 1
 #: Newton on omega': stop when the step is below NEWTON_RTOL max(1, |omega'|).
 NEWTON_RTOL = 4.0 * np.finfo(float).eps
 NEWTON_MAX_ITER = 30
+#: Newton steps always taken before the convergence test.
+NEWTON_MIN_ITER = 2
+#: A Newton step below this (n) ends the solve after it: Newton converges quadratically, so
+#: the error left is ~ |V_qPP / 2 g| 1e-16, at rounding (tests/test_symplectic.py measures
+#: the result against iterating on to a step at rounding).
+NEWTON_QUAD_STEP = 1e-8
 #: Least acceptable d omega'/d omega at fixed theta* over a band's nodes (twist condition).
 TWIST_MIN = 0.05
 #: theta* knots of V at (l + KNOT_OFFSET) pi / n_p. Data on the knots would not see V's
@@ -77,39 +83,10 @@ def _weights(t):
 
 @nb.njit(cache=True, inline="always")
 def _locate(n_w, n_p, w0, dw, q, P):
-    u = (P - w0) / dw
-    i = int(math.floor(u))
-    if i > n_w - 1:
-        i = n_w - 1
-    elif i < 0:
-        i = 0
-    # knots sit half a spacing off the store's theta* nodes (see KNOT_OFFSET)
-    v = q * (n_p / math.pi) - KNOT_OFFSET
-    if v < 0.0:
-        v += n_p
-    j = int(v)
-    if j > n_p - 1:
-        j = n_p - 1
-    elif j < 0:
-        j = 0
-    return i, u - i, j, v - j
-
-
-@nb.njit(cache=True, inline="always")
-def _vq_vqp(C, n_w, n_p, w0, dw, q, P):
-    """V_q and V_qP at (q in [0, pi), P); outside [w0, w_last] the end cubic continues."""
-    i, tu, j, tv = _locate(n_w, n_p, w0, dw, q, P)
-    a, da, _ = _weights(tu)
-    _, db, _ = _weights(tv)
-    vq = 0.0
-    vqp = 0.0
-    for p in range(4):
-        r = db[0] * C[i + p, j] + db[1] * C[i + p, j + 1] + db[2] * C[i + p, j + 2] \
-            + db[3] * C[i + p, j + 3]
-        vq += a[p] * r
-        vqp += da[p] * r
-    hq = math.pi / n_p
-    return vq / hq, vqp / (hq * dw)
+    """Stencil of (q, P): omega' row i and offset, theta* column j and offset."""
+    i, tu = _row_index(n_w, w0, 1.0 / dw, P)
+    j, tv = _theta_column(n_p, q)
+    return i, tu, j, tv
 
 
 @nb.njit(cache=True)
@@ -154,22 +131,85 @@ def symplectic_derivatives(C, n_w, n_p, w0, dw, q, P):
 
 
 @nb.njit(cache=True, inline="always")
-def _solve_p(C, n_w, n_p, w0, dw, q, omega):
-    """Newton for omega' in omega = omega' + V_q(q, omega'): (omega', converged)."""
-    P = omega
-    for _ in range(NEWTON_MAX_ITER):
-        vq, vqp = _vq_vqp(C, n_w, n_p, w0, dw, q, P)
-        g = 1.0 + vqp
+def _theta_column(n_p, q):
+    """First coefficient column j of the theta* stencil at q in [0, pi) and its offset."""
+    # knots sit half a spacing off the store's theta* nodes (see KNOT_OFFSET)
+    v = q * (n_p / math.pi) - KNOT_OFFSET
+    if v < 0.0:
+        v += n_p
+    j = int(v)
+    if j > n_p - 1:
+        j = n_p - 1
+    elif j < 0:
+        j = 0
+    return j, v - j
+
+
+@nb.njit(cache=True, inline="always")
+def _row(C, i, j, w):
+    return w[0] * C[i, j] + w[1] * C[i, j + 1] + w[2] * C[i, j + 2] + w[3] * C[i, j + 3]
+
+
+@nb.njit(cache=True, inline="always")
+def _row_index(n_w, w0, inv_dw, P):
+    u = (P - w0) * inv_dw
+    i = int(math.floor(u))
+    if i > n_w - 1:
+        i = n_w - 1
+    elif i < 0:
+        i = 0
+    return i, u - i
+
+
+@nb.njit(cache=True, inline="always")
+def _solve_p(C, n_w, n_p, w0, dw, j, db, omega, P0):
+    """Newton for omega' in omega = omega' + V_q(q, omega') from P0: (omega', converged).
+
+    (A start from a bilinear table of the map's own omega' saved about one iteration but
+    no time: the cost is the serial latency of the iterations, not their count.)
+
+    ``j, db``: the theta* column and derivative weights at q (fixed during the solve). On a
+    knot interval of omega', V_q is a cubic in the local coordinate x; its coefficients are
+    formed once per interval, so an iteration costs a Horner evaluation, not a stencil.
+    Outside [w0, w_last] the end cubic continues.
+    """
+    inv_dw = 1.0 / dw
+    kq = n_p / math.pi
+    P = P0
+    i_cur = -1
+    c0 = c1 = c2 = c3 = 0.0
+    for it in range(NEWTON_MAX_ITER):
+        i, x = _row_index(n_w, w0, inv_dw, P)
+        if i != i_cur:
+            r0 = _row(C, i, j, db) * kq
+            r1 = _row(C, i + 1, j, db) * kq
+            r2 = _row(C, i + 2, j, db) * kq
+            r3 = _row(C, i + 3, j, db) * kq
+            # sum_p B_p(x) r_p of the uniform cubic B-spline, as a polynomial in x
+            c0 = (r0 + 4.0 * r1 + r2) / 6.0
+            c1 = 0.5 * (r2 - r0)
+            c2 = 0.5 * (r0 - 2.0 * r1 + r2)
+            c3 = (3.0 * (r1 - r2) + r3 - r0) / 6.0
+            i_cur = i
+        vq = c0 + x * (c1 + x * (c2 + x * c3))
+        g = 1.0 + (c1 + x * (2.0 * c2 + 3.0 * x * c3)) * inv_dw
         if not g > 0.0:  # no twist: the generating function defines no map here
             return P, False
         step = (P + vq - omega) / g
         P -= step
-        if abs(step) <= NEWTON_RTOL * max(1.0, abs(P)):
+        # converged when the step is at rounding, or when it is so small that the error it
+        # leaves, ~ |V_qPP / 2g| step^2, is (NEWTON_QUAD_STEP); the first step is never the
+        # last, and skipping its test saves a mispredicted branch
+        if it + 1 >= NEWTON_MIN_ITER and (abs(step) <= NEWTON_QUAD_STEP
+                                           or abs(step) <= NEWTON_RTOL * max(1.0, abs(P))):
             return P, True
     return P, False
 
 
-@nb.njit(cache=True)
+_INV_PI = 1.0 / math.pi
+
+
+@nb.njit(cache=True, inline="always")
 def symplectic_step(C, n_w, n_p, w0, dw, theta, omega):
     """One orbit of the symplectic surrogate map.
 
@@ -194,20 +234,20 @@ def symplectic_step(C, n_w, n_p, w0, dw, theta, omega):
         outside [w0, w0 + (n_w - 1) dw] (then theta_out, omega_out are NaN).
     """
     qf = theta + math.pi * omega
-    q = qf - math.pi * math.floor(qf / math.pi)
+    # multiplying by 1/pi changes floor() only within rounding of a multiple of pi and
+    # keeps the divider off the critical path (as in the theta-star kernel)
+    q = qf - math.pi * math.floor(qf * _INV_PI)
     if not (omega == omega) or not (q == q):
         return np.nan, np.nan, False
-    P, conv = _solve_p(C, n_w, n_p, w0, dw, q, omega)
+    j, tv = _theta_column(n_p, q)
+    b, db, _ = _weights(tv)
+    P, conv = _solve_p(C, n_w, n_p, w0, dw, j, db, omega, omega)
     if not conv or not (P >= w0 and P <= w0 + (n_w - 1) * dw):
         return np.nan, np.nan, False
-    i, tu, j, tv = _locate(n_w, n_p, w0, dw, q, P)
-    _, da, _ = _weights(tu)
-    b, _, _ = _weights(tv)
-    vp = 0.0
-    for p in range(4):
-        vp += da[p] * (b[0] * C[i + p, j] + b[1] * C[i + p, j + 1] + b[2] * C[i + p, j + 2]
-                       + b[3] * C[i + p, j + 3])
-    vp /= dw
+    i, x = _row_index(n_w, w0, 1.0 / dw, P)
+    _, da, _ = _weights(x)
+    vp = (da[0] * _row(C, i, j, b) + da[1] * _row(C, i + 1, j, b)
+          + da[2] * _row(C, i + 2, j, b) + da[3] * _row(C, i + 3, j, b)) / dw
     # unreduced q keeps theta' on the exact map's branch (theta' ~ theta + 2 pi omega)
     return qf + vp + math.pi * P, P, True
 
@@ -225,8 +265,10 @@ def _jacobian_many(C, n_w, n_p, w0, dw, theta, omega, jac, dm1):
     for k in range(theta.size):
         qf = theta[k] + pi * omega[k]
         q = qf - pi * math.floor(qf / pi)
-        P, conv = _solve_p(C, n_w, n_p, w0, dw, q, omega[k])
-        if not conv:
+        j, tv = _theta_column(n_p, q)
+        _, db, _ = _weights(tv)
+        P, conv = _solve_p(C, n_w, n_p, w0, dw, j, db, omega[k], omega[k])
+        if not conv or not (P >= w0 and P <= w0 + (n_w - 1) * dw):
             jac[k, :, :] = np.nan
             dm1[k] = np.nan
             continue

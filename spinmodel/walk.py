@@ -250,7 +250,7 @@ def _walk_kernel(kind, P1, P2, n_w, n_p, w0, dw, method, chains, seed, n_orbits,
                 if not ok:
                     code = LEFT_BELOW if omega < w0 + 0.5 * (n_w - 1) * dw else LEFT_ABOVE
                     break
-                theta = th1 - 2 * math.pi * math.floor(th1 / (2 * math.pi))
+                theta = th1 - 2 * math.pi * math.floor(th1 * _INV_2PI)
                 omega = w1
             else:
                 # multiplying by 1/pi instead of dividing changes floor() only within

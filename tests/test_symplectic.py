@@ -78,10 +78,30 @@ def test_det_is_one_to_rounding_everywhere_in_band(hy51_fit):
     sym = S.SymplecticSurrogate(hy51_fit)
     th, w = random_states(sym, 5000, seed=1, margin=0.0)
     jac, dm1 = sym.jacobian(th, w)
-    assert np.all(np.isfinite(dm1))
+    # the map is defined where the image omega' lies in the band: a few states at its
+    # edges are kicked out of it; the Jacobian is given exactly where the step is
+    ok = sym.step(th, w, raise_outside=False)[2]
+    assert ok.mean() > 0.97
+    assert np.array_equal(np.isfinite(dm1), ok)
+    jac, dm1, th, w = jac[ok], dm1[ok], th[ok], w[ok]
     assert np.abs(dm1).max() < 1e-12
     # the determinant of the full 2x2 Jacobian (entries ~10) agrees, to its own rounding
     assert np.abs(np.linalg.det(jac) - 1).max() < 1e-12
+
+
+def test_newton_stop_leaves_omega_prime_at_rounding(hy51_fit):
+    """The solve stops after a step below NEWTON_QUAD_STEP; iterating on (reference Newton on
+    the spline's own derivatives, 40 steps) moves omega' by no more than rounding."""
+    sym = S.SymplecticSurrogate(hy51_fit)
+    th, w = random_states(sym, 300, seed=7)
+    _, w1, ok = sym.step(th, w, raise_outside=False)
+    q = np.mod(th + math.pi * w, math.pi)
+    for k in np.flatnonzero(ok):
+        P = w[k]
+        for _ in range(40):
+            d = S.symplectic_derivatives(*sym.kernel_args(), q[k], P)
+            P -= (P + d[1] - w[k]) / (1.0 + d[4])
+        assert abs(w1[k] - P) <= 4 * np.spacing(abs(P)), (w[k], w1[k] - P)
 
 
 def test_bicubic_theta_star_map_is_not_area_preserving_there(hy51_store, hy51_fit):

@@ -1,0 +1,126 @@
+"""Sticking times near the high-spin islands: exact map against the surrogates (issue 8).
+
+    python docs/studies/sticking_times.py OUT_DIR [CHAINS ORBITS [SYMPLECTIC.nc]]
+
+Runs CHAINS chains (default 32) started uniformly in 955..1000 n (seed 5, the starts of the
+capture table in docs/validation.md) for ORBITS orbits (default 2e5) with every aphelion
+spin recorded, through the exact engine, the bicubic theta-star surrogate and, if a
+symplectic store is given, the symplectic surrogate; the capture detector is off. The
+authors' detector is then replayed on each history (band 2 n around a tracker that follows
+omega by 1e-4 rad/day per orbit): every quiet stretch is a sticking episode. Writes
+OUT_DIR/walk_METHOD.nc (the histories), OUT_DIR/episodes.nc and prints, per map, the number
+of episodes longer than 1e3, 1e4 and 1e5 orbits and the longest; a stretch still running at
+the end of the run is marked as censored.
+"""
+
+import sys
+import time
+from pathlib import Path
+
+import numba as nb
+import numpy as np
+import xarray as xr
+
+from spinmodel.bundled import bundled_path
+from spinmodel.executor import ProcessExecutor
+from spinmodel.surrogate import Surrogate
+from spinmodel.walk import CaptureDetector, WalkSpec, run_ensemble
+
+WIDTH = 2.0
+DELTA = CaptureDetector().delta
+
+
+@nb.njit(cache=True)
+def episodes(omega, width, delta):
+    """Quiet stretches of the authors' detector along one history.
+
+    Returns (start orbit, length, mean spin, censored) for every stretch of >= 1 orbit;
+    censored: still running at the end of the history. A NaN (the chain left its surrogate)
+    ends the history; the stretch before it ends normally (the spin left the band).
+    """
+    n = omega.size
+    out = np.empty((n, 4))
+    m = 0
+    track = omega[0]
+    start = 0
+    acc = 0.0
+    for k in range(1, n):
+        w = omega[k]
+        if w != w or abs(w - track) > width:
+            if k - 1 > start:
+                out[m, 0] = start
+                out[m, 1] = k - 1 - start
+                out[m, 2] = acc / (k - 1 - start)
+                out[m, 3] = 0.0
+                m += 1
+            if w != w:
+                return out[:m]
+            track += delta if w > track else -delta
+            start = k
+            acc = 0.0
+        else:
+            acc += w
+    last = n - 1
+    if last > start:
+        out[m, 0] = start
+        out[m, 1] = last - start
+        out[m, 2] = acc / (last - start)
+        out[m, 3] = 1.0
+        m += 1
+    return out[:m]
+
+
+def run(method, sur, chains, orbits, ex):
+    spec = WalkSpec(method=method, e=0.9684, sigma=0.2, chains=chains, orbits=orbits, seed=5,
+                    record_every=1, omega0_min=955.0, omega0_max=1000.0,
+                    detector=CaptureDetector(n_stuck=10**12), body="2006 HY51")
+    t = time.perf_counter()
+    ds = run_ensemble(spec, sur, ex, chunk_chains=1 if method == "exact" else None)
+    print(f"{method}: {chains} x {orbits:.3g} orbits in {time.perf_counter() - t:.0f} s")
+    return ds
+
+
+if __name__ == "__main__":
+    out = Path(sys.argv[1])
+    out.mkdir(parents=True, exist_ok=True)
+    chains = int(sys.argv[2]) if len(sys.argv) > 2 else 32
+    orbits = int(float(sys.argv[3])) if len(sys.argv) > 3 else 200_000
+    maps = {"exact": None,
+            "theta-star": Surrogate(bundled_path("2006 HY51", 0.2, "theta-star"),
+                                    outside="nan")}
+    if len(sys.argv) > 4:
+        from spinmodel.symplectic import SymplecticSurrogate, open_symplectic
+
+        maps["symplectic"] = SymplecticSurrogate(open_symplectic(sys.argv[4]))
+    rows = []
+    with ProcessExecutor(2) as ex:
+        for method, sur in maps.items():
+            path = out / f"walk_{method}.nc"
+            if path.exists():
+                ds = xr.open_dataset(path).load()
+            else:
+                ds = run(method, sur, chains, orbits, ex)
+                ds.to_netcdf(path)
+            hist = ds.omega.values
+            for c in range(hist.shape[0]):
+                for s, length, wm, cens in episodes(hist[c], WIDTH, DELTA):
+                    rows.append((method, c, int(s), int(length), wm, bool(cens)))
+    ep = xr.Dataset(
+        {"method": ("episode", [r[0] for r in rows]),
+         "chain": ("episode", np.array([r[1] for r in rows])),
+         "start": ("episode", np.array([r[2] for r in rows]), {"units": "orbit"}),
+         "length": ("episode", np.array([r[3] for r in rows]), {"units": "orbit"}),
+         "omega_mean": ("episode", np.array([r[4] for r in rows]), {"units": "n"}),
+         "censored": ("episode", np.array([r[5] for r in rows]))},
+        attrs={"width": WIDTH, "delta": DELTA, "chains": chains, "orbits": orbits, "seed": 5,
+               "starts": "uniform 955..1000 n"})
+    ep.to_netcdf(out / "episodes.nc")
+    print(f"{'map':<12}{'> 1e3':>8}{'> 1e4':>8}{'> 1e5':>8}{'longest':>10}  censored (spin)")
+    for method in maps:
+        sel = ep.method.values == method
+        L = ep.length.values[sel]
+        cens = ep.censored.values[sel] & (L > 1000)
+        cs = ", ".join(f"{w:.1f} n ({int(n)})" for w, n in
+                       zip(ep.omega_mean.values[sel][cens], L[cens], strict=True))
+        print(f"{method:<12}{(L > 1e3).sum():8d}{(L > 1e4).sum():8d}{(L > 1e5).sum():8d}"
+              f"{L.max():10d}  {cs}")
