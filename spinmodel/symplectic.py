@@ -137,12 +137,14 @@ def _theta_column(n_p, q):
     v = q * (n_p / math.pi) - KNOT_OFFSET
     if v < 0.0:
         v += n_p
-    j = int(v)
-    if j > n_p - 1:
-        j = n_p - 1
-    elif j < 0:
-        j = 0
+    j = _clamp(int(v), n_p - 1)
     return j, v - j
+
+
+@nb.njit(cache=True, inline="always")
+def _clamp(k, top):
+    """k limited to [0, top]."""
+    return top if k > top else (0 if k < 0 else k)
 
 
 @nb.njit(cache=True, inline="always")
@@ -153,11 +155,7 @@ def _row(C, i, j, w):
 @nb.njit(cache=True, inline="always")
 def _row_index(n_w, w0, inv_dw, P):
     u = (P - w0) * inv_dw
-    i = int(math.floor(u))
-    if i > n_w - 1:
-        i = n_w - 1
-    elif i < 0:
-        i = 0
+    i = _clamp(int(math.floor(u)), n_w - 1)
     return i, u - i
 
 
