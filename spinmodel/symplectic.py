@@ -65,6 +65,10 @@ KNOT_OFFSET = 0.5
 #: Ridges tried in turn on the normal equations' diagonal, relative to its mean (the
 #: smallest that factorises is used; 1e-14 leaves the fit's residuals as an exact solve's).
 RIDGES = (1e-14, 1e-12, 1e-10)
+#: Twist the default band keeps above: for 2006 HY51 (sigma 0.2) the fitted map's one-orbit
+#: error is <= 2e-2 n above it and reaches tens of n where the twist is 0.4-0.6 (265-350 n,
+#: docs/validation.md section 6), although a generating function exists there.
+DEFAULT_TWIST = 0.8
 #: Margin (units of n) kept above the highest twist failure by the default band.
 DEFAULT_MARGIN = 10.0
 
@@ -385,9 +389,11 @@ def twist_minimum(store_ds: xr.Dataset) -> np.ndarray:
     return (np.diff(P, axis=0) / np.diff(w)[:, None]).min(axis=1)
 
 
-def default_band(store_ds: xr.Dataset, twist_min: float = TWIST_MIN,
+def default_band(store_ds: xr.Dataset, twist_min: float = DEFAULT_TWIST,
                  margin: float = DEFAULT_MARGIN) -> tuple[float, float]:
-    """The band above the store's highest twist failure (plus ``margin`` n), to its top."""
+    """The band above the store's highest omega where the twist falls below ``twist_min``
+    (plus ``margin`` n), to its top. The default threshold DEFAULT_TWIST is stricter than
+    the existence condition: the fit's one-orbit error grows as the twist drops."""
     w = store_ds.omega.values
     g = twist_minimum(store_ds)
     bad = np.nonzero(g < twist_min)[0]
@@ -650,9 +656,9 @@ def fit_generating_function(store_ds: xr.Dataset, omega_min: float | None = None
     store_ds : xarray.Dataset
         A 'theta-star' store (`spinmodel.open_store`).
     omega_min, omega_max : float, optional
-        Band of the store's omega nodes used, units of n. Default: from above the store's
-        highest twist failure (`default_band`) to its top. A band where
-        d omega'/d omega at fixed theta* drops below ``twist_min`` is refused.
+        Band of the store's omega nodes used, units of n. Default: from where the twist
+        d omega'/d omega at fixed theta* stays above DEFAULT_TWIST (`default_band`) to the
+        store's top. A band where it drops below ``twist_min`` is refused.
     theta_points : int, optional
         Periodic knots of V in theta* over [0, pi); default ``upsample`` times the store's
         (theta_points - 1).
@@ -700,7 +706,7 @@ def fit_generating_function(store_ds: xr.Dataset, omega_min: float | None = None
     spec = spec_from_attrs(ds.attrs)
     w_all = ds.omega.values
     if omega_min is None or omega_max is None:
-        lo_d, hi_d = default_band(ds, twist_min)
+        lo_d, hi_d = default_band(ds)
         omega_min = lo_d if omega_min is None else omega_min
         omega_max = hi_d if omega_max is None else omega_max
     lo_s, hi_s = float(w_all[0]), float(w_all[-1])
@@ -742,7 +748,7 @@ def fit_generating_function(store_ds: xr.Dataset, omega_min: float | None = None
             f"d omega'/d omega at fixed theta* falls to {g.min():.3g} for omega in "
             f"[{badw.min():g}, {badw.max():g}] n, so no type-2 generating function exists "
             f"there; accepted: a band where it stays > {twist_min:g} (default band: "
-            f"omega_min={default_band(ds, twist_min)[0]:g})")
+            f"omega_min={default_band(ds)[0]:g})")
 
     # knots on the store's lattice, inside the omega' range covered at every theta*
     P_lo = P.min(axis=0).max()

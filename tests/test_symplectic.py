@@ -258,8 +258,12 @@ def test_refuses_a_random_theta_store():
 def test_refuses_a_band_without_twist(hy51_store):
     with pytest.raises(ParameterError, match=r"twist.*accepted.*default band"):
         S.fit_generating_function(hy51_store, 50.0, 120.0)
-    lo, hi = S.default_band(hy51_store)
+    # the existence threshold: the twist fails up to ~170 n ...
+    lo, hi = S.default_band(hy51_store, twist_min=S.TWIST_MIN)
     assert 150.0 < lo < 250.0 and hi == 1600.0
+    # ... and the default band starts where the fit is accurate (twist > 0.8, ~410 n)
+    lo, hi = S.default_band(hy51_store)
+    assert 380.0 < lo < 450.0 and hi == 1600.0
 
 
 @pytest.mark.parametrize(("kwargs", "match"), [

@@ -1,0 +1,46 @@
+"""Where a generating function of the theta-star kick can exist, from exact Jacobians (issue 8).
+
+    python docs/studies/generating_function_existence.py
+
+The one-orbit map is M = D K D with the half-orbit drift D(theta, omega) = (theta + pi omega,
+omega) and the pericentre kick K(theta*, omega) = (Q, omega'). From the exact Jacobian J of M
+(`spinmodel.fast.map_nodes_jacobian`), DK = D^-1 J D^-1, so
+    K22 = d omega'/d omega at fixed theta* = J11 - pi J10       (type 2, F2(theta*, omega'),
+                                                                 needs K22 > 0)
+    tr DK = J00 + J11 - 2 pi J10                                 (Poincare / midpoint, needs
+                                                                 tr DK > -2)
+Prints both at the points where they were found most negative, then scans 0.3..1.5 n
+(step 0.05 n x 16 theta*) and 60..95 n (step 0.25 n x 16 theta*) for their minima.
+"""
+
+import math
+
+import numpy as np
+
+from spinmodel.fast import map_nodes_jacobian
+
+E, SIGMA = 0.9684, 0.2
+
+
+def kick_quantities(omega, theta_star):
+    omega = np.asarray(omega, float).ravel()
+    ts = np.asarray(theta_star, float).ravel()
+    J = map_nodes_jacobian(ts - math.pi * omega, omega, E, SIGMA)[2]
+    k22 = J[:, 1, 1] - math.pi * J[:, 1, 0]
+    tr = J[:, 0, 0] + J[:, 1, 1] - 2 * math.pi * J[:, 1, 0]
+    return k22, tr, np.linalg.det(J)
+
+
+if __name__ == "__main__":
+    for w, q in ((0.606, 2.847), (77.2, 1.37), (966.5, 1.0)):
+        k22, tr, det = kick_quantities([w], [q])
+        print(f"omega = {w:7.3f} n, theta* = {q:.3f}: K22 = {k22[0]:+.3f}, tr DK = {tr[0]:+.3f}"
+              f" (det J = {det[0]:.12f})")
+    for lo, hi, step in ((0.3, 1.5, 0.05), (60.0, 95.0, 0.25)):
+        W, Q = np.meshgrid(np.arange(lo, hi + 1e-9, step), np.arange(16) * math.pi / 16,
+                           indexing="ij")
+        k22, tr, _ = kick_quantities(W, Q)
+        i, k = np.argmin(k22), np.argmin(tr)
+        print(f"scan {lo:g}..{hi:g} n: min K22 = {k22[i]:+.3f} at {W.ravel()[i]:.2f} n; "
+              f"min tr DK = {tr[k]:+.3f} at {W.ravel()[k]:.2f} n; K22 < 0 at "
+              f"{(k22 < 0).mean():.1%}, tr DK < -2 at {(tr < -2).mean():.1%} of the points")
