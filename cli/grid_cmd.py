@@ -26,8 +26,8 @@ from .progress import ResumableProgress
               help="Surrogate kind: the paper's fast or high-fidelity method, or the "
                    "area-preserving generating-function fit of a theta-star store (--from).")
 @click.option("--from", "from_store", type=click.Path(dir_okay=False, path_type=Path),
-              default=None, help="symplectic: the theta-star store to fit, or --check's source store "
-                   "for a symplectic file (default: bundled).")
+              default=None, help="symplectic: the theta-star store to fit, or --check's "
+                   "source store for a symplectic file (default: bundled).")
 @click.option("--omega-min", type=float, default=None, help="Lowest spin node, n (default per kind).")
 @click.option("--omega-max", type=float, default=None, help="Highest spin node, n.")
 @click.option("--omega-step", type=float, default=None, help="Spin node spacing, n.")

@@ -9,8 +9,14 @@ import click
 
 from spinmodel import bodies
 
-from .common import (UserError, check_output_folder, executor_options, model_options,
-                     output_option, user_errors)
+from .common import (
+    UserError,
+    check_output_folder,
+    executor_options,
+    model_options,
+    output_option,
+    user_errors,
+)
 from .progress import ResumableProgress
 
 KIND_OF = {"fast": "random-theta", "theta-star": "theta-star"}

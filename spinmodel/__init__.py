@@ -4,6 +4,10 @@ After Makarov, Goldin & Veras (ApJ 2020). Internal units: time in 1/n, spin in u
 the mean motion n, angles in radians from the pericentre direction.
 """
 
+from ._jitcache import configure as _configure_jit_cache
+
+_configure_jit_cache()  # before any kernel module is imported (see _jitcache)
+
 from . import accessor as _accessor  # noqa: F401  (registers ds.spin)
 from . import bodies, orbit
 from .aphelion import AphelionMap, theta_star

@@ -10,8 +10,8 @@ import xarray as xr
 from .aphelion import AphelionMap
 from .errors import check_count
 from .grid import compute_points, variables
-from .model import SpinModel
 from .interp import METHODS
+from .model import SpinModel
 from .surrogate import Surrogate, open_store
 
 #: Points per exact-map call (one progress-bar step).

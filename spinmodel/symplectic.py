@@ -99,8 +99,9 @@ def symplectic_derivatives(C, n_w, n_p, w0, dw, q, P):
 
     Parameters
     ----------
-    C : ndarray, shape (n_w + 3, n_p + 3)
-        Padded B-spline coefficients (`SymplecticSurrogate.kernel_args`).
+    C : ndarray, shape (n_p + 3, n_w + 3)
+        Padded B-spline coefficients, theta*-major: C[column, row]
+        (`SymplecticSurrogate.kernel_args`).
     q : float
         theta* in [0, pi), rad.
     P : float
@@ -115,7 +116,7 @@ def symplectic_derivatives(C, n_w, n_p, w0, dw, q, P):
         r1 = 0.0
         r2 = 0.0
         for k in range(4):
-            c = C[i + p, j + k]
+            c = C[j + k, i + p]
             r0 += b[k] * c
             r1 += db[k] * c
             r2 += ddb[k] * c
@@ -153,7 +154,8 @@ def _clamp(k, top):
 
 @nb.njit(cache=True, inline="always")
 def _row(C, i, j, w):
-    return w[0] * C[i, j] + w[1] * C[i, j + 1] + w[2] * C[i, j + 2] + w[3] * C[i, j + 3]
+    """sum_k w[k] c(row i, column j + k) of the theta*-major coefficients C[column, row]."""
+    return w[0] * C[j, i] + w[1] * C[j + 1, i] + w[2] * C[j + 2, i] + w[3] * C[j + 3, i]
 
 
 @nb.njit(cache=True, inline="always")
@@ -466,8 +468,8 @@ def _add_smoothing(Nb, lam):
     n_rows, _, n_q, _ = Nb.shape
     c = (1.0, -2.0, 1.0)
     for r in range(n_rows):
-        for l in range(n_q):
-            cols = ((l - 1) % n_q, l, (l + 1) % n_q)
+        for col in range(n_q):
+            cols = ((col - 1) % n_q, col, (col + 1) % n_q)
             for s in range(3):
                 for t in range(3):
                     Nb[r, 0, cols[s], cols[t]] += lam * c[s] * c[t]
@@ -889,7 +891,9 @@ class SymplecticSurrogate:
         self.w0 = float(a["omega_prime_min"])
         coef = ds.V_coef.values
         self.n_p = coef.shape[1]
-        self.C = pad_coefficients(coef)
+        # theta*-major: the omega' rows a Newton solve moves through at fixed theta* are
+        # contiguous, so its later iterations mostly hit the cache lines of the first
+        self.C = np.ascontiguousarray(pad_coefficients(coef).T)
 
     @property
     def e(self) -> float:
@@ -909,7 +913,8 @@ class SymplecticSurrogate:
         return self.w0 + (self.n_w - 1) * self.dw
 
     def kernel_args(self) -> tuple:
-        """(C, n_w, n_p, w0, dw): the arguments `symplectic_step` takes before (theta, omega)."""
+        """(C, n_w, n_p, w0, dw): the arguments `symplectic_step` takes before (theta, omega);
+        C is the padded coefficient array stored theta*-major, shape (n_p + 3, n_w + 3)."""
         return self.C, self.n_w, self.n_p, self.w0, self.dw
 
     def _inputs(self, theta, omega):

@@ -1,0 +1,36 @@
+"""Where numba keeps the compiled kernels: one folder per version of the package's source.
+
+numba invalidates a cached function only when its own file changes. A kernel that inlines
+a function from another module (the walk kernels inline the surrogate steps) would keep
+the old callee after that module changed, and it could index a new array layout with the
+old code. Keying the cache folder on a hash of every module of the package makes any
+change recompile everything once. The folder is NUMBA_CACHE_DIR (if set) or the user cache
+directory, plus ``spinmodel-<hash>``. It must be configured before the kernel modules are
+imported, because numba reads the folder when a function is decorated.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from pathlib import Path
+
+
+def source_hash() -> str:
+    """sha256 (first 16 hex digits) over the package's .py files, in name order."""
+    h = hashlib.sha256()
+    for path in sorted(Path(__file__).parent.glob("*.py")):
+        h.update(path.name.encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()[:16]
+
+
+def configure() -> Path:
+    """Point numba's cache at this source version's folder; returns the folder."""
+    import numba
+
+    base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "numba")
+    folder = Path(base) / f"spinmodel-{source_hash()}"
+    numba.config.CACHE_DIR = str(folder)
+    return folder

@@ -1,0 +1,29 @@
+"""numba's cache folder is keyed on the package source (spinmodel._jitcache)."""
+
+import numba
+
+from spinmodel import _jitcache
+
+
+def test_cache_folder_is_per_source_version(monkeypatch, tmp_path):
+    before = numba.config.CACHE_DIR
+    try:
+        monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
+        folder = _jitcache.configure()
+        assert folder == tmp_path / f"spinmodel-{_jitcache.source_hash()}"
+        assert numba.config.CACHE_DIR == str(folder)
+    finally:
+        numba.config.CACHE_DIR = before
+
+
+def test_the_package_uses_it():
+    assert f"spinmodel-{_jitcache.source_hash()}" in numba.config.CACHE_DIR
+
+
+def test_hash_follows_every_module(monkeypatch, tmp_path):
+    for name in ("a.py", "b.py"):
+        (tmp_path / name).write_text(f"x = '{name}'\n")
+    monkeypatch.setattr(_jitcache, "__file__", str(tmp_path / "a.py"))
+    h1 = _jitcache.source_hash()
+    (tmp_path / "b.py").write_text("x = 'changed'\n")
+    assert _jitcache.source_hash() != h1
