@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import tempfile
 from pathlib import Path
 
 
@@ -25,12 +26,29 @@ def source_hash() -> str:
     return h.hexdigest()[:16]
 
 
-def configure() -> Path:
-    """Point numba's cache at this source version's folder; returns the folder."""
+def _writable(folder: Path) -> bool:
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+        return True
+    except OSError:
+        return False
+
+
+def configure() -> Path | None:
+    """Point numba's cache at this source version's folder; returns the folder.
+
+    The first writable of NUMBA_CACHE_DIR (or ~/.cache/numba) and the system temporary
+    folder is used; if neither is writable numba's own default is left in place (None).
+    """
     import numba
 
     base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
         os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "numba")
-    folder = Path(base) / f"spinmodel-{source_hash()}"
-    numba.config.CACHE_DIR = str(folder)
-    return folder
+    name = f"spinmodel-{source_hash()}"
+    for folder in (Path(base) / name, Path(tempfile.gettempdir()) / "numba" / name):
+        if _writable(folder):
+            numba.config.CACHE_DIR = str(folder)
+            return folder
+    return None

@@ -16,6 +16,26 @@ def test_cache_folder_is_per_source_version(monkeypatch, tmp_path):
         numba.config.CACHE_DIR = before
 
 
+def test_an_unwritable_folder_falls_back_to_the_temporary_folder(monkeypatch, tmp_path):
+    before = numba.config.CACHE_DIR
+    real = _jitcache._writable
+    blocked = tmp_path / "blocked"
+    try:
+        monkeypatch.setenv("NUMBA_CACHE_DIR", str(blocked))
+        monkeypatch.setattr(_jitcache.tempfile, "gettempdir", lambda: str(tmp_path / "tmp"))
+        monkeypatch.setattr(_jitcache, "_writable",
+                            lambda f: not str(f).startswith(str(blocked)) and real(f))
+        folder = _jitcache.configure()
+        assert folder == tmp_path / "tmp" / "numba" / f"spinmodel-{_jitcache.source_hash()}"
+        assert numba.config.CACHE_DIR == str(folder)
+        # nothing writable: numba's own default stays
+        monkeypatch.setattr(_jitcache, "_writable", lambda f: False)
+        numba.config.CACHE_DIR = "unchanged"
+        assert _jitcache.configure() is None and numba.config.CACHE_DIR == "unchanged"
+    finally:
+        numba.config.CACHE_DIR = before
+
+
 def test_the_package_uses_it():
     assert f"spinmodel-{_jitcache.source_hash()}" in numba.config.CACHE_DIR
 
