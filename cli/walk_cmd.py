@@ -27,7 +27,7 @@ KIND_OF = {"fast": "random-theta", "theta-star": "theta-star"}
 @click.option("--method", type=click.Choice(["fast", "theta-star", "symplectic", "exact"]),
               default="fast", show_default=True,
               help="fast = random-theta surrogate; theta-star = high-fidelity map; symplectic = "
-                   "area-preserving surrogate (--surrogate from `grid --kind symplectic`); "
+                   "area-preserving surrogate (bundled, or from `grid --kind symplectic`); "
                    "exact = compiled exact map.")
 @click.option("--surrogate", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Surrogate store (default: the bundled one for body and sigma).")
@@ -42,8 +42,9 @@ KIND_OF = {"fast": "random-theta", "theta-star": "theta-star"}
 @click.option("--seed", type=int, default=0, show_default=True)
 @click.option("--record-every", type=int, default=None,
               help="Keep every k-th aphelion spin (default: ~1000 records per chain).")
-@click.option("--omega0-min", type=float, default=20.0, show_default=True,
-              help="Start spins uniform from, n.")
+@click.option("--omega0-min", type=float, default=None,
+              help="Start spins uniform from, n (default 20; for --method symplectic the "
+                   "surrogate's lower edge + 1 n).")
 @click.option("--omega0-max", type=float, default=970.0, show_default=True,
               help="... to, n (the authors' 0..4 rad/day ~ 0..970 n).")
 @click.option("--threshold", type=float, default=1000.0, show_default=True,
@@ -78,6 +79,8 @@ def walk_cmd(body, e, sigma, method, surrogate, resolution, interpolation, chain
     from spinmodel.walk import DEFAULT_DELTA_RAD_DAY, CaptureDetector, WalkSpec, run_ensemble
 
     check_output_folder(output)
+    omega0_default = omega0_min is None
+    omega0_min = 20.0 if omega0_default else omega0_min
     interpolation = interpolation or ("linear" if method == "fast" else "bicubic")
     b, e, sigma = bodies.resolve(body, e, sigma)
     chains = check_count("chains", chains, minimum=1)
@@ -96,11 +99,11 @@ def walk_cmd(body, e, sigma, method, surrogate, resolution, interpolation, chain
     if method == "symplectic":
         from spinmodel.symplectic import SymplecticSurrogate, open_symplectic
 
-        if surrogate is None:
-            raise UserError("--method symplectic needs --surrogate FILE (build one with "
-                                   "`spinmodel grid --kind symplectic`)")
-        sur = SymplecticSurrogate(open_symplectic(surrogate, e=e, sigma=sigma))
-        sur.ds.attrs["source_path"] = str(surrogate)
+        path = surrogate or bundled_path(b.name if b else None, sigma, "symplectic", e=e)
+        sur = SymplecticSurrogate(open_symplectic(path, e=e, sigma=sigma))
+        sur.ds.attrs["source_path"] = str(path)
+        # its band starts at a few hundred n: by default, starts from its lower edge
+        omega0_min = max(omega0_min, sur.omega_min + 1.0) if omega0_default else omega0_min
     elif method != "exact":
         path = surrogate or bundled_path(b.name if b else None, sigma, KIND_OF[method],
                                          resolution, e=e)

@@ -15,6 +15,7 @@ BUNDLED = {
     ("2006 HY51", 0.4, "random-theta", "paper"): "hy51_sigma0.4_random-theta_20n.nc",
     ("2006 HY51", 0.4, "random-theta", "fine"): "hy51_sigma0.4_random-theta_5n.nc",
     ("2006 HY51", 0.2, "theta-star", "paper"): "hy51_sigma0.2_theta-star_0.26n.nc",
+    ("2006 HY51", 0.2, "symplectic", "paper"): "hy51_sigma0.2_symplectic.nc",
 }
 RESOLUTIONS = ("paper", "fine")
 
@@ -31,8 +32,8 @@ def bundled_path(body: str | None, sigma: float, kind: str, resolution: str = "f
     StoreError
         When none is bundled; the message lists what is and how to build one.
     """
-    if kind == "theta-star":
-        resolution = "paper"
+    if kind in ("theta-star", "symplectic"):
+        resolution = "paper"  # one resolution each
     if body is None and e is not None:
         from . import bodies
 

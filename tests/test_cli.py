@@ -151,5 +151,14 @@ def test_symplectic_grid_and_walk(tmp_path):
     other = _small_store(tmp_path)
     _assert_user_error(run("grid", "--check", str(sym), "--from", str(other)),
                        "this method needs 'theta-star'", tmp_path / "none.nc")
-    _assert_user_error(run("walk", "--method", "symplectic", "--workers", "1", "-o", str(out)),
-                       "needs --surrogate", tmp_path / "none.nc")
+    # without --surrogate: the bundled store, starts from its lower edge
+    out2 = tmp_path / "w2.nc"
+    res = run("walk", "--method", "symplectic", "--chains", "2", "--orbits", "200",
+              "--workers", "1", "-o", str(out2))
+    assert res.exit_code == 0, res.output
+    with xr.open_dataset(out2) as ds:
+        assert "hy51_sigma0.2_symplectic.nc" in ds.attrs["surrogate"]
+        assert ds.omega_start.min() > 438.0
+    _assert_user_error(run("walk", "--method", "symplectic", "--sigma", "0.4", "--workers", "1",
+                           "-o", str(tmp_path / "w3.nc")),
+                       "no bundled symplectic store", tmp_path / "w3.nc")

@@ -244,6 +244,20 @@ def test_iterate_stays_in_band_and_stops_on_leaving(hy51_fit):
 
 
 # ----------------------------------------------------------------------------- bad input
+def test_bundled_store_is_the_default_fit_of_the_bundled_theta_star_store(hy51_store):
+    from spinmodel.bundled import bundled_path
+
+    sym = S.SymplecticSurrogate(S.open_symplectic(bundled_path("2006 HY51", 0.2, "symplectic")))
+    assert sym.ds.attrs["source_checksum"] == hy51_store.attrs["checksum"]
+    # the band's first store row is the first node at or above the default band's start
+    gap = sym.ds.attrs["band_omega_min"] - S.default_band(hy51_store)[0]
+    assert 0.0 <= gap < 0.26
+    th, w = random_states(sym, 2000, seed=2)
+    ok = sym.step(th, w, raise_outside=False)[2]
+    assert ok.mean() > 0.99
+    assert np.abs(sym.det_minus_1(th[ok], w[ok])).max() < 1e-12
+
+
 def test_refuses_a_random_theta_store():
     from spinmodel.bundled import bundled_path
     from spinmodel.surrogate import open_store
