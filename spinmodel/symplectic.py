@@ -169,13 +169,12 @@ def _row_index(n_w, w0, inv_dw, P):
 def _solve_p(C, n_w, n_p, w0, dw, j, db, omega, P0):
     """Newton for omega' in omega = omega' + V_q(q, omega') from P0: (omega', converged).
 
-    (A start from a bilinear table of the map's own omega' saved about one iteration but
-    no time: the cost is the serial latency of the iterations, not their count.)
-
     ``j, db``: the theta* column and derivative weights at q (fixed during the solve). On a
     knot interval of omega', V_q is a cubic in the local coordinate x; its coefficients are
     formed once per interval, so an iteration costs a Horner evaluation, not a stencil.
-    Outside [w0, w_last] the end cubic continues.
+    Outside [w0, w_last] the end cubic continues. (Starting from a bilinear table of the
+    map's own omega' saved about one iteration but no time: the cost is the serial latency
+    of the iterations, not their count.)
     """
     inv_dw = 1.0 / dw
     kq = n_p / math.pi
@@ -201,9 +200,9 @@ def _solve_p(C, n_w, n_p, w0, dw, j, db, omega, P0):
             return P, False
         step = (P + vq - omega) / g
         P -= step
-        # converged when the step is at rounding, or when it is so small that the error it
-        # leaves, ~ |V_qPP / 2g| step^2, is (NEWTON_QUAD_STEP); the first step is never the
-        # last, and skipping its test saves a mispredicted branch
+        # converged when the step is at rounding, or when it is below NEWTON_QUAD_STEP, so
+        # that the error it leaves, ~ |V_qPP / 2g| step^2, is at rounding; the first step
+        # is never the last, and skipping its test saves a mispredicted branch
         if it + 1 >= NEWTON_MIN_ITER and (abs(step) <= NEWTON_QUAD_STEP
                                            or abs(step) <= NEWTON_RTOL * max(1.0, abs(P))):
             return P, True
@@ -211,6 +210,23 @@ def _solve_p(C, n_w, n_p, w0, dw, j, db, omega, P0):
 
 
 _INV_PI = 1.0 / math.pi
+
+
+@nb.njit(cache=True, inline="always")
+def _kick(C, n_w, n_p, w0, dw, theta, omega):
+    """The implicit half of a step: (unreduced theta*, theta* in [0, pi), its stencil
+    column j and weights b, omega', ok). ok is False when Newton fails, the twist fails or
+    omega' leaves [w0, w0 + (n_w - 1) dw]."""
+    qf = theta + math.pi * omega
+    # multiplying by 1/pi changes floor() only within rounding of a multiple of pi and
+    # keeps the divider off the critical path (as in the theta-star kernel)
+    q = qf - math.pi * math.floor(qf * _INV_PI)
+    if not (omega == omega) or not (q == q):
+        return qf, q, 0, (0.0, 0.0, 0.0, 0.0), omega, False
+    j, tv = _theta_column(n_p, q)
+    b, db, _ = _weights(tv)
+    P, conv = _solve_p(C, n_w, n_p, w0, dw, j, db, omega, omega)
+    return qf, q, j, b, P, conv and w0 <= P <= w0 + (n_w - 1) * dw
 
 
 @nb.njit(cache=True, inline="always")
@@ -237,16 +253,8 @@ def symplectic_step(C, n_w, n_p, w0, dw, theta, omega):
         False when Newton did not converge, the twist condition failed, or omega' is
         outside [w0, w0 + (n_w - 1) dw] (then theta_out, omega_out are NaN).
     """
-    qf = theta + math.pi * omega
-    # multiplying by 1/pi changes floor() only within rounding of a multiple of pi and
-    # keeps the divider off the critical path (as in the theta-star kernel)
-    q = qf - math.pi * math.floor(qf * _INV_PI)
-    if not (omega == omega) or not (q == q):
-        return np.nan, np.nan, False
-    j, tv = _theta_column(n_p, q)
-    b, db, _ = _weights(tv)
-    P, conv = _solve_p(C, n_w, n_p, w0, dw, j, db, omega, omega)
-    if not conv or not (P >= w0 and P <= w0 + (n_w - 1) * dw):
+    qf, q, j, b, P, ok = _kick(C, n_w, n_p, w0, dw, theta, omega)
+    if not ok:
         return np.nan, np.nan, False
     i, x = _row_index(n_w, w0, 1.0 / dw, P)
     _, da, _ = _weights(x)
@@ -267,12 +275,8 @@ def _jacobian_many(C, n_w, n_p, w0, dw, theta, omega, jac, dm1):
     """Jacobian of the map (rows theta', omega'; columns theta, omega) and det J - 1."""
     pi = math.pi
     for k in range(theta.size):
-        qf = theta[k] + pi * omega[k]
-        q = qf - pi * math.floor(qf / pi)
-        j, tv = _theta_column(n_p, q)
-        _, db, _ = _weights(tv)
-        P, conv = _solve_p(C, n_w, n_p, w0, dw, j, db, omega[k], omega[k])
-        if not conv or not (P >= w0 and P <= w0 + (n_w - 1) * dw):
+        _, q, _, _, P, ok = _kick(C, n_w, n_p, w0, dw, theta[k], omega[k])
+        if not ok:
             jac[k, :, :] = np.nan
             dm1[k] = np.nan
             continue
