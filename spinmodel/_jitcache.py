@@ -4,7 +4,8 @@ numba invalidates a cached function only when its own file changes. A kernel tha
 a function from another module (the walk kernels inline the surrogate steps) would keep
 the old callee after that module changed, and it could index a new array layout with the
 old code. Keying the cache folder on a hash of every module of the package makes any
-change recompile everything once. The folder is NUMBA_CACHE_DIR (if set) or the user cache
+change to a kernel module (any file of the package or its subpackages that mentions numba)
+recompile everything once. The folder is NUMBA_CACHE_DIR (if set) or the user cache
 directory, plus ``spinmodel-<hash>``. It must be configured before the kernel modules are
 imported, because numba reads the folder when a function is decorated.
 """
@@ -18,11 +19,18 @@ from pathlib import Path
 
 
 def source_hash() -> str:
-    """sha256 (first 16 hex digits) over the package's .py files, in name order."""
+    """sha256 (first 16 hex digits) over the package's kernel modules, in path order.
+
+    Every .py file of the package and its subpackages that mentions numba counts; a module
+    that does not cannot define a kernel, so its edits need not recompile anything.
+    """
+    root = Path(__file__).parent
     h = hashlib.sha256()
-    for path in sorted(Path(__file__).parent.glob("*.py")):
-        h.update(path.name.encode())
-        h.update(path.read_bytes())
+    for path in sorted(root.rglob("*.py")):
+        text = path.read_bytes()
+        if b"numba" in text:
+            h.update(str(path.relative_to(root)).encode())
+            h.update(text)
     return h.hexdigest()[:16]
 
 

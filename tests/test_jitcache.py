@@ -40,10 +40,17 @@ def test_the_package_uses_it():
     assert f"spinmodel-{_jitcache.source_hash()}" in numba.config.CACHE_DIR
 
 
-def test_hash_follows_every_module(monkeypatch, tmp_path):
-    for name in ("a.py", "b.py"):
-        (tmp_path / name).write_text(f"x = '{name}'\n")
+def test_hash_follows_every_kernel_module_in_subpackages_too(monkeypatch, tmp_path):
+    (tmp_path / "sub").mkdir()
+    files = {"a.py": "import numba\n", "sub/k.py": "from numba import njit\n",
+             "plain.py": "x = 1\n"}
+    for name, text in files.items():
+        (tmp_path / name).write_text(text)
     monkeypatch.setattr(_jitcache, "__file__", str(tmp_path / "a.py"))
     h1 = _jitcache.source_hash()
-    (tmp_path / "b.py").write_text("x = 'changed'\n")
-    assert _jitcache.source_hash() != h1
+    (tmp_path / "sub/k.py").write_text("from numba import njit  # changed\n")
+    h2 = _jitcache.source_hash()
+    assert h2 != h1
+    # a module that cannot define a kernel does not force a recompile
+    (tmp_path / "plain.py").write_text("x = 2\n")
+    assert _jitcache.source_hash() == h2

@@ -1,0 +1,1 @@
+"""The exact phase portrait of the aphelion map: periodic orbits, barriers, chaos, measure."""
