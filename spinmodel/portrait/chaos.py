@@ -1,0 +1,319 @@
+"""Chaos indicator of an area-preserving map: MEGNO and finite-time Lyapunov exponents.
+
+The indicator is computed for any map given as a vectorised callable ``step(x, y) ->
+(x', y')`` (so that it can be tested on the standard map), and for the exact aphelion map
+of the spin problem on a (theta, omega) grid (`chaos_map`).
+
+Method
+------
+Two-trajectory (Benettin) tangent estimate: a shadow orbit is kept at distance ``d0``
+from the reference orbit along the unit tangent vector ``u``; after each step the
+difference quotient ``v_k = (shadow' - ref') / d0`` approximates ``J u`` (J the one-step
+Jacobian), its length ``g_k = |v_k|`` is the growth of that step, and the shadow is put
+back at ``ref' + d0 v_k / |v_k|`` (renormalisation every step, so the difference stays in
+the linear regime).  From ``delta_k = ln g_k``:
+
+* finite-time Lyapunov exponent ``lambda_N = (1/N) sum_k delta_k`` (per iteration);
+* MEGNO (Cincotta & Simo 2000, discrete form)
+  ``Y_N = (2/N) sum_{k<=N} k delta_k`` and its running mean
+  ``<Y>_N = (1/N) sum_{j<=N} Y_j``.
+
+For a quasi-periodic orbit the tangent vector grows linearly, ``<Y>_N -> 2``; at a stable
+periodic orbit it stays bounded, ``<Y>_N -> 0``; on a chaotic orbit with Lyapunov exponent
+lambda, ``<Y>_N ~ lambda N / 2``.  An orbit is called chaotic when ``<Y>_N`` exceeds
+`DEFAULT_THRESHOLD`: the regular values are 0 or 2 up to oscillations that decay like 1/N
+(tests/test_chaos.py measures them below 2.5 at N = 500 on the standard map), while a
+chaotic orbit with lambda >= 0.04 per iteration passes 5 within 250 iterations.  Orbits
+in the sea with smaller exponents (sticky orbits near island boundaries, for the length of
+the run) are counted as regular; the threshold sensitivity of every derived figure is
+reported by `spinmodel.portrait.measure`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+import xarray as xr
+
+from ..errors import ParameterError, check_count, check_real
+
+__all__ = ["DEFAULT_THRESHOLD", "DEFAULT_D0", "megno", "chaos_map", "classify", "sea_fraction"]
+
+#: <Y> above which an orbit is called chaotic (see the module docstring).
+DEFAULT_THRESHOLD = 5.0
+#: Shadow-orbit distance of the two-trajectory estimate for the spin map (rad and n).
+#: The one-orbit errors of nearby orbits of the compiled engine are correlated; difference
+#: quotients at 1e-7..1e-5 agree with the variational Jacobian to <= 3e-3 relative
+#: (tests/test_chaos.py checks one step against `spinmodel.fast.map_nodes_jacobian`).
+DEFAULT_D0 = 1e-6
+
+
+def megno(
+    step: Callable,
+    x0,
+    y0,
+    n_iter: int,
+    *,
+    d0: float = 1e-8,
+    period_x: float | None = None,
+    seed: int = 0,
+) -> dict:
+    """MEGNO and finite-time Lyapunov exponent of many orbits of a 2-D map.
+
+    Parameters
+    ----------
+    step : callable
+        ``step(x, y) -> (x', y')`` on 1-D float arrays (vectorised over orbits); a third
+        returned item, if any, is a per-orbit status array (0 = ok).
+    x0, y0 : array_like
+        Start states (same shape; flattened).
+    n_iter : int
+        Iterations (>= 1).
+    d0 : float
+        Distance of the shadow orbit, in the map's coordinates (Euclidean norm).
+    period_x : float, optional
+        If given, ``x`` of the reference orbit is reduced modulo ``period_x`` after each step
+        (the shadow is shifted by the same amount), so that long runs keep full precision.
+    seed : int
+        Seed of the random initial tangent directions.
+
+    Returns
+    -------
+    dict
+        ``megno`` (<Y>_N), ``lyapunov`` (lambda_N, per iteration), ``x``, ``y`` (final
+        reference states), ``ok`` (False where ``step`` reported a failure or a non-finite
+        state; the indicators there are NaN).
+    """
+    n_iter = check_count("n_iter", n_iter, minimum=1)
+    d0 = check_real("d0", d0, lo=0.0, lo_open=True)
+    x = np.array(x0, dtype=float).ravel()
+    y = np.array(y0, dtype=float).ravel()
+    if x.shape != y.shape:
+        raise ParameterError(f"x0 has {x.size} states and y0 {y.size}; accepted: equal sizes")
+    n = x.size
+    rng = np.random.default_rng(seed)
+    phi = rng.uniform(0.0, 2.0 * math.pi, n)
+    ux, uy = np.cos(phi), np.sin(phi)
+    ok = np.isfinite(x) & np.isfinite(y)
+    s_lin = np.zeros(n)  # sum delta_k
+    s_w = np.zeros(n)  # sum k delta_k
+    s_y = np.zeros(n)  # sum Y_j
+    for k in range(1, n_iter + 1):
+        out = step(np.concatenate([x, x + d0 * ux]), np.concatenate([y, y + d0 * uy]))
+        xa, ya = np.asarray(out[0], float), np.asarray(out[1], float)
+        if len(out) > 2:
+            st = np.asarray(out[2])
+            ok &= (st[:n] == 0) & (st[n:] == 0)
+        vx = (xa[n:] - xa[:n]) / d0
+        vy = (ya[n:] - ya[:n]) / d0
+        g = np.hypot(vx, vy)
+        good = np.isfinite(g) & (g > 0.0) & np.isfinite(xa[:n]) & np.isfinite(ya[:n])
+        ok &= good
+        g = np.where(good, g, 1.0)
+        delta = np.log(g)
+        s_lin += delta
+        s_w += k * delta
+        s_y += 2.0 * s_w / k
+        ux, uy = np.where(good, vx / g, 1.0), np.where(good, vy / g, 0.0)
+        x, y = np.where(ok, xa[:n], x), np.where(ok, ya[:n], y)
+        if period_x is not None:
+            x = x - period_x * np.floor(x / period_x)
+    mean_y = s_y / n_iter
+    lyap = s_lin / n_iter
+    mean_y[~ok] = np.nan
+    lyap[~ok] = np.nan
+    return {"megno": mean_y, "lyapunov": lyap, "x": x, "y": y, "ok": ok}
+
+
+def classify(megno_values, threshold: float = DEFAULT_THRESHOLD) -> np.ndarray:
+    """Chaotic (True) where <Y> exceeds ``threshold``; NaN (failed) cells are not chaotic."""
+    threshold = check_real("threshold", threshold, lo=2.0, lo_open=True)
+    m = np.asarray(megno_values, dtype=float)
+    return np.where(np.isfinite(m), m > threshold, False)
+
+
+def sea_fraction(megno_values, threshold: float = DEFAULT_THRESHOLD, axis: int = -1):
+    """Fraction of chaotic cells along ``axis`` (the theta line), ignoring failed cells."""
+    m = np.asarray(megno_values, dtype=float)
+    valid = np.isfinite(m).sum(axis=axis)
+    chaotic = classify(m, threshold).sum(axis=axis)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(valid > 0, chaotic / np.maximum(valid, 1), np.nan)
+
+
+# ----------------------------------------------------------------------------- spin map
+def _spin_rows(
+    e: float,
+    sigma: float,
+    theta: np.ndarray,
+    omega: np.ndarray,
+    orbits: int,
+    tol: float,
+    d0: float,
+    seed: int,
+) -> tuple[np.ndarray, np.ndarray]:
+    """MEGNO and FTLE of the exact map on the grid theta x omega (one executor chunk)."""
+    from .. import fast
+
+    def step(th, w):
+        th1, w1, st = fast.map_nodes(th, w, e, sigma, tol, raise_on_fail=False)
+        return th1, w1, st
+
+    tt, ww = np.meshgrid(theta, omega)
+    res = megno(step, tt.ravel(), ww.ravel(), orbits, d0=d0, period_x=math.pi, seed=seed)
+    shape = (omega.size, theta.size)
+    return res["megno"].reshape(shape), res["lyapunov"].reshape(shape)
+
+
+def chaos_map(
+    e: float,
+    sigma: float,
+    omega_min: float,
+    omega_max: float,
+    n_omega: int,
+    n_theta: int,
+    orbits: int,
+    *,
+    tol: float = 1e-10,
+    executor=None,
+    progress: Callable[[int], None] | None = None,
+    threshold: float = DEFAULT_THRESHOLD,
+    d0: float = DEFAULT_D0,
+    rows_per_chunk: int | None = None,
+    seed: int = 0,
+) -> xr.Dataset:
+    """MEGNO chaos map of the exact aphelion map on a (theta, omega) grid.
+
+    Parameters
+    ----------
+    e, sigma : float
+        Eccentricity in (0, 1) and triaxiality (B - A)/C.
+    omega_min, omega_max : float
+        Spin range of the grid lines, units of n (inclusive; ``omega_max > omega_min``).
+    n_omega, n_theta : int
+        Grid lines in omega (>= 2) and cells per line in theta; theta takes the cell centres
+        ``(j + 1/2) pi / n_theta`` of [0, pi) (the map is pi-periodic in theta).
+    orbits : int
+        Orbits of the exact map per cell (MEGNO horizon N).
+    tol : float
+        Tolerance of the compiled engine (`spinmodel.fast.map_nodes`).
+    executor : spinmodel.executor.Executor, optional
+        Default serial; rows of the grid are spread over it.
+    progress : callable, optional
+        Called with the number of omega lines finished, as chunks finish.
+    threshold : float
+        <Y> above which a cell is chaotic.
+    d0 : float
+        Shadow-orbit distance (rad, n).
+    rows_per_chunk : int, optional
+        Omega lines per chunk (default: about four chunks per worker).
+    seed : int
+        Seed of the initial tangent directions.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``megno`` and ``lyapunov`` on (omega, theta), ``chaotic`` (int8 flag),
+        ``sea_fraction`` on omega, with units, long names and provenance.
+    """
+    from ..executor import Chunk, SerialExecutor
+
+    e = check_real("e", e, lo=0.0, hi=1.0, lo_open=True, hi_open=True)
+    sigma = check_real("sigma", sigma, lo=0.0, hi=1.0, lo_open=True, hi_open=True)
+    omega_min = check_real("omega_min", omega_min)
+    omega_max = check_real("omega_max", omega_max)
+    if omega_max <= omega_min:
+        raise ParameterError(f"omega_max={omega_max!r} is not above omega_min={omega_min!r}")
+    n_omega = check_count("n_omega", n_omega, minimum=2)
+    n_theta = check_count("n_theta", n_theta, minimum=1)
+    orbits = check_count("orbits", orbits, minimum=1)
+    threshold = check_real("threshold", threshold, lo=2.0, lo_open=True)
+    executor = executor or SerialExecutor()
+    omega = np.linspace(omega_min, omega_max, n_omega)
+    theta = (np.arange(n_theta) + 0.5) * math.pi / n_theta
+    per = rows_per_chunk or max(1, math.ceil(n_omega / (4 * max(1, executor.workers))))
+    keys = list(range(math.ceil(n_omega / per)))
+    rows = {k: np.arange(k * per, min((k + 1) * per, n_omega)) for k in keys}
+    chunks = [
+        Chunk(
+            key=k,
+            func=_spin_rows,
+            args=(e, sigma, theta, omega[rows[k]], orbits, tol, d0, seed + k),
+            label=f"omega {omega[rows[k][0]]:g}..{omega[rows[k][-1]]:g} n",
+        )
+        for k in keys
+    ]
+    mg = np.full((n_omega, n_theta), np.nan)
+    ly = np.full((n_omega, n_theta), np.nan)
+
+    def on_result(k, res):
+        mg[rows[k]], ly[rows[k]] = res
+        if progress is not None:
+            progress(len(rows[k]))
+
+    executor.run(chunks, on_result)
+    return _assemble(e, sigma, theta, omega, mg, ly, orbits, tol, threshold, d0, seed)
+
+
+def _assemble(e, sigma, theta, omega, mg, ly, orbits, tol, threshold, d0, seed) -> xr.Dataset:
+    from ..provenance import provenance
+
+    chaotic = classify(mg, threshold)
+    ds = xr.Dataset(
+        {
+            "megno": (
+                ("omega", "theta"),
+                mg,
+                {
+                    "units": "1",
+                    "long_name": f"mean MEGNO <Y> after {orbits} orbits "
+                    "(2: quasi-periodic, 0: stable periodic, ~lambda N/2: chaotic; "
+                    "NaN: integration failure)",
+                },
+            ),
+            "lyapunov": (
+                ("omega", "theta"),
+                ly,
+                {
+                    "units": "1/orbit",
+                    "long_name": f"finite-time Lyapunov exponent over {orbits} orbits",
+                },
+            ),
+            "chaotic": (
+                ("omega", "theta"),
+                chaotic.astype(np.int8),
+                {
+                    "long_name": f"chaotic cell (<Y> > {threshold:g})",
+                    "flag_values": np.array([0, 1], np.int8),
+                    "flag_meanings": "regular chaotic",
+                },
+            ),
+            "sea_fraction": (
+                "omega",
+                sea_fraction(mg, threshold),
+                {"units": "1", "long_name": "fraction of the theta line's cells that are chaotic"},
+            ),
+        },
+        coords={
+            "omega": ("omega", omega, {"units": "n", "long_name": "aphelion spin of the line"}),
+            "theta": (
+                "theta",
+                theta,
+                {"units": "rad", "long_name": "aphelion angle (cell centre, mod pi)"},
+            ),
+        },
+    )
+    ds.attrs = provenance(
+        kind="chaos_map",
+        e=e,
+        sigma=sigma,
+        orbits=orbits,
+        tol=tol,
+        indicator="MEGNO (two-trajectory, renormalised every orbit)",
+        megno_threshold=threshold,
+        shadow_distance=d0,
+        seed=seed,
+    )
+    return ds
