@@ -15,9 +15,17 @@ from importlib import resources
 from .errors import ParameterError, UnknownBodyError, check_real
 
 DAYS_PER_YEAR = 365.25
+SECONDS_PER_DAY = 86400.0
 G_SI = 6.67430e-11  # m^3 kg^-1 s^-2 (CODATA 2018)
+#: Heliocentric gravitational constant G M_sun in m^3 s^-2 (IAU 2015 nominal value).
+GM_SUN_SI = 1.3271244e20
+#: The astronomical unit in metres (IAU 2012).
+AU_M = 1.495978707e11
 #: The paper's fission threshold (Veras et al. 2020): P_rot = 3 h.
 DEFAULT_FISSION_PERIOD_HOURS = 3.0
+#: Host presets, in solar masses (a typical white dwarf: 0.6 M_sun).
+HOSTS = {"sun": 1.0, "white-dwarf": 0.6}
+WHITE_DWARF_MASS_MSUN = HOSTS["white-dwarf"]
 
 
 @dataclass(frozen=True)
@@ -60,13 +68,57 @@ class Body:
     kind: str = "asteroid"
     number: str = ""
     source: str = field(default="", compare=False)
+    host_mass_msun: float = 1.0
 
     def __post_init__(self) -> None:
         check_real("e", self.e, lo=0.0, hi=1.0)
         check_real("period_yr", self.period_yr, lo=0.0)
         check_real("fission_period_hours", self.fission_period_hours, lo=0.0)
+        check_real("host_mass_msun", self.host_mass_msun, lo=0.0)
         if self.sigma is not None:
             check_real("sigma", self.sigma, lo=0.0, hi=1.0)
+
+    @property
+    def a(self) -> float:
+        """Semimajor axis in au (from Kepler's third law where the catalogue has none)."""
+        if self.a_au is not None:
+            return self.a_au
+        return semimajor_axis_au(self.period_yr, self.host_mass_msun)
+
+    @property
+    def q(self) -> float:
+        """Pericentre distance in au (a (1 - e) where the catalogue has none)."""
+        return self.q_au if self.q_au is not None else self.a * (1.0 - self.e)
+
+    @property
+    def pericentre_rate(self) -> float:
+        """Angular rate of the orbit at pericentre, f'_peri / n = sqrt((1 + e) / (1 - e)^3)."""
+        return pericentre_rate(self.e)
+
+    @property
+    def fission_rad_per_day(self) -> float:
+        """Spin rate of rotational fission in rad/day."""
+        return 2 * math.pi / (self.fission_period_hours / 24.0)
+
+    def spin_units(self, omega: float) -> dict[str, float]:
+        """A spin ``omega`` (units of n) in n, rad/day and as a rotation period in hours."""
+        w = float(omega)
+        rad_day = w * self.n_rad_per_day
+        hours = 24.0 * 2 * math.pi / abs(rad_day) if w else math.inf
+        return {"n": w, "rad_per_day": rad_day, "period_hours": hours}
+
+    def describe_spin(self, omega: float) -> str:
+        """``omega`` in units of n as text: "<x> n = <y> rad/d (P_rot = <z> h)"."""
+        u = self.spin_units(omega)
+        return f"{u['n']:.4g} n = {u['rad_per_day']:.4g} rad/d (P_rot = {u['period_hours']:.4g} h)"
+
+    def years(self, orbits):
+        """A time in orbital periods, in Julian years."""
+        return orbits * self.period_yr
+
+    def describe_time(self, orbits: float) -> str:
+        """A time in orbits as text: "<x> orbits = <y> yr"."""
+        return f"{orbits:.3g} orbits = {self.years(orbits):.3g} yr"
 
     @property
     def period_days(self) -> float:
@@ -103,9 +155,200 @@ class Body:
         A rubble pile of bulk density rho sheds mass at the equator when
         omega^2 R > G M / R^2, i.e. at P_crit = sqrt(3 pi / (G rho)).
         """
-        rho = check_real("density_kg_m3", density_kg_m3, lo=0.0)
-        hours = math.sqrt(3 * math.pi / (G_SI * rho)) / 3600.0
-        return replace(self, fission_period_hours=hours)
+        return replace(self, fission_period_hours=fission_period_from_density(density_kg_m3))
+
+
+def fission_period_from_density(density_kg_m3: float) -> float:
+    """Spin-barrier period in hours of a strengthless sphere of bulk density ``density_kg_m3``.
+
+    Notes
+    -----
+    Equatorial gravity balances the centrifugal acceleration at omega^2 R = G M / R^2 with
+    M = (4/3) pi rho R^3, i.e. omega_f = sqrt(4 pi G rho / 3) and
+    P_crit = 2 pi / omega_f = sqrt(3 pi / (G rho)).
+    """
+    rho = check_real("density_kg_m3", density_kg_m3, lo=0.0)
+    return math.sqrt(3 * math.pi / (G_SI * rho)) / 3600.0
+
+
+def pericentre_rate(e: float) -> float:
+    """f'_peri / n = sqrt((1 + e) / (1 - e)^3), the orbit's angular rate at pericentre in n."""
+    return math.sqrt((1.0 + e) / (1.0 - e) ** 3)
+
+
+def orbital_period_yr(a_au: float, host_mass_msun: float = 1.0) -> float:
+    """Kepler's third law: orbital period in Julian years for semimajor axis ``a_au`` (au)."""
+    gm = GM_SUN_SI * host_mass_msun
+    seconds = 2 * math.pi * math.sqrt((a_au * AU_M) ** 3 / gm)
+    return seconds / (SECONDS_PER_DAY * DAYS_PER_YEAR)
+
+
+def semimajor_axis_au(period_yr: float, host_mass_msun: float = 1.0) -> float:
+    """Kepler's third law: semimajor axis in au for orbital period ``period_yr`` (yr)."""
+    gm = GM_SUN_SI * host_mass_msun
+    seconds = period_yr * SECONDS_PER_DAY * DAYS_PER_YEAR
+    return (gm * (seconds / (2 * math.pi)) ** 2) ** (1.0 / 3.0) / AU_M
+
+
+def host_mass(host_mass_msun: float | None = None, host: str | None = None) -> float:
+    """Host mass in solar masses from an explicit mass or a preset name ("sun", "white-dwarf").
+
+    Raises
+    ------
+    ParameterError
+        For a non-positive mass, an unknown preset, or both given inconsistently.
+    """
+    preset = None
+    if host is not None:
+        key = str(host).strip().lower().replace("_", "-").replace(" ", "-")
+        if key in ("wd", "whitedwarf"):
+            key = "white-dwarf"
+        if key not in HOSTS:
+            raise ParameterError(
+                f"host={host!r} is not known; accepted: one of {', '.join(repr(h) for h in HOSTS)}"
+            )
+        preset = HOSTS[key]
+    if host_mass_msun is None:
+        return 1.0 if preset is None else preset
+    m = check_real("host_mass_msun", host_mass_msun, lo=0.0)
+    if preset is not None and not math.isclose(m, preset, rel_tol=1e-9):
+        raise ParameterError(
+            f"host={host!r} ({preset:g} M_sun) contradicts "
+            f"host_mass_msun={host_mass_msun!r}; accepted: one of them"
+        )
+    return m
+
+
+def from_orbit(
+    *,
+    a_au: float | None = None,
+    e: float | None = None,
+    q_au: float | None = None,
+    period_yr: float | None = None,
+    host_mass_msun: float | None = None,
+    host: str | None = None,
+    sigma: float | None = None,
+    fission_hours: float | None = None,
+    density_kg_m3: float | None = None,
+    name: str = "custom body",
+    rel_tol: float = 1e-3,
+) -> Body:
+    """A body described by its orbit around a host of any mass.
+
+    Parameters
+    ----------
+    a_au, q_au : float, optional
+        Semimajor axis and pericentre distance in au.
+    e : float, optional
+        Eccentricity, in (0, 1).
+    period_yr : float, optional
+        Orbital period in Julian years (Kepler's third law with the host mass links it to a).
+    host_mass_msun : float, optional
+        Host mass in solar masses (default 1, the Sun).
+    host : {"sun", "white-dwarf"}, optional
+        Host preset (white dwarf: 0.6 M_sun).
+    sigma : float, optional
+        Triaxiality (B - A)/C in (0, 1).
+    fission_hours : float, optional
+        Rotation period of fission in hours (default 3 h).
+    density_kg_m3 : float, optional
+        Bulk density; fission at the strengthless-sphere spin barrier sqrt(3 pi / (G rho)).
+    name : str
+        Name shown in outputs.
+    rel_tol : float
+        Relative tolerance for accepting redundant but consistent descriptions.
+
+    Returns
+    -------
+    Body
+        With ``a_au``, ``q_au``, ``e`` and ``period_yr`` all filled in.
+
+    Notes
+    -----
+    Exactly two of (a, e, q, period) fix the orbit, except (a, period), which Kepler's law
+    ties together. More than two are accepted only when they agree to ``rel_tol``.
+
+    Raises
+    ------
+    ParameterError
+        One line naming the bad or contradictory value and what is accepted.
+    """
+    m = host_mass(host_mass_msun, host)
+    given = {
+        k: v
+        for k, v in (("a", a_au), ("e", e), ("q", q_au), ("period", period_yr))
+        if v is not None
+    }
+    if "a" in given:
+        a_au = check_real("a", a_au, lo=0.0)
+    if "q" in given:
+        q_au = check_real("q", q_au, lo=0.0)
+    if "e" in given:
+        e = check_real("e", e, lo=0.0, hi=1.0)
+    if "period" in given:
+        period_yr = check_real("period_yr", period_yr, lo=0.0)
+    if a_au is not None and q_au is not None and q_au >= a_au:
+        raise ParameterError(
+            f"q={q_au!r} au is not below a={a_au!r} au; accepted: q < a "
+            "(an elliptic orbit with 0 < e < 1)"
+        )
+    a_from_p = semimajor_axis_au(period_yr, m) if period_yr is not None else None
+    if a_au is None:
+        a_au = a_from_p
+    elif a_from_p is not None and not math.isclose(a_au, a_from_p, rel_tol=rel_tol):
+        raise ParameterError(
+            f"a={a_au!r} au and period_yr={period_yr!r} contradict Kepler's third law around "
+            f"{m:g} M_sun (the period gives a = {a_from_p:.6g} au); accepted: one of them"
+        )
+    if a_au is None:
+        if q_au is None or e is None:
+            raise ParameterError(
+                f"orbit under-determined by {', '.join(given) or 'nothing'}; "
+                "accepted: (a, e), (q, e), (q, period), (a, q)"
+            )
+        a_au = q_au / (1.0 - e)
+    if e is None:
+        if q_au is None:
+            raise ParameterError(
+                f"orbit under-determined by {', '.join(given)}; accepted: "
+                "(a, e), (q, e), (q, period), (a, q)"
+            )
+        if q_au >= a_au:
+            raise ParameterError(f"q={q_au!r} au is not below a={a_au:.6g} au; accepted: q < a")
+        e = 1.0 - q_au / a_au
+    q_from = a_au * (1.0 - e)
+    if q_au is None:
+        q_au = q_from
+    elif not math.isclose(q_au, q_from, rel_tol=rel_tol):
+        raise ParameterError(
+            f"q={q_au!r} au contradicts a={a_au:.6g} au and e={e!r} "
+            f"(a (1 - e) = {q_from:.6g} au); accepted: two of a, q, e"
+        )
+    if fission_hours is not None and density_kg_m3 is not None:
+        raise ParameterError(
+            "both fission_hours and density_kg_m3 given; accepted: one fission criterion"
+        )
+    if density_kg_m3 is not None:
+        hours = fission_period_from_density(density_kg_m3)
+    elif fission_hours is not None:
+        hours = check_real("fission_hours", fission_hours, lo=0.0)
+    else:
+        hours = DEFAULT_FISSION_PERIOD_HOURS
+    if sigma is not None:
+        sigma = check_real("sigma", sigma, lo=0.0, hi=1.0)
+    period = orbital_period_yr(a_au, m) if period_yr is None else period_yr
+    return Body(
+        name=name,
+        e=e,
+        period_yr=period,
+        a_au=a_au,
+        q_au=q_au,
+        sigma=sigma,
+        fission_period_hours=hours,
+        kind="custom",
+        host_mass_msun=m,
+        source=f"orbit given by the user ({', '.join(given)}) around {m:g} M_sun",
+    )
 
 
 def spin_from_period_hours(period_hours: float, n_rad_per_day: float) -> float:
@@ -132,10 +375,19 @@ def _load() -> dict[str, Body]:
                 raise ParameterError(f"catalogue row {row['name']!r} has neither e nor q")
             e = 1.0 - q / a
         out[row["name"]] = Body(
-            name=row["name"], e=e, period_yr=period, a_au=a, q_au=q,
-            radius_m=_f(row["radius_m"]), mass_kg=_f(row["mass_kg"]), sigma=_f(row["sigma"]),
-            n_rad_per_day_quoted=_f(row["n_rad_per_day"]), kind=row["kind"],
-            number=row["number"], source=row["source"])
+            name=row["name"],
+            e=e,
+            period_yr=period,
+            a_au=a,
+            q_au=q,
+            radius_m=_f(row["radius_m"]),
+            mass_kg=_f(row["mass_kg"]),
+            sigma=_f(row["sigma"]),
+            n_rad_per_day_quoted=_f(row["n_rad_per_day"]),
+            kind=row["kind"],
+            number=row["number"],
+            source=row["source"],
+        )
     return out
 
 
@@ -164,8 +416,9 @@ def get(name: str) -> Body:
     raise UnknownBodyError(f"unknown body {name!r}; known bodies: {known}")
 
 
-def resolve(body: str | None = None, e: float | None = None,
-            sigma: float | None = None) -> tuple[Body | None, float, float]:
+def resolve(
+    body: str | None = None, e: float | None = None, sigma: float | None = None
+) -> tuple[Body | None, float, float]:
     """The (body, e, sigma) a command runs on.
 
     Parameters

@@ -8,8 +8,16 @@ from spinmodel.errors import ParameterError, UnknownBodyError
 
 def test_catalogue_holds_the_papers_eight_bodies():
     assert len(bodies.CATALOGUE) == 8
-    for name in ["2006 HY51", "2011 KE", "2008 HW1", "2012 US68", "2002 PD43", "2008 HE",
-                 "2005 HC4", "C/1963 R1 (Pereyra)"]:
+    for name in [
+        "2006 HY51",
+        "2011 KE",
+        "2008 HW1",
+        "2012 US68",
+        "2002 PD43",
+        "2008 HE",
+        "2005 HC4",
+        "C/1963 R1 (Pereyra)",
+    ]:
         assert bodies.get(name).source
 
 
@@ -23,7 +31,15 @@ def test_hy51_mean_motion_matches_paper_table2():
 
 def test_perihelion_consistent_with_a_and_e_in_table1():
     # Table 1 lists a, e and r_min independently: check q = a (1 - e) to the quoted digits.
-    for name in ["2006 HY51", "2011 KE", "2008 HW1", "2012 US68", "2002 PD43", "2008 HE", "2005 HC4"]:
+    for name in [
+        "2006 HY51",
+        "2011 KE",
+        "2008 HW1",
+        "2012 US68",
+        "2002 PD43",
+        "2008 HE",
+        "2005 HC4",
+    ]:
         b = bodies.get(name)
         assert b.a_au * (1 - b.e) == pytest.approx(b.q_au, abs=1.5e-3), name
 
@@ -67,3 +83,74 @@ def test_resolve_rules():
         bodies.resolve(body="2011 KE")
     with pytest.raises(ParameterError, match="sigma=1.5"):
         bodies.resolve(sigma=1.5)
+
+
+# ---------------------------------------------------------------- bodies from their orbit
+def test_kepler_third_law_round_trip_and_one_au_one_year():
+    assert bodies.orbital_period_yr(1.0) == pytest.approx(1.0, rel=1e-4)
+    assert bodies.semimajor_axis_au(bodies.orbital_period_yr(2.59, 0.6), 0.6) == pytest.approx(2.59)
+    # around a lighter host the same orbit is slower: P ~ M^-1/2
+    assert bodies.orbital_period_yr(1.0, 0.6) == pytest.approx(0.6**-0.5, rel=1e-4)
+
+
+def test_body_from_a_e_q_e_and_q_period_agree_with_hy51():
+    hy = bodies.get("2006 HY51")
+    b1 = bodies.from_orbit(a_au=2.590, e=0.9684)
+    b2 = bodies.from_orbit(q_au=b1.q_au, e=0.9684)
+    b3 = bodies.from_orbit(q_au=b1.q_au, period_yr=b1.period_yr)
+    for b in (b1, b2, b3):
+        assert b.a_au == pytest.approx(2.590, rel=1e-9)
+        assert b.e == pytest.approx(0.9684, rel=1e-9)
+        assert b.q == pytest.approx(hy.q_au, abs=1.5e-3)
+        # Kepler's law gives Table 1's period to its quoted digits
+        assert b.period_yr == pytest.approx(hy.period_yr, abs=0.01)
+        assert b.fission_omega == pytest.approx(hy.fission_omega, rel=3e-3)
+
+
+def test_white_dwarf_preset_and_host_mass():
+    wd = bodies.from_orbit(a_au=1.0, e=0.99, host="white-dwarf")
+    assert wd.host_mass_msun == 0.6
+    assert wd.period_yr == pytest.approx(bodies.orbital_period_yr(1.0, 0.6))
+    assert bodies.from_orbit(a_au=1.0, e=0.99, host_mass_msun=0.6) == wd
+
+
+def test_spin_and_time_shown_in_physical_units():
+    b = bodies.get("2006 HY51")
+    u = b.spin_units(b.fission_omega)
+    assert u["period_hours"] == pytest.approx(3.0)
+    assert u["rad_per_day"] == pytest.approx(2 * math.pi * 8)
+    assert b.years(1e6) == pytest.approx(4.17e6)
+    assert "P_rot = 3 h" in b.describe_spin(b.fission_omega)
+    assert b.pericentre_rate == pytest.approx(math.sqrt(1.9684 / 0.0316**3))
+
+
+def test_density_fission_is_the_strengthless_sphere_limit():
+    rho = 2000.0
+    omega_f = math.sqrt(4 * math.pi * bodies.G_SI * rho / 3)  # rad/s
+    b = bodies.from_orbit(a_au=2.0, e=0.9, density_kg_m3=rho)
+    assert b.fission_rad_per_day == pytest.approx(omega_f * 86400.0)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "fragment"),
+    [
+        ({"a_au": 1.0, "q_au": 2.0}, "q=2.0 au is not below a=1.0 au"),
+        ({"a_au": 1.0, "e": 1.0}, "e=1.0 is out of range"),
+        ({"a_au": 1.0, "e": 1.5}, "e=1.5 is out of range"),
+        ({"a_au": 1.0, "e": 0.0}, "e=0.0 is out of range"),
+        ({"a_au": 1.0, "e": -0.1}, "e=-0.1 is out of range"),
+        ({"a_au": 1.0, "e": 0.9, "host_mass_msun": -1.0}, "host_mass_msun=-1.0 is out of range"),
+        ({"a_au": 1.0, "e": 0.9, "q_au": 0.5}, "q=0.5 au contradicts a=1 au and e=0.9"),
+        ({"a_au": 1.0, "period_yr": 3.0}, "contradict Kepler's third law"),
+        ({"q_au": 3.0, "period_yr": 1.0}, "q=3.0 au is not below a="),
+        ({"a_au": 1.0}, "under-determined"),
+        ({"e": 0.9}, "under-determined"),
+        ({"a_au": 1.0, "e": 0.9, "fission_hours": 3, "density_kg_m3": 2000}, "one fission"),
+        ({"a_au": 1.0, "e": 0.9, "host": "neutron star"}, "host='neutron star' is not known"),
+        ({"a_au": 1.0, "e": 0.9, "host": "sun", "host_mass_msun": 0.6}, "contradicts"),
+    ],
+)
+def test_bad_orbit_descriptions_are_one_line_errors(kwargs, fragment):
+    with pytest.raises(ParameterError, match=fragment) as info:
+        bodies.from_orbit(**kwargs)
+    assert "\n" not in str(info.value)
