@@ -58,6 +58,7 @@ def megno(
     *,
     d0: float = 1e-8,
     period_x: float | None = None,
+    period_y: float | None = None,
     seed: int = 0,
 ) -> dict:
     """MEGNO and finite-time Lyapunov exponent of many orbits of a 2-D map.
@@ -73,9 +74,12 @@ def megno(
         Iterations (>= 1).
     d0 : float
         Distance of the shadow orbit, in the map's coordinates (Euclidean norm).
-    period_x : float, optional
-        If given, ``x`` of the reference orbit is reduced modulo ``period_x`` after each step
-        (the shadow is shifted by the same amount), so that long runs keep full precision.
+    period_x, period_y : float, optional
+        Periods of a coordinate on which the map is periodic (a torus or cylinder).  With
+        ``period_x``, ``x`` of the reference orbit is reduced modulo ``period_x`` after each
+        step (long runs keep full precision).  Differences between shadow and reference are
+        taken as the nearest periodic image in each periodic coordinate, so that a map that
+        reduces its own output modulo the period gives the right tangent.
     seed : int
         Seed of the random initial tangent directions.
 
@@ -106,8 +110,8 @@ def megno(
         if len(out) > 2:
             st = np.asarray(out[2])
             ok &= (st[:n] == 0) & (st[n:] == 0)
-        vx = (xa[n:] - xa[:n]) / d0
-        vy = (ya[n:] - ya[:n]) / d0
+        vx = _image(xa[n:] - xa[:n], period_x) / d0
+        vy = _image(ya[n:] - ya[:n], period_y) / d0
         g = np.hypot(vx, vy)
         good = np.isfinite(g) & (g > 0.0) & np.isfinite(xa[:n]) & np.isfinite(ya[:n])
         ok &= good
@@ -125,6 +129,13 @@ def megno(
     mean_y[~ok] = np.nan
     lyap[~ok] = np.nan
     return {"megno": mean_y, "lyapunov": lyap, "x": x, "y": y, "ok": ok}
+
+
+def _image(d, period):
+    """Nearest periodic image of the difference ``d`` (no change without a period)."""
+    if period is None:
+        return d
+    return d - period * np.round(d / period)
 
 
 def classify(megno_values, threshold: float = DEFAULT_THRESHOLD) -> np.ndarray:
