@@ -1,0 +1,97 @@
+"""Stationary spin statistics of walk ensembles against the uniform-measure prediction.
+
+    python docs/studies/ensemble_stationary.py CHAOS.nc OMEGA_LOW OMEGA_HIGH BURN_IN \
+        WALK.nc [WALK.nc ...]
+
+CHAOS.nc is a chaos map (docs/studies/chaos_map_run.py); OMEGA_LOW and OMEGA_HIGH the
+sea's lower edge and upper barrier (n); BURN_IN the orbits dropped at the start of every
+chain.  Each WALK.nc is a `spinmodel walk` output with records (``--record-every``).
+
+Prints, per walk: chains, orbits used after burn-in, pooled 5/25/50/75/95 % quantiles of
+the recorded aphelion spin with 95 % intervals from resampling whole chains and from a
+moving-block bootstrap (blocks of 2e4 orbits, longer than the integrated autocorrelation
+time printed beside it), the fraction of retrograde records, the highest recorded spin,
+and chains that stopped early (captured or left the surrogate); then the prediction of
+the uniform measure on the sea with its threshold / resolution / edge uncertainties.
+"""
+
+import sys
+
+import numpy as np
+import xarray as xr
+
+from spinmodel.portrait.measure import predict, sample_statistics
+
+PROBS = (0.05, 0.25, 0.5, 0.75, 0.95)
+BLOCK_ORBITS = 20_000
+
+
+def autocorrelation_time(x: np.ndarray, max_lag: int) -> float:
+    """Integrated autocorrelation time (records) of the chains x (chains, steps), pooled,
+    with Sokal's window (first lag M with M >= 5 tau)."""
+    x = x - np.nanmean(x, axis=1, keepdims=True)
+    x = np.nan_to_num(x)
+    var = np.mean(x * x)
+    if var == 0:
+        return 1.0
+    tau = 1.0
+    for lag in range(1, max_lag):
+        rho = np.mean(x[:, lag:] * x[:, :-lag]) / var
+        tau += 2.0 * rho
+        if lag >= 5 * tau:
+            break
+    return float(tau)
+
+
+def analyse(path: str, burn_in: int) -> dict:
+    ds = xr.open_dataset(path)
+    every = int(ds.attrs["record_every"])
+    rec = ds.omega.values
+    k0 = burn_in // every + 1
+    x = rec[:, k0:]
+    keep = np.isfinite(x).sum(axis=1) > 0
+    x = x[keep]
+    block = max(1, BLOCK_ORBITS // every)
+    st = sample_statistics(x, PROBS, block=block, n_boot=400)
+    tau = autocorrelation_time(x[:, :: max(1, 1000 // every)], 2000) * max(1, 1000 // every)
+    stopped = int((ds.stop_reason.values != 0).sum())
+    return {
+        "name": f"{ds.attrs['method']} {ds.attrs.get('interpolation', '')}".strip(),
+        "chains": int(x.shape[0]),
+        "orbits": int(np.isfinite(x).sum()) * every,
+        "st": st,
+        "tau_orbits": tau * every,
+        "retro": float(np.nanmean(x < 0)),
+        "max": float(np.nanmax(rec)),
+        "stopped": stopped,
+    }
+
+
+def main(argv):
+    chaos = xr.open_dataset(argv[0])
+    lo, hi, burn = float(argv[1]), float(argv[2]), int(float(argv[3]))
+    print(
+        f"burn-in {burn} orbits; quantiles {PROBS}; 95 % CI: chains | blocks "
+        f"of {BLOCK_ORBITS} orbits"
+    )
+    for path in argv[4:]:
+        r = analyse(path, burn)
+        st = r["st"]
+        print(
+            f"\n{path}: {r['name']}, {r['chains']} chains, {r['orbits']:.3g} orbits after "
+            f"burn-in, tau_int ~ {r['tau_orbits']:.3g} orbits, retrograde {r['retro']:.3f}, "
+            f"max {r['max']:.1f} n, stopped early {r['stopped']}"
+        )
+        for i, p in enumerate(PROBS):
+            c, b = st["ci_chain"][i], st["ci_block"][i]
+            print(
+                f"  q{p:4.2f} {st['values'][i]:8.1f} n  [{c[0]:7.1f}, {c[1]:7.1f}] | "
+                f"[{b[0]:7.1f}, {b[1]:7.1f}]"
+            )
+    pred = predict(chaos, lo, hi, probs=PROBS)
+    print(f"\nuniform measure on the sea {lo:g}..{hi:g} n ({argv[0]}):")
+    print(pred.table())
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

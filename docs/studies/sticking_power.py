@@ -1,0 +1,119 @@
+"""Capture as sticking episodes: the exact tail and what the exact budget can exclude.
+
+    python docs/studies/sticking_power.py EXACT_WALK.nc [BAND_LO BAND_HI]
+
+EXACT_WALK.nc is a `spinmodel walk --method exact` ensemble with records every k orbits
+(the long stationary ensemble of docs/validation.md).  The band (default 472-1600 n, the
+band of the symplectic capture study, whose surrogate rates are quoted per 1e9 orbits in
+it) defines where a capture is counted.
+
+Prints
+* exact orbits spent in the band (records in the band times k), the walk detector's
+  captures (N_stuck of the file) and how many of them began at orbit 0 (starts inside an
+  island, not captures from the sea);
+* the 95 % upper bound on the exact capture rate per 1e9 in-band orbits (Poisson,
+  -ln 0.05 = 3.00 expected events at the bound when none is seen, Garwood interval
+  otherwise), and, for each surrogate rate of the band study, the probability that the
+  exact budget would have seen at least one capture if the exact map captured at that
+  rate (the power of the exact test against it);
+* the tail of the sticking-time distribution: the authors' detector (band 2 n, tracker
+  step 1e-4 rad/day per orbit) replayed on the decimated records (tracker moved k steps
+  per record, so an excursion between records is missed and an episode is at most k
+  orbits longer than the detector's), P(tau > t) for t = 1e3 .. 1e5 orbits, a power-law
+  fit of the tail above 2e3 orbits, and the number of episodes longer than N_stuck that
+  the fit predicts for this budget.
+"""
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+from scipy.stats import chi2
+
+sys.path.insert(0, str(Path(__file__).parent))
+from sticking_times import DELTA, WIDTH, episodes  # noqa: E402
+
+#: Capture rates per 1e9 in-band orbits (472-1600 n) of the band study in docs/validation.md
+#: (`python docs/studies/band_capture.py sym_450.nc OUT 8192 2e7`): (rate, lower, upper).
+SURROGATE_RATES = {
+    "symplectic": (8.6, 2.8, 20.1),
+    "theta-star bicubic": (44.6, 29.1, 65.3),
+    "theta-star linear": (169.0, 134.0, 209.0),
+}
+
+
+def poisson_upper(k: int, level: float = 0.95) -> float:
+    """One-sided upper bound on a Poisson mean after k events."""
+    return 0.5 * chi2.ppf(level, 2 * (k + 1))
+
+
+def main(argv):
+    ds = xr.open_dataset(argv[0])
+    lo = float(argv[1]) if len(argv) > 1 else 472.0
+    hi = float(argv[2]) if len(argv) > 2 else 1600.0
+    every = int(ds.attrs["record_every"])
+    rec = ds.omega.values
+    inband = np.isfinite(rec) & (rec >= lo) & (rec <= hi)
+    n_band = int(inband.sum()) * every
+    n_all = int(np.isfinite(rec).sum()) * every
+    capt = ds.captured.values.astype(bool)
+    at0 = capt & (ds.capture_orbit.values == 0)
+    sea_capt = int((capt & ~at0).sum())
+    print(
+        f"{argv[0]}: {rec.shape[0]} chains, {n_all:.3g} exact orbits recorded, "
+        f"{n_band:.3g} in {lo:g}..{hi:g} n; detector N_stuck = {ds.attrs['n_stuck']}: "
+        f"{int(capt.sum())} captured, {int(at0.sum())} of them at orbit 0"
+    )
+    up = poisson_upper(sea_capt) / n_band * 1e9
+    print(
+        f"captures from the sea: {sea_capt}; 95 % upper bound on the exact rate: "
+        f"{up:.1f} per 1e9 in-band orbits"
+    )
+    for name, (r, rlo, rhi) in SURROGATE_RATES.items():
+        p = 1 - math.exp(-r * 1e-9 * n_band)
+        plo = 1 - math.exp(-rlo * 1e-9 * n_band)
+        need = -math.log(0.05) / (r * 1e-9)
+        print(
+            f"  {name:<20} rate {r:6.1f} [{rlo}, {rhi}] per 1e9: P(>= 1 exact capture) = "
+            f"{p:.3f} (at its lower bound {plo:.3f}); 95 % power needs {need:.3g} in-band "
+            f"orbits"
+        )
+    # sticking tail from the decimated records
+    lengths, cens = [], []
+    for c in range(rec.shape[0]):
+        w = rec[c][np.isfinite(rec[c])]
+        if w.size < 3:
+            continue
+        for _, length, wm, censored in episodes(w, WIDTH, DELTA * every):
+            if lo <= wm <= hi:
+                lengths.append(length * every)
+                cens.append(bool(censored))
+    L = np.array(lengths, float)
+    C = np.array(cens, bool)
+    print(
+        f"\nsticking episodes in the band (decimated detector, {L.size} episodes, "
+        f"{int(C.sum())} still running at the end):"
+    )
+    for t in (1e3, 2e3, 5e3, 1e4, 2e4, 5e4, 1e5, 2e5):
+        print(f"  tau > {t:8.0f}: {int((L > t).sum()):6d}  P = {(L > t).mean():.3e}")
+    tail = L[(L > 2e3) & ~C]
+    if tail.size >= 5:
+        # maximum-likelihood power law P(tau > t) ~ (t / t0)^-gamma above t0 = 2e3
+        gamma = tail.size / np.log(tail / 2e3).sum()
+        gerr = gamma / math.sqrt(tail.size)
+        n_stuck = float(ds.attrs["n_stuck"])
+        expect = tail.size * (n_stuck / 2e3) ** (-gamma)
+        print(
+            f"power-law tail above 2e3 orbits: gamma = {gamma:.2f} +- {gerr:.2f} "
+            f"({tail.size} episodes); episodes > {n_stuck:.0e} expected in this budget: "
+            f"{expect:.3g} (gamma +- 1 sigma: "
+            f"{tail.size * (n_stuck / 2e3) ** (-(gamma - gerr)):.3g} .. "
+            f"{tail.size * (n_stuck / 2e3) ** (-(gamma + gerr)):.3g}); longest "
+            f"{L.max():.0f} orbits"
+        )
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
