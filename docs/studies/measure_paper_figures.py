@@ -1,0 +1,64 @@
+"""Section 2 figures of docs/validation.md, from the exact engine and the bundled store.
+
+    python docs/studies/measure_paper_figures.py
+
+Prints
+* Fig. 3: the Fourier coefficients of the one-orbit update d_omega(theta) at 200 n
+  (exact compiled engine, 32 aphelion angles in [0, pi)): constant, sin 2k theta and
+  cos 2k theta amplitudes (n), the share of the variance in sin 2theta + sin 4theta;
+* the update range [min, max] over theta of d_omega from the bundled random-theta
+  5 n x 41 store (sigma 0.2, its nodes) at 10, 20, 100, 200, 400 n, and the spin above 20 n
+  where max = |min| (linear between store lines);
+* the spin period before and after one passage at 369 n and 562 n (days, through the store;
+  n of 2006 HY51 from the catalogue).
+"""
+
+import numpy as np
+
+from spinmodel import fast
+from spinmodel.bodies import get
+from spinmodel.bundled import bundled_path
+from spinmodel.surrogate import Surrogate
+
+E, SIGMA = 0.9684, 0.2
+
+if __name__ == "__main__":
+    n = 32
+    theta = np.arange(n) * np.pi / n
+    _, w1, _ = fast.map_nodes(theta, np.full(n, 200.0), E, SIGMA)
+    d = w1 - 200.0
+    c = np.fft.rfft(d) / n
+    sin_amp, cos_amp = -2 * c.imag, 2 * c.real
+    var = np.sum(np.abs(c[1:]) ** 2)
+    share = (sin_amp[1] ** 2 + sin_amp[2] ** 2) / 4 / var
+    print(f"Fig. 3 at 200 n: constant {c[0].real:.2f} n")
+    for k in range(1, 7):
+        print(
+            f"  {2 * k:2d} theta: sin {sin_amp[k]:8.2f} n, cos {cos_amp[k]:8.2f} n, "
+            f"|c| {2 * abs(c[k]):.3f} n"
+        )
+    print(f"  share of the variance in sin 2theta + sin 4theta: {share:.4f}")
+    sur = Surrogate(bundled_path("2006 HY51", SIGMA, "random-theta", "fine"), method="linear")
+    ds = sur.ds
+    th_nodes = ds[ds.d_omega.dims[1]].values[:-1]
+    om = ds.omega.values
+    lo = ds.d_omega.values[:, :-1].min(axis=1)
+    hi = ds.d_omega.values[:, :-1].max(axis=1)
+    for w in (10.0, 20.0, 100.0, 200.0, 400.0):
+        i = int(np.argmin(np.abs(om - w)))
+        print(f"update range at {om[i]:g} n: [{lo[i]:+.1f}, {hi[i]:+.1f}] n")
+    diff = hi - np.abs(lo)
+    sel = np.where((om[:-1] >= 20) & (diff[:-1] > 0) & (diff[1:] <= 0))[0]
+    for i in sel[:3]:
+        x = om[i] + (om[i + 1] - om[i]) * diff[i] / (diff[i] - diff[i + 1])
+        print(f"max = |min| at {x:.1f} n")
+    body = get("2006 HY51")
+    to_days = 2 * np.pi / body.n_rad_per_day
+    for w in (369.0, 562.0):
+        dd = sur.d_omega(th_nodes, np.full(th_nodes.size, w))
+        p0 = to_days / w
+        p1 = to_days / (w + dd)
+        print(
+            f"spin period at {w:g} n: {p0:.2f} d -> {p1.min():.2f} .. {p1.max():.2f} d "
+            f"(largest change {np.abs(p1 - p0).max():.2f} d)"
+        )
