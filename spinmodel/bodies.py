@@ -450,3 +450,62 @@ def resolve(
     if b is not None and sigma is not None:
         b = b.with_sigma(s_val)
     return b, e_val, s_val
+
+
+def body_from(
+    name: str | None = None,
+    *,
+    a_au: float | None = None,
+    e: float | None = None,
+    q_au: float | None = None,
+    period_yr: float | None = None,
+    host_mass_msun: float | None = None,
+    host: str | None = None,
+    sigma: float | None = None,
+    fission_hours: float | None = None,
+    density_kg_m3: float | None = None,
+) -> Body:
+    """A catalogue body (by ``name``) or a body from its orbit, with sigma/fission overrides.
+
+    Raises
+    ------
+    ParameterError
+        When a catalogue name is combined with orbit or host options (contradictory), or
+        for any bad orbit description (see `from_orbit`).
+    """
+    orbit = {"a": a_au, "e": e, "q": q_au, "period": period_yr}
+    if name is None:
+        return from_orbit(
+            a_au=a_au,
+            e=e,
+            q_au=q_au,
+            period_yr=period_yr,
+            host_mass_msun=host_mass_msun,
+            host=host,
+            sigma=sigma,
+            fission_hours=fission_hours,
+            density_kg_m3=density_kg_m3,
+        )
+    clash = [k for k, v in orbit.items() if v is not None]
+    if clash:
+        raise ParameterError(
+            f"body {name!r} given together with orbit option(s) {', '.join(clash)}; "
+            "accepted: a catalogue body or an orbit, not both"
+        )
+    if host_mass(host_mass_msun, host) != 1.0:
+        raise ParameterError(
+            f"body {name!r} orbits the Sun; accepted: no host option with a catalogue body "
+            "(describe the orbit instead)"
+        )
+    b = get(name)
+    if sigma is not None:
+        b = b.with_sigma(sigma)
+    if fission_hours is not None and density_kg_m3 is not None:
+        raise ParameterError(
+            "both fission_hours and density_kg_m3 given; accepted: one fission criterion"
+        )
+    if fission_hours is not None:
+        b = b.with_fission_period(fission_hours)
+    if density_kg_m3 is not None:
+        b = b.with_fission_density(density_kg_m3)
+    return b

@@ -1,0 +1,83 @@
+"""Accuracy of spinmodel.fast at e -> 1 against heyoka (Taylor, tol 1e-15, deviation variables).
+
+Run: python docs/studies/breakup_engine_accuracy.py [--quick] > table.txt
+Prints one row per (e, omega, theta): the one-orbit kick, the relative omega error
+|omega'_fast - omega'_ref| / |omega|, the theta error (rad), and the errors of fast at
+tol 1e-12 (self-convergence). The reference integrates u = theta - theta_free(E),
+v = omega - omega_0 in the eccentric anomaly E (no code shared with spinmodel.fast).
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+
+import heyoka as hy
+
+from spinmodel import fast
+
+
+def reference_integrator(e: float, sigma: float, tol: float = 1e-15):
+    """heyoka integrator of the deviation variables over one orbit (pars: theta0, omega0)."""
+    u, v = hy.make_vars("u", "v")
+    ecc = hy.time
+    th0, w0 = hy.par[0], hy.par[1]
+    q = 1.0 - e * hy.cos(ecc)
+    sqe = math.sqrt(1 - e * e)
+    cf = (hy.cos(ecc) - e) / q
+    sf = sqe * hy.sin(ecc) / q
+    phase = 2.0 * (th0 + w0 * (ecc - e * hy.sin(ecc) + math.pi) + u)
+    torque = hy.sin(phase) * (cf * cf - sf * sf) - hy.cos(phase) * (2.0 * sf * cf)
+    return hy.taylor_adaptive(
+        [(u, v * q), (v, -1.5 * sigma * torque / (q * q))],
+        [0.0, 0.0],
+        time=-math.pi,
+        tol=tol,
+        pars=[0.0, 0.0],
+        compact_mode=True,
+    )
+
+
+def reference_map(ta, theta: float, omega: float) -> tuple[float, float]:
+    """theta' (unwrapped) and omega' after one aphelion-to-aphelion orbit."""
+    ta.time = -math.pi
+    ta.state[:] = [0.0, 0.0]
+    ta.pars[:] = [theta, omega]
+    ta.propagate_until(math.pi)
+    return theta + 2 * math.pi * omega + ta.state[0], omega + ta.state[1]
+
+
+CASES = [
+    (0.999, [300.0, 1e3, 1e4, 1e5]),
+    (0.9999, [300.0, 1e3, 1e4, 1e5]),
+    (0.99995, [1e3, 1e4, 1e5, 1e6]),
+]
+QUICK = [(0.9999, [1e3, 1e4])]
+
+
+def main(quick: bool = False) -> None:
+    sigma = 0.2
+    print(
+        "e omega theta kick ref_seconds rel_w_err theta_err rel_w_err_tol1e-12 theta_err_tol1e-12",
+        flush=True,
+    )
+    for e, omegas in QUICK if quick else CASES:
+        ta = reference_integrator(e, sigma)
+        for w in omegas:
+            for th in (0.3, 1.9):
+                t0 = time.perf_counter()
+                th_ref, w_ref = reference_map(ta, th, w)
+                dt = time.perf_counter() - t0
+                a, b, _ = fast.map_nodes([th], [w], e, sigma)
+                a2, b2, _ = fast.map_nodes([th], [w], e, sigma, tol=1e-12)
+                print(
+                    f"{e} {w:.0f} {th} {w_ref - w:.6g} {dt:.2f} "
+                    f"{abs(b[0] - w_ref) / w:.2e} {abs(a[0] - th_ref):.2e} "
+                    f"{abs(b2[0] - w_ref) / w:.2e} {abs(a2[0] - th_ref):.2e}",
+                    flush=True,
+                )
+
+
+if __name__ == "__main__":
+    main(quick="--quick" in sys.argv)

@@ -1,0 +1,43 @@
+"""Break-up by spin: which orbits let the chaotic sea reach the fission spin, and how fast.
+
+Modules
+-------
+kick
+    One-orbit kick statistics of the exact map over uniform aphelion angle (drift, mean
+    square, sin 2 theta harmonics) and the effective standard-map parameter K_eff; the
+    parabolic-limit kick amplitude in closed form.
+barrier
+    The upper (prograde) and lower (retrograde) edge of the chaotic sea, where K_eff falls
+    to the critical value of the standard map.
+boundary
+    The largest break-up pericentre q_max for a host mass, fission spin and sigma, and the
+    verdict for a body.
+fission
+    Time to fission: first passage of exact walks, and of the 1-D Fokker-Planck diffusion
+    built from the exact kick statistics.
+atlas
+    The atlas dataset (q_max over e, sigma and host; fission time over q and e), computed on
+    an executor.
+"""
+
+from .barrier import K_CRIT, Barrier, barrier, barrier_parabolic
+from .boundary import Verdict, q_max, verdict
+from .fission import DiffusionTime, WalkTimes, diffusion_time, walk_times
+from .kick import KickStats, kick_statistics, parabolic_amplitude
+
+__all__ = [
+    "K_CRIT",
+    "Barrier",
+    "barrier",
+    "barrier_parabolic",
+    "Verdict",
+    "q_max",
+    "verdict",
+    "DiffusionTime",
+    "WalkTimes",
+    "diffusion_time",
+    "walk_times",
+    "KickStats",
+    "kick_statistics",
+    "parabolic_amplitude",
+]

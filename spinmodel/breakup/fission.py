@@ -1,0 +1,363 @@
+"""Time to fission: exact first-passage walks and the Fokker-Planck diffusion of the spin.
+
+Diffusion description. Over uniform aphelion angle the one-orbit kick has drift
+mu(omega) = <d> and mean square D(omega) = <d^2> (units n and n^2 per orbit, from the exact
+map, `kick.kick_statistics`). The spin density P(omega, N) after N orbits obeys
+
+    dP/dN = -d(mu P)/domega + (1/2) d^2(D P)/domega^2.
+
+For an area-preserving map the uniform density is stationary, so mu = D'/2 ("Hamiltonian"
+form) and the flux is -(1/2) D dP/domega. The mean first-passage time T1 from omega_0 to the
+absorbing fission spin omega_f, with a reflecting wall at the sea's lower barrier a
+(an invariant circle no orbit crosses), solves (1/2)(D T1')' = -1, T1'(a) = 0, T1(omega_f) = 0:
+
+    T1(omega_0) = int_{omega_0}^{omega_f} 2 (y - a) / D(y) dy,
+
+and its second moment T2 solves (1/2)(D T2')' = -2 T1: T2(omega_0) = int 4 C(y) / D(y) dy,
+C(y) = int_a^y T1. The same with the measured drift (psi = exp int 2 mu / D) is returned as a
+check of the mu = D'/2 assumption.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import fast
+from ..errors import ParameterError, check_count, check_real
+from .barrier import Barrier
+from .kick import kick_statistics
+
+
+def _cumtrapz(y, x):
+    out = np.zeros_like(y)
+    out[1:] = np.cumsum(0.5 * (y[1:] + y[:-1]) * np.diff(x))
+    return out
+
+
+@dataclass(frozen=True)
+class DiffusionTime:
+    """First-passage time of the Fokker-Planck diffusion, in orbits.
+
+    Attributes
+    ----------
+    mean, std : float
+        Mean and standard deviation of the first-passage time, orbits (Hamiltonian form).
+    mean_drift : float
+        Mean with the measured drift instead of mu = D'/2, orbits.
+    omega0, omega_fission, lower : float
+        Start spin, fission spin and the reflecting lower wall, units of n.
+    k_eff_min : float
+        Smallest K_eff on the way (below ~3 the random-phase assumption fails).
+    grid_points : int
+    """
+
+    mean: float
+    std: float
+    mean_drift: float
+    omega0: float
+    omega_fission: float
+    lower: float
+    k_eff_min: float
+    grid_points: int
+
+
+def diffusion_time_from_stats(
+    omega,
+    msq,
+    mean_kick,
+    omega0: float,
+    omega_fission: float,
+    lower: float,
+    k_eff=None,
+    n_fine: int = 4001,
+) -> DiffusionTime:
+    """First-passage moments from tabulated kick statistics (see the module notes).
+
+    ``omega`` must cover [lower, omega_fission]; log D and mu are interpolated linearly
+    onto ``n_fine`` points.
+    """
+    w = np.asarray(omega, dtype=float)
+    if not (w[0] <= lower + 1e-9 * abs(lower) and w[-1] >= omega_fission * (1 - 1e-12)):
+        raise ParameterError(
+            f"kick table spans [{w[0]:.4g}, {w[-1]:.4g}] n; accepted: a "
+            f"table covering [{lower:.4g}, {omega_fission:.4g}] n"
+        )
+    if not lower < omega0 < omega_fission:
+        raise ParameterError(
+            f"omega0={omega0!r} n is not inside ({lower:.4g}, "
+            f"{omega_fission:.4g}) n; accepted: a start spin in the sea"
+        )
+    y = np.linspace(lower, omega_fission, n_fine)
+    d = np.exp(np.interp(y, w, np.log(np.maximum(msq, 1e-300))))
+    mu = np.interp(y, w, mean_kick)
+    # T1(y) = int_y^b 2 (z - a) / D dz
+    g1 = 2.0 * (y - lower) / d
+    c1 = _cumtrapz(g1, y)
+    t1 = c1[-1] - c1
+    cc = _cumtrapz(t1, y)
+    g2 = 4.0 * cc / d
+    c2 = _cumtrapz(g2, y)
+    t2 = c2[-1] - c2
+    # measured drift: T1 = int_y^b (1/psi) int_a^z 2 psi / D
+    lpsi = _cumtrapz(2.0 * mu / d, y)
+    lpsi -= lpsi.max()
+    inner = _cumtrapz(2.0 * np.exp(lpsi) / d, y)
+    gd = inner * np.exp(-lpsi)
+    cd = _cumtrapz(gd, y)
+    td = cd[-1] - cd
+    m1 = float(np.interp(omega0, y, t1))
+    m2 = float(np.interp(omega0, y, t2))
+    md = float(np.interp(omega0, y, td))
+    kmin = math.nan
+    if k_eff is not None:
+        sel = (w >= omega0) & (w <= omega_fission)
+        kmin = float(np.min(np.asarray(k_eff)[sel])) if sel.any() else math.nan
+    return DiffusionTime(
+        mean=m1,
+        std=math.sqrt(max(m2 - m1 * m1, 0.0)),
+        mean_drift=md,
+        omega0=float(omega0),
+        omega_fission=float(omega_fission),
+        lower=float(lower),
+        k_eff_min=kmin,
+        grid_points=int(w.size),
+    )
+
+
+def diffusion_time(
+    e: float,
+    sigma: float,
+    omega_fission: float,
+    omega0: float = 0.0,
+    barrier: Barrier | None = None,
+    n_grid: int = 160,
+    n_theta: int = 32,
+    tol: float = 1e-10,
+) -> DiffusionTime:
+    """Fokker-Planck first-passage time from ``omega0`` to ``omega_fission`` (units of n).
+
+    Parameters
+    ----------
+    e, sigma : float
+    omega_fission : float
+        Fission spin, units of n (must lie below the sea's upper barrier).
+    omega0 : float
+        Start spin, units of n.
+    barrier : Barrier, optional
+        The sea's barriers; the lower one is the reflecting wall (computed when omitted).
+    n_grid : int
+        Spins of the exact kick table between the lower wall and omega_fission.
+    """
+    from .barrier import barrier as _barrier
+
+    omega_fission = check_real("omega_fission", omega_fission, lo=0.0)
+    n_grid = check_count("n_grid", n_grid, minimum=8)
+    br = barrier if barrier is not None else _barrier(e, sigma)
+    if omega_fission > br.omega_upper:
+        raise ParameterError(
+            f"omega_fission={omega_fission:.6g} n lies above the sea's barrier "
+            f"{br.omega_upper:.6g} n: the sea never reaches it"
+        )
+    lower = br.omega_lower
+    if -lower >= omega_fission:
+        raise ParameterError(
+            "the retrograde barrier lies beyond the fission spin; accepted: "
+            "a lower wall above -omega_fission"
+        )
+    grid = np.linspace(lower, omega_fission, n_grid)
+    ks = kick_statistics(e, sigma, grid, n_theta=n_theta, tol=tol)
+    return diffusion_time_from_stats(
+        grid, ks.msq, ks.mean, omega0, omega_fission, lower, k_eff=ks.k_eff
+    )
+
+
+# ---------------------------------------------------------------- exact walks
+@dataclass(frozen=True)
+class WalkTimes:
+    """First-passage times of exact walks (|omega| >= omega_fission), in orbits.
+
+    Attributes
+    ----------
+    times : numpy.ndarray
+        Orbits to fission per chain; inf where a chain did not reach it in ``n_max``.
+    n_max : int
+    omega0, omega_fission : float
+    seed : int
+    """
+
+    times: np.ndarray
+    n_max: int
+    omega0: float
+    omega_fission: float
+    seed: int
+
+    @property
+    def censored(self) -> int:
+        """Chains that had not reached fission after n_max orbits."""
+        return int(np.sum(~np.isfinite(self.times)))
+
+    def mean_ci(
+        self, level: float = 0.95, n_boot: int = 4000, seed: int = 1
+    ) -> tuple[float, float, float]:
+        """Sample mean and its bootstrap percentile interval (orbits); NaN if censored."""
+        t = self.times
+        if self.censored:
+            return math.nan, math.nan, math.nan
+        rng = np.random.default_rng(seed)
+        boots = rng.choice(t, size=(n_boot, t.size), replace=True).mean(axis=1)
+        lo, hi = np.quantile(boots, [(1 - level) / 2, (1 + level) / 2])
+        return float(t.mean()), float(lo), float(hi)
+
+    def median_ci(self, level: float = 0.95) -> tuple[float, float, float]:
+        """Sample median with its distribution-free order-statistic interval (orbits)."""
+        from scipy.stats import binom
+
+        t = np.sort(self.times)
+        n = t.size
+        a = (1 - level) / 2
+        lo_i = int(binom.ppf(a, n, 0.5)) - 1
+        hi_i = int(binom.ppf(1 - a, n, 0.5))
+        lo_i = max(lo_i, 0)
+        hi_i = min(hi_i, n - 1)
+        return float(np.median(t)), float(t[lo_i]), float(t[hi_i])
+
+
+def _walk_chunk(e, sigma, omega0, omega_fission, thetas, n_max, tol):
+    out = np.empty(len(thetas))
+    for i, th in enumerate(thetas):
+        _, _, status, info = fast.iterate(
+            th,
+            omega0,
+            e,
+            sigma,
+            n_max,
+            tol=tol,
+            record_every=n_max,
+            stop_above=omega_fission,
+            full_output=True,
+        )
+        out[i] = info["orbits_done"] if status == fast.STATUS_STOP_ABOVE else math.inf
+    return out
+
+
+def walk_times(
+    e: float,
+    sigma: float,
+    omega_fission: float,
+    omega0: float = 0.0,
+    n_chains: int = 64,
+    n_max: int = 100_000,
+    seed: int = 0,
+    executor=None,
+    chunk_size: int = 8,
+    tol: float = 1e-10,
+) -> WalkTimes:
+    """First passage of |omega| to ``omega_fission`` along exact chains (`fast.iterate`).
+
+    Parameters
+    ----------
+    e, sigma : float
+    omega_fission : float
+        Fission spin, units of n (|omega| counts: retrograde spins break up too).
+    omega0 : float
+        Start spin, units of n; start angles uniform in [0, pi) from ``seed``.
+    n_chains, n_max : int
+        Chains and the orbit cap per chain.
+    executor : spinmodel.executor.Executor, optional
+        Runs the chains (default: serial in this process).
+    """
+    from ..executor import Chunk, SerialExecutor
+
+    n_chains = check_count("n_chains", n_chains)
+    n_max = check_count("n_max", n_max)
+    rng = np.random.default_rng(seed)
+    thetas = rng.uniform(0.0, math.pi, n_chains)
+    chunks = [
+        Chunk(
+            key=i,
+            func=_walk_chunk,
+            args=(e, sigma, omega0, omega_fission, thetas[i : i + chunk_size], n_max, tol),
+            label=f"chains {i}-{min(i + chunk_size, n_chains) - 1}",
+        )
+        for i in range(0, n_chains, chunk_size)
+    ]
+    got: dict[int, np.ndarray] = {}
+    ex = executor if executor is not None else SerialExecutor()
+    ex.run(chunks, lambda k, r: got.__setitem__(k, r))
+    times = np.concatenate([got[k] for k in sorted(got)])
+    return WalkTimes(
+        times=times,
+        n_max=n_max,
+        omega0=float(omega0),
+        omega_fission=float(omega_fission),
+        seed=seed,
+    )
+
+
+@dataclass(frozen=True)
+class DiffusionSurvival:
+    """Survival P(T > t) of the Fokker-Planck diffusion (Hamiltonian form), in orbits.
+
+    Attributes
+    ----------
+    rates : numpy.ndarray
+        Decay rates -lambda_k of the generator's eigenmodes, per orbit (ascending).
+    weights : numpy.ndarray
+        Weights c_k with P(T > t) = sum_k c_k exp(-rate_k t).
+    """
+
+    rates: np.ndarray
+    weights: np.ndarray
+
+    def survival(self, t) -> np.ndarray:
+        """P(T > t) for orbits ``t``."""
+        tt = np.atleast_1d(np.asarray(t, dtype=float))
+        return np.exp(-np.outer(tt, self.rates)) @ self.weights
+
+    @property
+    def mean(self) -> float:
+        """Mean first-passage time, orbits."""
+        return float(np.sum(self.weights / self.rates))
+
+    def quantile(self, p: float) -> float:
+        """The time t (orbits) at which P(T <= t) = p."""
+        from scipy.optimize import brentq
+
+        hi = 1.0
+        while self.survival(hi)[0] > 1 - p:
+            hi *= 2.0
+        return float(brentq(lambda t: self.survival(t)[0] - (1 - p), 0.0, hi, rtol=1e-8))
+
+
+def diffusion_survival(
+    omega, msq, omega0: float, omega_fission: float, lower: float, n_cells: int = 1200
+) -> DiffusionSurvival:
+    """Distribution of the first-passage time of the diffusion (see the module notes).
+
+    Finite volumes on [lower, omega_fission] with the flux -(1/2) D dP/domega (reflecting
+    at ``lower``, absorbing at ``omega_fission``); the generator is a symmetric tridiagonal
+    matrix (the uniform density is stationary), diagonalised exactly, so
+    P(T > t) = sum_k (1^T v_k) v_k[i0] exp(lambda_k t).
+    """
+    from scipy.linalg import eigh_tridiagonal
+
+    n_cells = check_count("n_cells", n_cells, minimum=16)
+    w = np.asarray(omega, dtype=float)
+    h = (omega_fission - lower) / n_cells
+    centres = lower + (np.arange(n_cells) + 0.5) * h
+    faces = lower + np.arange(1, n_cells + 1) * h  # the last face is the absorbing end
+    dface = np.exp(np.interp(faces, w, np.log(np.maximum(msq, 1e-300))))
+    c = 0.5 * dface / (h * h)
+    diag = np.zeros(n_cells)
+    diag[:-1] -= c[:-1]
+    diag[1:] -= c[:-1]
+    diag[-1] -= 2.0 * c[-1]  # P = 0 at the absorbing face, half a cell away
+    off = c[:-1]
+    lam, vec = eigh_tridiagonal(diag, off)
+    i0 = int(np.clip(np.searchsorted(centres, omega0), 0, n_cells - 1))
+    weights = vec.sum(axis=0) * vec[i0]
+    order = np.argsort(-lam)
+    return DiffusionSurvival(rates=-lam[order], weights=weights[order])
