@@ -10,6 +10,7 @@ from spinmodel import __version__
 
 from .area_cmd import area_cmd
 from .bodies_cmd import bodies_cmd
+from .breakup_cmd import breakup_cmd
 from .grid_cmd import grid_cmd
 from .plot_cmd import plot_cmd
 from .resonance_cmd import resonance_cmd
@@ -50,6 +51,7 @@ cli.add_command(walk_cmd)
 cli.add_command(resonance_cmd)
 cli.add_command(plot_cmd)
 cli.add_command(area_cmd)
+cli.add_command(breakup_cmd)
 
 
 def main() -> None:
