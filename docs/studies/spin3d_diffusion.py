@@ -1,0 +1,193 @@
+"""Study (b) of issue 16: spin diffusion in the chaotic sea against obliquity.
+
+An ensemble of starts in the chaotic sea (omega0 uniform in 300-700 n, theta0 uniform in
+[0, 2 pi), fixed seed) is iterated for N orbits with the exact 3D map (fast engine) at
+several initial obliquities (tilt axis at a random node, no wobble), and with the exact
+planar map (obliquity 0, where the 3D map equals the planar one). The diffusion rate is
+D = <(omega_N - omega_0)^2> / N for the spin about C (omega_z) and for the planar rate,
+with a bootstrap 95 % interval over the starts. Also recorded: the largest nutation
+(angle between L and C) and the smallest L^2/(2 T C) (below B/C = tumbling).
+
+    python docs/studies/spin3d_diffusion.py run --out /work/runs/spin3d/diffusion
+    python docs/studies/spin3d_diffusion.py summary --out /work/runs/spin3d/diffusion
+    python docs/studies/spin3d_diffusion.py figure --out /work/runs/spin3d/diffusion \
+        --figure docs/figures/spin3d_diffusion.png
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from spinmodel import fast
+from spinmodel.spin3d import SpinModel3D, derived
+from spinmodel.spin3d import fast as f3
+from spinmodel.spin3d.model import moments
+
+E, SIGMA = 0.9684, 0.2
+SEED = 16
+CASES = [(5.0, 0.6), (15.0, 0.6), (30.0, 0.6), (60.0, 0.6), (30.0, 0.342)]
+
+
+def starts(n):
+    rng = np.random.default_rng(SEED)
+    return rng.uniform(300, 700, n), rng.uniform(0, 2 * math.pi, n), rng.uniform(0, 2 * math.pi, n)
+
+
+def run(out: Path, n_starts, orbits, tol, planar_starts):
+    out.mkdir(parents=True, exist_ok=True)
+    w0, th0, node = starts(max(n_starts, planar_starts))
+    pl = out / f"planar_{planar_starts}_{orbits}.npz"
+    if not pl.exists():
+        om = np.empty((planar_starts, orbits + 1))
+        for i in range(planar_starts):
+            _, om[i], _ = fast.iterate(th0[i], w0[i], E, SIGMA, orbits, tol=tol)
+        np.savez(pl, omega=om)
+        print("planar done", flush=True)
+    for i in range(n_starts):  # starts outermost: an interrupted run stays balanced
+        for obl, rho in CASES:
+            folder = out / f"obl{obl:g}_rho{rho:g}"
+            folder.mkdir(exist_ok=True)
+            m = SpinModel3D(E, SIGMA, rho)
+            f = folder / f"start_{i:03d}.npz"
+            if f.exists():
+                continue
+            x0 = m.state(th0[i], w0[i], obliquity=math.radians(obl), node=node[i])
+            hist, info = f3.iterate(x0, *m.p, n_orbits=orbits, tol=tol)
+            np.savez(f, states=hist, turns=info["turns"], drift=info["quat_drift"])
+            print(folder.name, i, flush=True)
+
+
+def boot(values, n=2000, seed=1):
+    rng = np.random.default_rng(seed)
+    v = np.asarray(values)
+    means = np.array([v[rng.integers(0, v.size, v.size)].mean() for _ in range(n)])
+    return float(v.mean()), float(np.percentile(means, 2.5)), float(np.percentile(means, 97.5))
+
+
+def load_case(out: Path, obl, rho):
+    files = sorted((out / f"obl{obl:g}_rho{rho:g}").glob("start_*.npz"))
+    rows = []
+    for f in files:
+        z = np.load(f)
+        rows.append(derived(z["states"], SIGMA, rho, z["turns"]) | {"drift": z["drift"]})
+    return rows
+
+
+def summary(out: Path, orbits, planar_starts):
+    res = []
+    om = np.load(out / f"planar_{planar_starts}_{orbits}.npz")["omega"]
+    for n_use, label in ((planar_starts, "planar (all starts)"),):
+        dw2 = (om[:n_use, -1] - om[:n_use, 0]) ** 2 / orbits
+        res.append({"case": label, "starts": int(n_use), "D_omega_z": boot(dw2)})
+    for obl, rho in CASES:
+        rows = load_case(out, obl, rho)
+        if not rows:
+            continue
+        n = len(rows)
+        dz = [(r["omega_z"][-1] - r["omega_z"][0]) ** 2 / orbits for r in rows]
+        dp = [(r["omega"][-1] - r["omega"][0]) ** 2 / orbits for r in rows]
+        dpl = (om[:n, -1] - om[:n, 0]) ** 2 / orbits
+        _, b, c = moments(SIGMA, rho)
+        res.append(
+            {
+                "case": f"obliquity {obl:g} deg, rho {rho:g}",
+                "starts": n,
+                "D_omega_z": boot(dz),
+                "D_omega_planar": boot(dp),
+                "D_planar_same_starts": boot(dpl),
+                "nutation_deg_max": math.degrees(max(float(r["nutation"].max()) for r in rows)),
+                "nutation_deg_median_end": math.degrees(
+                    float(np.median([r["nutation"][-1] for r in rows]))
+                ),
+                "energy_ratio_min": min(float(r["energy_ratio"].min()) for r in rows),
+                "B_over_C": b / c,
+                "obliquity_deg_start": obl,
+                "obliquity_deg_end_median": math.degrees(
+                    float(np.median([r["obliquity"][-1] for r in rows]))
+                ),
+                "obliquity_deg_end_range": [
+                    math.degrees(min(float(r["obliquity"].min()) for r in rows)),
+                    math.degrees(max(float(r["obliquity"].max()) for r in rows)),
+                ],
+                "max_abs_quat_drift": max(float(np.abs(r["drift"]).max()) for r in rows),
+            }
+        )
+    return res
+
+
+def figure(out: Path, path: Path, orbits, planar_starts):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    res = summary(out, orbits, planar_starts)
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+    pl = res[0]["D_omega_z"]
+    ax[0].axhspan(pl[1], pl[2], color="0.85", label=f"planar ({res[0]['starts']} starts)")
+    for r in res[1:]:
+        obl = r["obliquity_deg_start"]
+        rho = float(r["case"].split("rho ")[1])
+        mk = "o" if rho == 0.6 else "s"
+        m, lo, hi = r["D_omega_z"]
+        ax[0].errorbar(
+            [obl],
+            [m],
+            yerr=[[m - lo], [hi - m]],
+            fmt=mk,
+            color="C0" if rho == 0.6 else "C1",
+            label=f"3D omega_z, rho={rho:g}" if obl == 30 else None,
+        )
+        m, lo, hi = r["D_planar_same_starts"]
+        ax[0].errorbar(
+            [obl + 1.0],
+            [m],
+            yerr=[[m - lo], [hi - m]],
+            fmt="x",
+            color="0.4",
+            label="planar, same starts" if obl == 30 and rho == 0.6 else None,
+        )
+    ax[0].set_xlabel("initial obliquity (deg)")
+    ax[0].set_ylabel(f"<(omega_N - omega_0)^2>/N, N = {orbits} (n^2 per orbit)")
+    ax[0].legend(fontsize=7)
+    for obl, rho in CASES:
+        rows = load_case(out, obl, rho)
+        if rows:
+            ax[1].plot(
+                np.degrees(np.array([r["nutation"] for r in rows])).max(axis=0),
+                label=f"{obl:g} deg, rho={rho:g}",
+            )
+    ax[1].set_yscale("log")
+    ax[1].set_xlabel("orbit")
+    ax[1].set_ylabel("largest nutation over the ensemble (deg)")
+    ax[1].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("what", choices=["run", "summary", "figure"])
+    ap.add_argument("--out", type=Path, default=Path("/work/runs/spin3d/diffusion"))
+    ap.add_argument("--starts", type=int, default=24)
+    ap.add_argument("--planar-starts", type=int, default=400)
+    ap.add_argument("--orbits", type=int, default=100)
+    ap.add_argument("--tol", type=float, default=1e-9)
+    ap.add_argument("--figure", type=Path, default=Path("docs/figures/spin3d_diffusion.png"))
+    a = ap.parse_args()
+    if a.what == "run":
+        run(a.out, a.starts, a.orbits, a.tol, a.planar_starts)
+    elif a.what == "summary":
+        for r in summary(a.out, a.orbits, a.planar_starts):
+            print(json.dumps(r))
+    else:
+        figure(a.out, a.figure, a.orbits, a.planar_starts)
+
+
+if __name__ == "__main__":
+    main()

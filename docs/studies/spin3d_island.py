@@ -1,0 +1,185 @@
+"""Study (a) of issue 16: the 966.5 n elliptic point of the planar map, tilted.
+
+Starts at the planar map's point (theta_ap = 4.71115727 rad, omega = 966.514171 n;
+e = 0.9684, sigma = 0.2), with the C axis tilted by an obliquity (tilt axis along the
+pericentre line) and optionally a wobble (angle between w and C), and iterates the exact
+3D map (fast engine) for up to ORBITS orbits in resumable chunks. A run counts as escaped
+once |omega_z - 966.4998| > ESCAPE n (the planar island's half-width is 0.168 n); it is
+continued for AFTER more orbits and then stopped.
+
+    python docs/studies/spin3d_island.py run --out /work/runs/spin3d/island
+    python docs/studies/spin3d_island.py figure --out /work/runs/spin3d/island \
+        --figure docs/figures/spin3d_island.png
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+from spinmodel.spin3d import SpinModel3D, derived
+from spinmodel.spin3d import fast as f3
+
+E, SIGMA = 0.9684, 0.2
+THETA0, OMEGA0 = 4.71115727, 966.514171
+OMEGA_FP = 966.499788  # the elliptic fixed point (docs/resonance.md)
+ESCAPE = 2.0
+CASES = [  # (name, obliquity deg, wobble deg, rho)
+    ("obl30", 30.0, 0.0, 0.6),
+    ("obl10", 10.0, 0.0, 0.6),
+    ("obl5", 5.0, 0.0, 0.6),
+    ("obl1", 1.0, 0.0, 0.6),
+    ("obl0.1", 0.1, 0.0, 0.6),
+    ("obl0_wob1", 0.0, 1.0, 0.6),
+    ("obl1_wob1", 1.0, 1.0, 0.6),
+    ("obl5_rho0.34", 5.0, 0.0, 0.342),
+    ("obl1_rho0.34", 1.0, 0.0, 0.342),
+]
+
+
+def run_case(out: Path, name, obl, wob, rho, orbits, chunk, after, tol):
+    folder = out / name
+    folder.mkdir(parents=True, exist_ok=True)
+    m = SpinModel3D(E, SIGMA, rho)
+    done = sorted(folder.glob("chunk_*.npz"))
+    if (folder / "finished.json").exists():  # escaped and followed for AFTER orbits
+        return
+    if done:
+        last = np.load(done[-1])
+        x, turns, k0 = last["states"][-1], float(last["turns"][-1]), int(last["orbit"][-1])
+        escaped_at = int(last["escaped_at"])
+    else:
+        x = m.state(THETA0, OMEGA0, obliquity=math.radians(obl), wobble=math.radians(wob))
+        turns, k0, escaped_at = 0.0, 0, -1
+    while k0 < orbits:
+        n = min(chunk, orbits - k0)
+        t0 = time.time()
+        hist, info = f3.iterate(x, *m.p, n_orbits=n, tol=tol)
+        wz = hist[1:, 7]
+        bad = np.flatnonzero(np.abs(wz - OMEGA_FP) > ESCAPE)
+        if escaped_at < 0 and bad.size:
+            escaped_at = k0 + 1 + int(bad[0])
+        np.savez(
+            folder / f"chunk_{k0:07d}.npz",
+            states=hist[1:],
+            turns=turns + info["turns"][1:],
+            orbit=k0 + info["orbit"][1:],
+            drift=info["quat_drift"][1:],
+            escaped_at=escaped_at,
+            seconds=time.time() - t0,
+            steps=info["steps"],
+        )
+        x, turns, k0 = hist[-1], turns + float(info["turns"][-1]), k0 + n
+        print(name, k0, "escaped_at", escaped_at, f"{time.time() - t0:.1f} s", flush=True)
+        if escaped_at >= 0 and k0 >= escaped_at + after:
+            (folder / "finished.json").write_text(
+                json.dumps({"orbits": k0, "escaped_at": escaped_at})
+            )
+            break
+
+
+def load(out: Path, name, rho):
+    files = sorted((out / name).glob("chunk_*.npz"))
+    if not files:
+        return None
+    parts = [np.load(f) for f in files]
+    states = np.concatenate([p["states"] for p in parts])
+    turns = np.concatenate([p["turns"] for p in parts])
+    orbit = np.concatenate([p["orbit"] for p in parts])
+    drift = np.concatenate([p["drift"] for p in parts])
+    d = derived(states, SIGMA, rho, turns)
+    d["orbit"] = orbit
+    d["drift"] = drift
+    d["escaped_at"] = int(parts[-1]["escaped_at"])
+    d["seconds"] = float(sum(float(p["seconds"]) for p in parts))
+    return d
+
+
+def summary(out: Path):
+    rows = []
+    for name, obl, wob, rho in CASES:
+        d = load(out, name, rho)
+        if d is None:
+            continue
+        n_conf = d["escaped_at"] if d["escaped_at"] >= 0 else int(d["orbit"][-1])
+        sel = d["orbit"] <= n_conf
+        rows.append(
+            {
+                "case": name,
+                "obliquity0_deg": obl,
+                "wobble_deg": wob,
+                "rho": rho,
+                "orbits": int(d["orbit"][-1]),
+                "escaped_at": d["escaped_at"],
+                "omega_z_min": float(d["omega_z"][sel].min()),
+                "omega_z_max": float(d["omega_z"][sel].max()),
+                "obliquity_deg_min": math.degrees(float(d["obliquity"][sel].min())),
+                "obliquity_deg_max": math.degrees(float(d["obliquity"][sel].max())),
+                "obliquity_deg_min_all": math.degrees(float(d["obliquity"].min())),
+                "obliquity_deg_max_all": math.degrees(float(d["obliquity"].max())),
+                "nutation_deg_max": math.degrees(float(d["nutation"].max())),
+                "max_abs_quat_drift": float(np.abs(d["drift"]).max()),
+                "cpu_s": d["seconds"],
+            }
+        )
+    return rows
+
+
+def figure(out: Path, path: Path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
+    for name, obl, wob, rho in CASES:
+        d = load(out, name, rho)
+        if d is None:
+            continue
+        lab = f"{obl:g} deg" + (f", wobble {wob:g}" if wob else "") + f", rho={rho:g}"
+        axes[0].plot(d["orbit"], d["omega_z"] - OMEGA_FP, lw=0.6, label=lab)
+        axes[1].plot(d["orbit"], np.degrees(d["obliquity"]), lw=0.6, label=lab)
+    axes[0].set_ylabel("omega_z - 966.4998 (n)")
+    axes[0].set_yscale("symlog", linthresh=0.2)
+    axes[0].axhspan(-0.168, 0.168, color="0.85", label="planar island half-width")
+    axes[1].set_ylabel("obliquity of L (deg)")
+    axes[1].set_yscale("log")
+    axes[1].set_xlabel("orbit")
+    axes[0].legend(fontsize=6, ncol=2)
+    fig.suptitle("3D map from the planar 966.5 n elliptic point, tilted (e=0.9684, sigma=0.2)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("what", choices=["run", "summary", "figure"])
+    ap.add_argument("--out", type=Path, default=Path("/work/runs/spin3d/island"))
+    ap.add_argument("--orbits", type=int, default=10_000)
+    ap.add_argument("--chunk", type=int, default=250)
+    ap.add_argument("--after", type=int, default=1000)
+    ap.add_argument("--tol", type=float, default=1e-9)
+    ap.add_argument("--cases", default="")
+    ap.add_argument("--figure", type=Path, default=Path("docs/figures/spin3d_island.png"))
+    a = ap.parse_args()
+    if a.what == "run":
+        # every case to 2000 orbits first, then on towards ORBITS (the run is resumable)
+        want = set(a.cases.split(",")) if a.cases else None
+        for target in sorted({min(2000, a.orbits), min(5000, a.orbits), a.orbits}):
+            for name, obl, wob, rho in CASES:
+                if want is None or name in want:
+                    run_case(a.out, name, obl, wob, rho, target, a.chunk, a.after, a.tol)
+    elif a.what == "summary":
+        for r in summary(a.out):
+            print(json.dumps(r))
+    else:
+        figure(a.out, a.figure)
+
+
+if __name__ == "__main__":
+    main()

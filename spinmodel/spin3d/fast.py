@@ -1,0 +1,381 @@
+"""Compiled (numba) engine for the 3D aphelion map, checked against the CasADi model.
+
+The right-hand side is `spinmodel.spin3d.model.time_rhs` times dt/dE = 1 - e cos E, written
+out for numba (tests/test_spin3d.py compares it with the CasADi expression). One orbit is
+integrated from aphelion E = -pi to E = +pi with adaptive embedded Dormand-Prince 8(5,3)
+(the DOP853 tableau, Hairer's error estimator and step controller, as `spinmodel.fast`'s
+``method="rk"``). Error norm per component: phi to ``tol`` (absolute, rad), quaternion to
+``tol``, body rates to ``tol min(OMEGA_SCALE_CAP, max(1, |w|))``, with
+``tol = RK_TOL_FACTOR * tol_user``; the squared norm is summed over the components and
+divided by 2 (not 8), so that the planar limit has the planar engine's step control.
+
+Before each orbit phi is reduced by a whole number of turns (Cody-Waite split of 2 pi, so
+the shift is exact to rounding of the remainder; the equations are 2 pi-periodic in phi)
+and restored after, so sin/cos of phi keep full precision. `iterate` renormalises the
+quaternion at every aphelion and records the drift |q| - 1 it removed.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+from scipy.integrate._ivp import dop853_coefficients as _dop
+
+from ..errors import IntegrationError, ParameterError, check_count, check_real
+from ..fast import STATUS_MESSAGES, STATUS_OK
+
+__all__ = ["map_nodes", "iterate", "warmup", "RK_TOL_FACTOR", "OMEGA_SCALE_CAP"]
+
+NX = 8
+RK_TOL_FACTOR = 0.03
+OMEGA_SCALE_CAP = 100.0
+DEFAULT_MAX_STEPS = 5_000_000
+#: Default tolerance: at 1e-10 the one-orbit error at e = 0.99, 1000 n was 2.6e-9 |omega|
+#: (the plain Runge-Kutta accumulates error over ~1e4 steps); at 3e-11 it is 1.2e-10 |omega|.
+DEFAULT_TOL = 3e-11
+BAUMGARTE = 1.0  # same value as spinmodel.spin3d.model.BAUMGARTE (a test checks it)
+
+_NS = 12
+_A = np.ascontiguousarray(_dop.A[:_NS, :_NS], dtype=np.float64)
+_B = np.ascontiguousarray(_dop.B, dtype=np.float64)
+_C = np.ascontiguousarray(_dop.C[:_NS], dtype=np.float64)
+_E3 = np.ascontiguousarray(_dop.E3, dtype=np.float64)
+_E5 = np.ascontiguousarray(_dop.E5, dtype=np.float64)
+#: The error norm is divided by 2, not by the 8 components, so that in the planar limit (six
+#: components with zero error) the step control is exactly `spinmodel.fast`'s "rk" method.
+_NORM_N = 2.0
+_SAFETY = 0.9
+_MIN_FACTOR = 0.2
+_MAX_FACTOR = 10.0
+_TP_HI = 2.0 * float(np.float32(math.pi))
+_TP_LO = 2.0 * math.pi - _TP_HI
+
+
+# fastmath "afn" only lets LLVM fuse sin/cos of one argument into sincos (as spinmodel.fast).
+_FM = {"afn"}
+
+
+@njit(cache=True, inline="always", fastmath=_FM)
+def _rhs(E, y, e, sqe, k1, k2, k3, kappa, out):
+    cE = math.cos(E)
+    sE = math.sin(E)
+    qE = 1.0 - e * cE
+    iq = 1.0 / qE
+    cf = (cE - e) * iq
+    sf = sqe * sE * iq
+    phi = y[0]
+    q0 = y[1]
+    q1 = y[2]
+    q2 = y[3]
+    q3 = y[4]
+    wx = y[5]
+    wy = y[6]
+    wz = y[7]
+    cp = math.cos(phi)
+    sp = math.sin(phi)
+    r00 = 1.0 - 2.0 * (q2 * q2 + q3 * q3)
+    r01 = 2.0 * (q1 * q2 - q0 * q3)
+    r02 = 2.0 * (q1 * q3 + q0 * q2)
+    r10 = 2.0 * (q1 * q2 + q0 * q3)
+    r11 = 1.0 - 2.0 * (q1 * q1 + q3 * q3)
+    r12 = 2.0 * (q2 * q3 - q0 * q1)
+    s0 = r00 * cf + r10 * sf
+    s1 = r01 * cf + r11 * sf
+    s2 = r02 * cf + r12 * sf
+    ux = s0 * cp + s1 * sp
+    uy = -s0 * sp + s1 * cp
+    uz = s2
+    g = 3.0 * kappa * iq * iq * iq
+    vx = wx * cp - wy * sp
+    vy = wx * sp + wy * cp
+    pull = BAUMGARTE * (1.0 - (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3))
+    # q (x) (0, vx, vy, 0)
+    d0 = -q1 * vx - q2 * vy
+    d1 = q0 * vx - q3 * vy
+    d2 = q0 * vy + q3 * vx
+    d3 = q1 * vy - q2 * vx
+    out[0] = qE * wz
+    out[1] = qE * (0.5 * d0 + pull * q0)
+    out[2] = qE * (0.5 * d1 + pull * q1)
+    out[3] = qE * (0.5 * d2 + pull * q2)
+    out[4] = qE * (0.5 * d3 + pull * q3)
+    out[5] = qE * (-k1 * (wy * wz - g * uy * uz))
+    out[6] = qE * (k2 * (wz * wx - g * uz * ux))
+    out[7] = qE * (-k3 * (wx * wy - g * ux * uy))
+
+
+@njit(cache=True, fastmath=_FM)
+def _orbit(y0, e, sigma, rho, kappa, tol, max_steps):
+    """One orbit of the 8-state ODE in E. Returns y1, status, steps."""
+    sqe = math.sqrt(1.0 - e * e)
+    k1 = (rho - sigma) / (1.0 - rho * sigma)
+    k2 = rho
+    k3 = sigma
+    y = y0.copy()
+    turns = math.floor(y[0] / (2.0 * math.pi))
+    y[0] = (y[0] - turns * _TP_HI) - turns * _TP_LO
+    K = np.empty((_NS + 1, NX))
+    yt = np.empty(NX)
+    yn = np.empty(NX)
+    f = np.empty(NX)
+    E = -math.pi
+    E1 = math.pi
+    _rhs(E, y, e, sqe, k1, k2, k3, kappa, f)
+    wn = math.sqrt(y[5] * y[5] + y[6] * y[6] + y[7] * y[7])
+    h = 0.3 / (2.0 * wn * 2.0 + 1.5 * max(sigma, rho) + 1.0)
+    status = 0
+    steps = 0
+    while E < E1:
+        if steps >= max_steps:
+            status = 1
+            break
+        if h < 1e-14 * max(1.0, abs(E)):
+            status = 3
+            break
+        last = False
+        if E + h >= E1 - 1e-15 * max(1.0, abs(E1)):
+            h = E1 - E
+            last = True
+        for i in range(NX):
+            K[0, i] = f[i]
+        for s in range(1, _NS):
+            for i in range(NX):
+                acc = 0.0
+                for j in range(s):
+                    acc += _A[s, j] * K[j, i]
+                yt[i] = y[i] + h * acc
+            _rhs(E + _C[s] * h, yt, e, sqe, k1, k2, k3, kappa, K[s])
+        for i in range(NX):
+            acc = 0.0
+            for j in range(_NS):
+                acc += _B[j] * K[j, i]
+            yn[i] = y[i] + h * acc
+        E_new = E1 if last else E + h
+        _rhs(E_new, yn, e, sqe, k1, k2, k3, kappa, K[_NS])
+        wn = max(
+            math.sqrt(y[5] * y[5] + y[6] * y[6] + y[7] * y[7]),
+            math.sqrt(yn[5] * yn[5] + yn[6] * yn[6] + yn[7] * yn[7]),
+        )
+        scw = tol * min(OMEGA_SCALE_CAP, max(1.0, wn))
+        e5 = 0.0
+        e3 = 0.0
+        for i in range(NX):
+            a5 = 0.0
+            a3 = 0.0
+            for j in range(_NS + 1):
+                a5 += _E5[j] * K[j, i]
+                a3 += _E3[j] * K[j, i]
+            sc = scw if i >= 5 else tol
+            e5 += (a5 / sc) ** 2
+            e3 += (a3 / sc) ** 2
+        den = e5 + 0.01 * e3
+        err = h * e5 / math.sqrt(den * _NORM_N) if den > 0.0 else 0.0
+        steps += 1
+        if not (err == err):
+            h *= 0.25
+            continue
+        if err <= 1.0:
+            fac = _MAX_FACTOR if err == 0.0 else min(_MAX_FACTOR, _SAFETY * err ** (-0.125))
+            E = E_new
+            for i in range(NX):
+                y[i] = yn[i]
+                f[i] = K[_NS, i]
+            if not last:
+                h *= fac
+        else:
+            h *= max(_MIN_FACTOR, _SAFETY * err ** (-0.125))
+    for i in range(NX):
+        if not math.isfinite(y[i]):
+            status = 2
+    y[0] = (y[0] + turns * _TP_LO) + turns * _TP_HI
+    return y, status, steps
+
+
+@njit(cache=True)
+def _map_kernel(x, e, sigma, rho, kappa, tol, max_steps):
+    n = x.shape[0]
+    out = np.empty_like(x)
+    status = np.zeros(n, dtype=np.int64)
+    steps = np.zeros(n, dtype=np.int64)
+    for i in range(n):
+        y, st, ns = _orbit(x[i], e, sigma, rho, kappa, tol, max_steps)
+        out[i] = y
+        status[i] = st
+        steps[i] = ns
+    return out, status, steps
+
+
+@njit(cache=True, parallel=True)
+def _map_kernel_par(x, e, sigma, rho, kappa, tol, max_steps):
+    n = x.shape[0]
+    out = np.empty_like(x)
+    status = np.zeros(n, dtype=np.int64)
+    steps = np.zeros(n, dtype=np.int64)
+    for i in prange(n):
+        y, st, ns = _orbit(x[i], e, sigma, rho, kappa, tol, max_steps)
+        out[i] = y
+        status[i] = st
+        steps[i] = ns
+    return out, status, steps
+
+
+@njit(cache=True)
+def _iterate_kernel(x0, e, sigma, rho, kappa, tol, n_orbits, record_every, max_steps):
+    n_rec = n_orbits // record_every + 1
+    hist = np.empty((n_rec, NX))
+    turns = np.zeros(n_rec)
+    drift = np.zeros(n_rec)
+    orbit = np.zeros(n_rec, dtype=np.int64)
+    y = x0.copy()
+    hist[0] = y
+    tot_turns = 0.0
+    status = 0
+    rec = 1
+    done = 0
+    total_steps = 0
+    for k in range(1, n_orbits + 1):
+        y1, st, ns = _orbit(y, e, sigma, rho, kappa, tol, max_steps)
+        total_steps += ns
+        if st != 0:
+            status = st
+            break
+        nq = math.sqrt(y1[1] ** 2 + y1[2] ** 2 + y1[3] ** 2 + y1[4] ** 2)
+        for i in range(1, 5):
+            y1[i] /= nq
+        t = math.floor(y1[0] / (2.0 * math.pi))
+        y1[0] = (y1[0] - t * _TP_HI) - t * _TP_LO
+        tot_turns += t
+        y = y1
+        done = k
+        if k % record_every == 0:
+            hist[rec] = y
+            turns[rec] = tot_turns
+            drift[rec] = nq - 1.0
+            orbit[rec] = k
+            rec += 1
+    return hist[:rec], turns[:rec], drift[:rec], orbit[:rec], status, done, total_steps
+
+
+def _check(e, sigma, rho, kappa, tol):
+    from .model import check_rho, check_sigma
+
+    e = check_real("e", e, lo=0.0, hi=1.0)
+    sigma = check_sigma(sigma)
+    rho = check_rho(rho, sigma)
+    kappa = check_real("kappa", kappa, lo=0.0, lo_open=False)
+    tol = check_real("tol", tol, lo=0.0, hi=1e-3, hi_open=False)
+    return e, sigma, rho, kappa, tol
+
+
+def _as_states(x) -> np.ndarray:
+    x = np.atleast_2d(np.asarray(x, dtype=np.float64))
+    if x.ndim != 2 or x.shape[1] != NX:
+        raise ParameterError(f"states of shape {x.shape}; accepted: (8,) or (n, 8)")
+    if not np.all(np.isfinite(x)):
+        raise ParameterError("states contain non-finite values; accepted: finite numbers")
+    return np.ascontiguousarray(x)
+
+
+def map_nodes(
+    x,
+    e,
+    sigma,
+    rho,
+    kappa=1.0,
+    tol=DEFAULT_TOL,
+    *,
+    parallel=False,
+    max_steps=DEFAULT_MAX_STEPS,
+    raise_on_fail=True,
+    return_steps=False,
+):
+    """One aphelion-to-aphelion orbit of the 3D model for many states.
+
+    Parameters
+    ----------
+    x : array_like, shape (8,) or (n, 8)
+        States (phi, q0..q3, wx, wy, wz) at aphelion (rad, -, units of n).
+    e, sigma, rho, kappa : float
+        Model parameters (see `spinmodel.spin3d.SpinModel3D`).
+    tol : float
+        Accuracy parameter in (0, 1e-3]; local error per step below RK_TOL_FACTOR tol.
+
+    Returns
+    -------
+    x1 : numpy.ndarray, shape (n, 8)
+        States at the next aphelion (phi unwrapped, quaternion not renormalised).
+    status : numpy.ndarray of int
+    steps : numpy.ndarray of int, only with ``return_steps=True``.
+    """
+    e, sigma, rho, kappa, tol = _check(e, sigma, rho, kappa, tol)
+    max_steps = check_count("max_steps", max_steps)
+    xs = _as_states(x)
+    kern = _map_kernel_par if parallel else _map_kernel
+    out, status, steps = kern(xs, e, sigma, rho, kappa, tol * RK_TOL_FACTOR, max_steps)
+    if raise_on_fail and np.any(status != STATUS_OK):
+        i = int(np.flatnonzero(status != STATUS_OK)[0])
+        raise IntegrationError(
+            f"3D fast engine failed at node {i} (state {xs[i].tolist()}): "
+            f"status {int(status[i])} "
+            f"({STATUS_MESSAGES.get(int(status[i]), '?')})"
+        )
+    if return_steps:
+        return out, status, steps
+    return out, status
+
+
+def iterate(
+    x0,
+    e,
+    sigma,
+    rho,
+    kappa=1.0,
+    n_orbits=1,
+    tol=DEFAULT_TOL,
+    record_every=1,
+    *,
+    max_steps=DEFAULT_MAX_STEPS,
+    raise_on_fail=True,
+):
+    """Iterate the 3D aphelion map inside compiled code.
+
+    Returns
+    -------
+    hist : numpy.ndarray, shape (n_rec, 8)
+        Recorded states; phi reduced to [0, 2 pi) after each orbit (record 0: the start),
+        quaternion renormalised.
+    info : dict
+        ``turns`` (whole turns removed from phi up to each record; unwrapped phi =
+        phi + 2 pi turns), ``quat_drift`` (|q| - 1 removed at each recorded aphelion),
+        ``orbit``, ``orbits_done``, ``status``, ``steps`` (total Runge-Kutta steps).
+    """
+    e, sigma, rho, kappa, tol = _check(e, sigma, rho, kappa, tol)
+    n_orbits = check_count("n_orbits", n_orbits)
+    record_every = check_count("record_every", record_every)
+    max_steps = check_count("max_steps", max_steps)
+    x0 = _as_states(x0)[0]
+    hist, turns, drift, orbit, status, done, steps = _iterate_kernel(
+        x0, e, sigma, rho, kappa, tol * RK_TOL_FACTOR, n_orbits, record_every, max_steps
+    )
+    if raise_on_fail and status != STATUS_OK:
+        raise IntegrationError(
+            f"3D fast engine failed at orbit {int(done) + 1}: status "
+            f"{int(status)} ({STATUS_MESSAGES.get(int(status), '?')})"
+        )
+    return hist, {
+        "turns": turns,
+        "quat_drift": drift,
+        "orbit": orbit,
+        "orbits_done": int(done),
+        "status": int(status),
+        "steps": int(steps),
+    }
+
+
+def warmup() -> None:
+    """Compile (or load from cache) the serial kernels."""
+    x = np.array([0.1, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 10.0])
+    map_nodes(x, 0.5, 0.2, 0.5)
+    iterate(x, 0.5, 0.2, 0.5, n_orbits=1)
