@@ -126,9 +126,16 @@ def test_map_meets_accuracy_requirement_against_stored_dop853_references():
             _check_requirement(r[2], r[1], a, b, r[3], r[4])
 
 
-@pytest.mark.parametrize(("e", "omega"), [
-    (0.9684, -300.0), (0.9684, 20.0), (0.9684, 200.0), (0.995, 20.0), (0.9, 200.0),
-])
+@pytest.mark.parametrize(
+    ("e", "omega"),
+    [
+        (0.9684, -300.0),
+        (0.9684, 20.0),
+        (0.9684, 200.0),
+        (0.995, 20.0),
+        (0.9, 200.0),
+    ],
+)
 def test_map_meets_accuracy_requirement_against_live_scipy_dop853(e, omega):
     theta = 0.8
     th_ref, w_ref = _reference_map(theta, omega, e, SIGMA)
@@ -166,9 +173,13 @@ def test_far_field_engine_agrees_with_plain_runge_kutta_at_random_nodes():
     n = 12
     for e in E_SET:
         thetas = rng.uniform(0.0, np.pi, n)
-        omegas = np.concatenate([rng.uniform(-1000.0, -30.0, n // 3),
-                                 rng.uniform(30.0, 400.0, n // 3),
-                                 rng.uniform(400.0, 2000.0, n - 2 * (n // 3))])
+        omegas = np.concatenate(
+            [
+                rng.uniform(-1000.0, -30.0, n // 3),
+                rng.uniform(30.0, 400.0, n // 3),
+                rng.uniform(400.0, 2000.0, n - 2 * (n // 3)),
+            ]
+        )
         th_a, w_a, _ = fast.map_nodes(thetas, omegas, e, SIGMA)
         th_r, w_r, _ = fast.map_nodes(thetas, omegas, e, SIGMA, tol=1e-12, method="rk")
         for i in range(n):
@@ -177,14 +188,14 @@ def test_far_field_engine_agrees_with_plain_runge_kutta_at_random_nodes():
 
 def test_far_field_is_used_and_cuts_runge_kutta_steps_at_high_spin():
     _, _, _, steps_auto = fast.map_nodes(0.3, 1000.0, 0.9684, SIGMA, return_steps=True)
-    _, _, _, steps_rk = fast.map_nodes(0.3, 1000.0, 0.9684, SIGMA, method="rk",
-                                       return_steps=True)
+    _, _, _, steps_rk = fast.map_nodes(0.3, 1000.0, 0.9684, SIGMA, method="rk", return_steps=True)
     assert steps_auto[0] * 5 < steps_rk[0]
 
 
 def test_far_field_not_used_at_low_spin():
+    """Below OMEGA_FAR_MIN method="auto" is the plain Taylor integration of the orbit."""
     a = fast.map_nodes(0.3, 10.0, 0.9684, SIGMA, return_steps=True)
-    b = fast.map_nodes(0.3, 10.0, 0.9684, SIGMA, method="rk", return_steps=True)
+    b = fast.map_nodes(0.3, 10.0, 0.9684, SIGMA, method="taylor", return_steps=True)
     assert a[0][0] == b[0][0] and a[1][0] == b[1][0] and a[3][0] == b[3][0]
 
 
@@ -243,18 +254,29 @@ def test_jacobian_matches_finite_differences_and_state_matches_map():
     th_m, w_m, _ = fast.map_nodes(theta, omega, e, SIGMA, tol=1e-12)
     assert abs(th[0] - th_m[0]) < 1e-8 and abs(w[0] - w_m[0]) < 1e-8 * omega
     h = 1e-6
-    p = fast.map_nodes([theta + h, theta - h, theta, theta], [omega, omega, omega + h,
-                       omega - h], e, SIGMA, tol=1e-13, method="rk")
-    fd = np.array([[(p[0][0] - p[0][1]) / (2 * h), (p[0][2] - p[0][3]) / (2 * h)],
-                   [(p[1][0] - p[1][1]) / (2 * h), (p[1][2] - p[1][3]) / (2 * h)]])
+    p = fast.map_nodes(
+        [theta + h, theta - h, theta, theta],
+        [omega, omega, omega + h, omega - h],
+        e,
+        SIGMA,
+        tol=1e-13,
+        method="rk",
+    )
+    fd = np.array(
+        [
+            [(p[0][0] - p[0][1]) / (2 * h), (p[0][2] - p[0][3]) / (2 * h)],
+            [(p[1][0] - p[1][1]) / (2 * h), (p[1][2] - p[1][3]) / (2 * h)],
+        ]
+    )
     np.testing.assert_allclose(jac[0], fd, rtol=1e-5, atol=1e-5 * np.abs(fd).max())
 
 
 def test_iterate_equals_repeated_map_nodes_bit_for_bit():
     two_pi = 2.0 * math.pi
     for wrap in (False, True):
-        th_h, w_h, status, info = fast.iterate(0.4, 350.0, 0.9684, SIGMA, 25, wrap=wrap,
-                                               full_output=True)
+        th_h, w_h, status, info = fast.iterate(
+            0.4, 350.0, 0.9684, SIGMA, 25, wrap=wrap, full_output=True
+        )
         assert status == fast.STATUS_OK and th_h.shape == (26,)
         th, w = np.array([0.4]), np.array([350.0])
         turns = 0.0
@@ -271,8 +293,9 @@ def test_iterate_equals_repeated_map_nodes_bit_for_bit():
 
 def test_iterate_record_every_keeps_every_kth_state():
     full, wfull, _ = fast.iterate(1.0, 120.0, 0.9684, SIGMA, 12)
-    th_h, w_h, status, info = fast.iterate(1.0, 120.0, 0.9684, SIGMA, 12, record_every=4,
-                                           full_output=True)
+    th_h, w_h, status, info = fast.iterate(
+        1.0, 120.0, 0.9684, SIGMA, 12, record_every=4, full_output=True
+    )
     np.testing.assert_array_equal(info["orbit"], [0, 4, 8, 12])
     np.testing.assert_array_equal(th_h, full[::4])
     np.testing.assert_array_equal(w_h, wfull[::4])
@@ -283,29 +306,34 @@ def test_iterate_stops_when_abs_omega_crosses_bounds():
     _, w_full, _ = fast.iterate(0.9, 20.0, 0.9684, SIGMA, 200)
     bound = 0.5 * (20.0 + np.abs(w_full).max())
     k = int(np.flatnonzero(np.abs(w_full) >= bound)[0])
-    th_h, w_h, status, info = fast.iterate(0.9, 20.0, 0.9684, SIGMA, 200, record_every=50,
-                                           stop_above=bound, full_output=True)
+    th_h, w_h, status, info = fast.iterate(
+        0.9, 20.0, 0.9684, SIGMA, 200, record_every=50, stop_above=bound, full_output=True
+    )
     assert status == fast.STATUS_STOP_ABOVE and info["stopped"] == "above"
     assert info["orbits_done"] == k and info["orbit"][-1] == k
     assert w_h[-1] == w_full[k]
     low = 0.5 * (20.0 + np.abs(w_full).min())
     k2 = int(np.flatnonzero(np.abs(w_full) <= low)[0])
-    _, w_h2, status2, info2 = fast.iterate(0.9, 20.0, 0.9684, SIGMA, 200, stop_below=low,
-                                           full_output=True)
+    _, w_h2, status2, info2 = fast.iterate(
+        0.9, 20.0, 0.9684, SIGMA, 200, stop_below=low, full_output=True
+    )
     assert status2 == fast.STATUS_STOP_BELOW and info2["orbits_done"] == k2
     assert w_h2[-1] == w_full[k2]
 
 
-@pytest.mark.parametrize(("kwargs", "fragment"), [
-    ({"e": 1.2}, "e=1.2"),
-    ({"e": 0.0}, "e=0.0"),
-    ({"e": float("nan")}, "e=nan"),
-    ({"sigma": 1.5}, "sigma=1.5"),
-    ({"sigma": -0.1}, "sigma=-0.1"),
-    ({"tol": 1e-2}, "tol=0.01"),
-    ({"tol": 0.0}, "tol=0.0"),
-    ({"method": "euler"}, "method='euler'"),
-])
+@pytest.mark.parametrize(
+    ("kwargs", "fragment"),
+    [
+        ({"e": 1.2}, "e=1.2"),
+        ({"e": 0.0}, "e=0.0"),
+        ({"e": float("nan")}, "e=nan"),
+        ({"sigma": 1.5}, "sigma=1.5"),
+        ({"sigma": -0.1}, "sigma=-0.1"),
+        ({"tol": 1e-2}, "tol=0.01"),
+        ({"tol": 0.0}, "tol=0.0"),
+        ({"method": "euler"}, "method='euler'"),
+    ],
+)
 def test_map_nodes_rejects_bad_parameters_naming_the_value(kwargs, fragment):
     args = {"e": 0.9684, "sigma": SIGMA, "tol": 1e-10, "method": "auto"} | kwargs
     with pytest.raises(ParameterError, match="accepted") as info:
@@ -320,13 +348,16 @@ def test_map_nodes_rejects_non_finite_and_mismatched_nodes():
         fast.map_nodes([0.1, 0.2], [1.0, 2.0, 3.0], 0.9684, SIGMA)
 
 
-@pytest.mark.parametrize(("kwargs", "fragment"), [
-    ({"n_orbits": 0}, "n_orbits=0"),
-    ({"n_orbits": 2.5}, "n_orbits=2.5"),
-    ({"record_every": 0}, "record_every=0"),
-    ({"omega0": float("inf")}, "omega0=inf"),
-    ({"e": 1.0}, "e=1.0"),
-])
+@pytest.mark.parametrize(
+    ("kwargs", "fragment"),
+    [
+        ({"n_orbits": 0}, "n_orbits=0"),
+        ({"n_orbits": 2.5}, "n_orbits=2.5"),
+        ({"record_every": 0}, "record_every=0"),
+        ({"omega0": float("inf")}, "omega0=inf"),
+        ({"e": 1.0}, "e=1.0"),
+    ],
+)
 def test_iterate_rejects_bad_parameters_naming_the_value(kwargs, fragment):
     args = {"theta0": 0.1, "omega0": 10.0, "e": 0.9684, "sigma": SIGMA, "n_orbits": 3} | kwargs
     with pytest.raises(ParameterError, match="accepted") as info:
@@ -337,8 +368,9 @@ def test_iterate_rejects_bad_parameters_naming_the_value(kwargs, fragment):
 def test_integration_failure_names_node_or_returns_status():
     with pytest.raises(IntegrationError, match=r"node 1 .*status 1"):
         fast.map_nodes([0.1, 0.2], [0.0, 1000.0], 0.9684, SIGMA, method="rk", max_steps=500)
-    _, _, status = fast.map_nodes([0.1, 0.2], [0.0, 1000.0], 0.9684, SIGMA, method="rk",
-                                  max_steps=500, raise_on_fail=False)
+    _, _, status = fast.map_nodes(
+        [0.1, 0.2], [0.0, 1000.0], 0.9684, SIGMA, method="rk", max_steps=500, raise_on_fail=False
+    )
     np.testing.assert_array_equal(status, [fast.STATUS_OK, fast.STATUS_MAX_STEPS])
     with pytest.raises(IntegrationError, match="orbit 1"):
         fast.iterate(0.2, 1000.0, 0.9684, SIGMA, 3, method="rk", max_steps=500)

@@ -1,0 +1,1 @@
+"""Exact engine of the one-orbit aphelion map (subpackage by concept)."""

@@ -1,0 +1,803 @@
+"""Compiled (numba) engine for the one-orbit aphelion map of the spin ODE: kernels and API.
+
+``spinmodel.fast`` re-exports the public names of this module.
+
+Model (binding; identical to the CasADi reference model). Units: time in 1/n, spin omega
+in units of n, angles in radians. State (theta, omega); independent variable the eccentric
+anomaly E; one orbit runs from aphelion E = -pi to the next aphelion E = +pi::
+
+    q = 1 - e cos E,   cos f = (cos E - e)/q,   sin f = sqrt(1 - e^2) sin E / q
+    dtheta/dE = omega q
+    domega/dE = -(3/2) sigma sin(2 (theta - f)) / q^2
+
+The map returns theta' unwrapped (theta' ~ theta + 2 pi omega) and omega'.
+
+Method
+------
+*Near field* (|E| < E_c, around pericentre): Taylor's method with automatic-
+differentiation recurrences (spinmodel/engine/taylor.py), series order
+``order_for(tol_t)`` (16 at the default tol), step from the last two coefficients (Jorba
+& Zou 2005), per-step tolerance ``tol_t = TAYLOR_TOL_FACTOR * tol`` on theta (absolute)
+and on omega relative to max(1, |omega|).  Its cost, like that of any explicit method
+here, is set by the spin phase 2 theta - 2 f turned in the near field (~450 rad at
+e = 0.9684 at every spin above ~200 n, since E_c moves inwards as the spin grows):
+~150 Taylor steps of order 16 against ~370-420 DOP853 steps.
+
+*Far field* (E_c <= |E| <= pi, where the torque is weak and the spin phase
+psi = 2 theta - 2 f turns quickly): a near-identity (averaging) transformation to mean
+variables (theta_bar, omega_bar) in which the motion is uniform rotation plus a
+second-order phase drift, omega_bar = const,
+theta_bar(E) = theta_bar(E0) + omega_bar (t(E) - t(E0)) - int q a b dE, t = E - e sin E.
+The transformation is the asymptotic (integration-by-parts) series of the first-order
+perturbation in the torque plus the leading second-order term::
+
+    omega = omega_bar + Im[C_omega(E, omega_bar) exp(i psi)] - (a b / 2) cos 2 psi
+    theta = theta_bar + Im[C_theta(E, omega_bar) exp(i psi)]
+
+with ``C_omega = (3/2) sigma i / psi' * sum_{k<=5} i^k u_k``, ``u_0 = q^-2``,
+``u_{k+1} = d/dE (u_k / psi')``, ``psi' = 2 (omega_bar q - sqrt(1 - e^2) / q)``, the
+analogous series (to k = 3) for theta, both evaluated exactly with truncated Taylor
+arithmetic in E, and the signed second-order amplitudes ``a = 1.5 sigma q^-2 / psi'``,
+``b = a q / psi'`` (derived from the frozen-coefficient energy integral).
+Error estimate, per arc: (i) the first omitted term of both series at both ends,
+(ii) ``4 |a b| r`` at both ends for what is neglected beyond second order, with ``r`` the
+adiabatic ratio ``(6 e |sin E| + 1) / (q |psi'|) + 4 q |b|`` (the expansion is refused
+where r > 0.2), and (iii) ``4 r |int q a b dE|`` for the drift.  Accepted when the omega
+part is below ``tol max(1, |omega|)`` (on the incoming arc also ``tol / t(E_c)``, since an
+omega error there becomes a theta error at pericentre that the passage amplifies) and the
+theta part below ``tol`` on the incoming arc and ``0.1 tol max(1, |omega|)`` on the
+outgoing one (whose theta error reaches theta' unamplified; relative to the ~2 pi |omega|
+rad of phase of the orbit) (tol scaled by FAR_FRACTION).  E_c is the smallest accepted
+candidate (binary search over ~48 candidates, geometric in q and uniform in E); the
+estimate is re-checked with the actual state when the near-field integration reaches
+E_c, and E_c moves outwards while it fails.  When no candidate passes
+(|omega| < OMEGA_FAR_MIN, resonant spin near pericentre, tight tol) the orbit is
+integrated with the Taylor method throughout (omega error scale capped at
+OMEGA_SCALE_CAP).  ``method="taylor"`` forces that; ``method="rk"`` forces plain DOP853
+(spinmodel/engine/dop853.py, own tableau) over the whole orbit.  Validation against
+scipy DOP853 (deviation variables, rtol = atol = 1e-13) and against the plain RK is in
+tests/test_fast.py.
+
+Status codes (per node / chain) are the ``STATUS_*`` constants below.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from ..errors import IntegrationError, ParameterError, check_count, check_real
+from .dop853 import OMEGA_SCALE_CAP, _rk, _rk_var
+from .farfield import (
+    _candidates,
+    _choose,
+    _est_ok,
+    _from_mean,
+    _jet,
+    _secular,
+    _to_mean,
+    far_dev,
+)
+from .taylor import order_for, shift, taylor_arc, taylor_arc_var, unshift
+
+__all__ = [
+    "STATUS_OK",
+    "STATUS_MAX_STEPS",
+    "STATUS_NONFINITE",
+    "STATUS_STEP_UNDERFLOW",
+    "STATUS_STOP_ABOVE",
+    "STATUS_STOP_BELOW",
+    "STATUS_MESSAGES",
+    "map_nodes",
+    "map_nodes_jacobian",
+    "iterate",
+    "warmup",
+]
+
+#: Node/chain integrated normally.
+STATUS_OK = 0
+#: More than ``max_steps`` Runge-Kutta steps in one orbit.
+STATUS_MAX_STEPS = 1
+#: A non-finite state (NaN/inf) appeared.
+STATUS_NONFINITE = 2
+#: The step size fell below 1e-14 |E| (tolerance unreachable).
+STATUS_STEP_UNDERFLOW = 3
+#: iterate(): the chain stopped because |omega| >= stop_above (not a failure).
+STATUS_STOP_ABOVE = 4
+#: iterate(): the chain stopped because |omega| <= stop_below (not a failure).
+STATUS_STOP_BELOW = 5
+
+STATUS_MESSAGES = {
+    STATUS_OK: "ok",
+    STATUS_MAX_STEPS: "too many Runge-Kutta steps in one orbit (max_steps)",
+    STATUS_NONFINITE: "non-finite state",
+    STATUS_STEP_UNDERFLOW: "step size underflow",
+    STATUS_STOP_ABOVE: "stopped: |omega| reached stop_above",
+    STATUS_STOP_BELOW: "stopped: |omega| reached stop_below",
+}
+
+#: Far field is tried only for |omega| >= this (units of n); below, plain RK is cheap.
+OMEGA_FAR_MIN = 30.0
+#: Far-field error estimates (per arc) are held to FAR_FRACTION * tol (theta) and
+#: FAR_FRACTION * tol * max(1, |omega|) (omega); see the module docstring.
+FAR_FRACTION = 1.0
+#: Local Runge-Kutta error per step is held to RK_TOL_FACTOR * tol (global error of one
+#: orbit grows over the steps; the omega error turns into theta error over the orbit).
+RK_TOL_FACTOR = 0.03
+# OMEGA_SCALE_CAP (from .dop853): integrations over (most of) the whole orbit hold the
+# omega error to tol * min(max(1, |omega|), OMEGA_SCALE_CAP): an omega error made far from
+# pericentre turns into a theta error over the rest of the orbit and is amplified by the
+# pericentre passage (|J| up to 1e4 at e = 0.995), so a purely relative omega tolerance is
+# not enough there.  The short near-field arcs use the plain max(1, |omega|) scale.
+#: Default cap on Runge-Kutta steps per orbit.
+DEFAULT_MAX_STEPS = 2_000_000
+
+TWO_PI = 2.0 * math.pi
+
+
+# ---------------------------------------------------------------- one orbit
+#: Per-step tolerance of the Taylor integrator relative to tol (theta absolute, omega
+#: relative to max(1, |omega|)); see the module docstring.
+TAYLOR_TOL_FACTOR = 0.03
+
+# integrator modes of _map_one
+_MODE_AUTO = 0  # far field + Taylor near field
+_MODE_RK = 1  # plain DOP853 over the whole orbit
+_MODE_TAYLOR = 2  # plain Taylor over the whole orbit
+
+
+@njit(cache=True)
+def _map_one(th, w, e, sig, tol_t, tol_rk, tol, mode, cand, max_steps):
+    """One aphelion-to-aphelion orbit. Returns th, w, status, steps, far_used."""
+    sqe = math.sqrt(1.0 - e * e)
+    if not (math.isfinite(th) and math.isfinite(w)):
+        return th, w, 2, 0, 0
+    n = order_for(tol_t)
+    steps = 0
+    pi = math.pi
+    th, k0 = shift(th)
+    if mode == _MODE_AUTO and abs(w) >= OMEGA_FAR_MIN:
+        nc = cand.shape[0]
+        # ---- incoming arc: aphelion -> -E_c
+        tb, wb, ewa, eta, aba, ra = _to_mean(-pi, th, w, e, sig, sqe, tol)
+        e2a = 4.0 * abs(aba) * ra
+        j1 = _choose(cand, wb, e, sig, sqe, tol, ewa, eta, e2a, 0, True)
+        if j1 >= 0:
+            # propagate mean motion and transform back at -E_c (with checked estimate)
+            th1 = th
+            w1 = w
+            ok = False
+            while j1 < nc:
+                Ec = cand[j1]
+                tbc = tb + wb * ((-Ec + e * math.sin(Ec)) + pi) - _secular(Ec, wb, e, sig, sqe)
+                th1, w1, ew, et, ab, r = _from_mean(-Ec, tbc, wb, e, sig, sqe, tol)
+                if _est_ok(
+                    Ec, wb, e, sig, sqe, tol, ew + ewa, et + eta, 4.0 * abs(ab) * r + e2a, r, True
+                ):
+                    ok = True
+                    break
+                j1 += 1
+            if ok:
+                Ec1 = cand[j1]
+                th1, k1 = shift(th1)
+                k0 += k1
+                th1, k1, w1, st, steps = taylor_arc(
+                    -Ec1, 0.0, th1, w1, e, sig, sqe, tol_t, n, math.inf, max_steps, steps
+                )
+                k0 += k1
+                if st != 0:
+                    return unshift(th1, k0), w1, st, steps, 1
+                # ---- outgoing arc: choose E_c2 with the pericentre spin
+                j2 = -1
+                if abs(w1) >= OMEGA_FAR_MIN:
+                    j2 = _choose(cand, w1, e, sig, sqe, tol, ewa, eta, e2a, 0, False)
+                Eprev = 0.0
+                while j2 >= 0:
+                    Ec2 = cand[j2]
+                    th1, k1, w1, st, steps = taylor_arc(
+                        Eprev, Ec2, th1, w1, e, sig, sqe, tol_t, n, math.inf, max_steps, steps
+                    )
+                    k0 += k1
+                    if st != 0:
+                        return unshift(th1, k0), w1, st, steps, 1
+                    Eprev = Ec2
+                    qc = 1.0 - e * math.cos(Ec2)
+                    if abs(w1) >= OMEGA_FAR_MIN and (w1 < 0.0 or w1 * qc * qc >= 4.0 * sqe):
+                        tb2, wb2, ew, et, ab, r = _to_mean(Ec2, th1, w1, e, sig, sqe, tol)
+                        # end-point (aphelion) terms for the outgoing spin
+                        Cw, Ct, ew3, et3, ab3, r3 = _jet(pi, wb2, e, sig, sqe)
+                        if _est_ok(
+                            Ec2,
+                            wb2,
+                            e,
+                            sig,
+                            sqe,
+                            tol,
+                            ew + ew3,
+                            et + et3,
+                            4.0 * (abs(ab) * r + abs(ab3) * r3),
+                            r,
+                            False,
+                        ):
+                            tbp = (
+                                tb2
+                                + wb2 * (pi - (Ec2 - e * math.sin(Ec2)))
+                                - _secular(Ec2, wb2, e, sig, sqe)
+                            )
+                            th2, w2, ew, et, ab, r = _from_mean(pi, tbp, wb2, e, sig, sqe, tol)
+                            th2 = unshift(th2, k0)
+                            if not (math.isfinite(th2) and math.isfinite(w2)):
+                                return th2, w2, 2, steps, 1
+                            return th2, w2, 0, steps, 1
+                    j2 += 1
+                    if j2 >= nc:
+                        break
+                th1, k1, w1, st, steps = taylor_arc(
+                    Eprev, pi, th1, w1, e, sig, sqe, tol_t, n, OMEGA_SCALE_CAP, max_steps, steps
+                )
+                k0 += k1
+                return unshift(th1, k0), w1, st, steps, 1
+    if mode == _MODE_RK:
+        th1, w1, st, h, steps = _rk(
+            -pi, pi, th, w, e, sig, sqe, tol_rk, -1.0, max_steps, steps, OMEGA_SCALE_CAP
+        )
+        return unshift(th1, k0), w1, st, steps, 0
+    th1, k1, w1, st, steps = taylor_arc(
+        -pi, pi, th, w, e, sig, sqe, tol_t, n, OMEGA_SCALE_CAP, max_steps, steps
+    )
+    return unshift(th1, k0 + k1), w1, st, steps, 0
+
+
+# ---------------------------------------------------------------- batch kernels
+@njit(cache=True)
+def _map_nodes_kernel(theta, omega, e, sig, tol_t, tol_rk, tol, mode, max_steps):
+    n = theta.shape[0]
+    th_out = np.empty(n)
+    w_out = np.empty(n)
+    status = np.zeros(n, dtype=np.int64)
+    steps = np.zeros(n, dtype=np.int64)
+    cand = _candidates(e)
+    for i in range(n):
+        a, b, st, ns, fu = _map_one(
+            theta[i], omega[i], e, sig, tol_t, tol_rk, tol, mode, cand, max_steps
+        )
+        th_out[i] = a
+        w_out[i] = b
+        status[i] = st
+        steps[i] = ns
+    return th_out, w_out, status, steps
+
+
+@njit(cache=True, parallel=True)
+def _map_nodes_kernel_par(theta, omega, e, sig, tol_t, tol_rk, tol, mode, max_steps):
+    n = theta.shape[0]
+    th_out = np.empty(n)
+    w_out = np.empty(n)
+    status = np.zeros(n, dtype=np.int64)
+    steps = np.zeros(n, dtype=np.int64)
+    cand = _candidates(e)
+    for i in prange(n):
+        a, b, st, ns, fu = _map_one(
+            theta[i], omega[i], e, sig, tol_t, tol_rk, tol, mode, cand, max_steps
+        )
+        th_out[i] = a
+        w_out[i] = b
+        status[i] = st
+        steps[i] = ns
+    return th_out, w_out, status, steps
+
+
+@njit(cache=True, inline="always")
+def _wrap(th):
+    """theta reduced to [0, 2 pi) and the number of whole turns removed."""
+    turns = math.floor(th / TWO_PI)
+    return th - TWO_PI * turns, turns
+
+
+@njit(cache=True)
+def _iterate_kernel(
+    th,
+    w,
+    e,
+    sig,
+    tol_t,
+    tol_rk,
+    tol,
+    mode,
+    n_orbits,
+    record_every,
+    stop_above,
+    stop_below,
+    max_steps,
+    wrap,
+):
+    nrec = n_orbits // record_every + 2
+    th_h = np.empty(nrec)
+    w_h = np.empty(nrec)
+    turns_h = np.zeros(nrec)
+    orb = np.empty(nrec, dtype=np.int64)
+    th_h[0] = th
+    w_h[0] = w
+    orb[0] = 0
+    cand = _candidates(e)
+    k = 1
+    status = 0
+    done = 0
+    turns = 0.0
+    for i in range(1, n_orbits + 1):
+        th, w, st, ns, fu = _map_one(th, w, e, sig, tol_t, tol_rk, tol, mode, cand, max_steps)
+        if wrap and st == 0:
+            th, dk = _wrap(th)
+            turns += dk
+        done = i
+        if st != 0:
+            status = st
+        elif abs(w) >= stop_above:
+            status = 4
+        elif abs(w) <= stop_below:
+            status = 5
+        if status != 0 or i % record_every == 0:
+            th_h[k] = th
+            w_h[k] = w
+            turns_h[k] = turns
+            orb[k] = i
+            k += 1
+        if status != 0:
+            break
+    return th_h[:k], w_h[:k], orb[:k], turns_h[:k], status, done
+
+
+@njit(cache=True)
+def _far_jac(E0, E1, th, w, e, sig, sqe, jac):
+    """Jacobian of the far-field arc E0 -> E1 by central differences of far_dev, written
+    to jac (2x2).  far_dev is formed from small terms only (amplitude A <~ 1e-2, rounding
+    ~1e-18); it varies on the scale 1 / (2 dt) in omega (through the phase omega dt) and
+    1/2 in theta, so steps of 1e-5 leave a truncation error ~ A (2 dt h)^2 < 1e-11."""
+    ht = 1e-5
+    hw = 1e-5
+    dt = (E1 - e * math.sin(E1)) - (E0 - e * math.sin(E0))
+    tp, wp = far_dev(E0, E1, th + ht, w, e, sig, sqe)
+    tm, wm = far_dev(E0, E1, th - ht, w, e, sig, sqe)
+    jac[0, 0] = 1.0 + (tp - tm) / (2.0 * ht)
+    jac[1, 0] = (wp - wm) / (2.0 * ht)
+    tp, wp = far_dev(E0, E1, th, w + hw, e, sig, sqe)
+    tm, wm = far_dev(E0, E1, th, w - hw, e, sig, sqe)
+    jac[0, 1] = dt + (tp - tm) / (2.0 * hw)
+    jac[1, 1] = 1.0 + (wp - wm) / (2.0 * hw)
+
+
+@njit(cache=True)
+def _jac_one(th, w, e, sig, tol_t, tol, cand, max_steps, jac):
+    """One orbit and its Jacobian (written to jac, 2x2): the far-field arcs of _map_one
+    differentiated by far_dev differences, the near field by the variational equations in
+    the Taylor recurrences.  Returns th, w, status."""
+    sqe = math.sqrt(1.0 - e * e)
+    n = order_for(tol_t)
+    steps = 0
+    pi = math.pi
+    th, k0 = shift(th)
+    tan = np.array([1.0, 0.0, 0.0, 1.0])
+    jf = np.empty((2, 2))
+    if abs(w) >= OMEGA_FAR_MIN:
+        nc = cand.shape[0]
+        tb, wb, ewa, eta, aba, ra = _to_mean(-pi, th, w, e, sig, sqe, tol)
+        e2a = 4.0 * abs(aba) * ra
+        j1 = _choose(cand, wb, e, sig, sqe, tol, ewa, eta, e2a, 0, True)
+        if j1 >= 0:
+            th1 = th
+            w1 = w
+            ok = False
+            while j1 < nc:
+                Ec = cand[j1]
+                tbc = tb + wb * ((-Ec + e * math.sin(Ec)) + pi) - _secular(Ec, wb, e, sig, sqe)
+                th1, w1, ew, et, ab, r = _from_mean(-Ec, tbc, wb, e, sig, sqe, tol)
+                if _est_ok(
+                    Ec, wb, e, sig, sqe, tol, ew + ewa, et + eta, 4.0 * abs(ab) * r + e2a, r, True
+                ):
+                    ok = True
+                    break
+                j1 += 1
+            if ok:
+                Ec1 = cand[j1]
+                _far_jac(-pi, -Ec1, th, w, e, sig, sqe, jf)
+                tan[0] = jf[0, 0]
+                tan[1] = jf[1, 0]
+                tan[2] = jf[0, 1]
+                tan[3] = jf[1, 1]
+                th1, k1 = shift(th1)
+                k0 += k1
+                th1, k1, w1, st, steps = taylor_arc_var(
+                    -Ec1, 0.0, th1, w1, tan, e, sig, sqe, tol_t, n, math.inf, max_steps, steps
+                )
+                k0 += k1
+                if st != 0:
+                    return unshift(th1, k0), w1, st
+                j2 = -1
+                if abs(w1) >= OMEGA_FAR_MIN:
+                    j2 = _choose(cand, w1, e, sig, sqe, tol, ewa, eta, e2a, 0, False)
+                Eprev = 0.0
+                while j2 >= 0:
+                    Ec2 = cand[j2]
+                    th1, k1, w1, st, steps = taylor_arc_var(
+                        Eprev,
+                        Ec2,
+                        th1,
+                        w1,
+                        tan,
+                        e,
+                        sig,
+                        sqe,
+                        tol_t,
+                        n,
+                        math.inf,
+                        max_steps,
+                        steps,
+                    )
+                    k0 += k1
+                    if st != 0:
+                        return unshift(th1, k0), w1, st
+                    Eprev = Ec2
+                    qc = 1.0 - e * math.cos(Ec2)
+                    if abs(w1) >= OMEGA_FAR_MIN and (w1 < 0.0 or w1 * qc * qc >= 4.0 * sqe):
+                        tb2, wb2, ew, et, ab, r = _to_mean(Ec2, th1, w1, e, sig, sqe, tol)
+                        Cw, Ct, ew3, et3, ab3, r3 = _jet(pi, wb2, e, sig, sqe)
+                        e2 = 4.0 * (abs(ab) * r + abs(ab3) * r3)
+                        if _est_ok(Ec2, wb2, e, sig, sqe, tol, ew + ew3, et + et3, e2, r, False):
+                            tbp = (
+                                tb2
+                                + wb2 * (pi - (Ec2 - e * math.sin(Ec2)))
+                                - _secular(Ec2, wb2, e, sig, sqe)
+                            )
+                            th2, w2, ew, et, ab, r = _from_mean(pi, tbp, wb2, e, sig, sqe, tol)
+                            _far_jac(Ec2, pi, th1, w1, e, sig, sqe, jf)
+                            jac[0, 0] = jf[0, 0] * tan[0] + jf[0, 1] * tan[1]
+                            jac[1, 0] = jf[1, 0] * tan[0] + jf[1, 1] * tan[1]
+                            jac[0, 1] = jf[0, 0] * tan[2] + jf[0, 1] * tan[3]
+                            jac[1, 1] = jf[1, 0] * tan[2] + jf[1, 1] * tan[3]
+                            th2 = unshift(th2, k0)
+                            st = 0 if math.isfinite(th2) and math.isfinite(w2) else 2
+                            return th2, w2, st
+                    j2 += 1
+                    if j2 >= nc:
+                        break
+                th1, k1, w1, st, steps = taylor_arc_var(
+                    Eprev,
+                    pi,
+                    th1,
+                    w1,
+                    tan,
+                    e,
+                    sig,
+                    sqe,
+                    tol_t,
+                    n,
+                    OMEGA_SCALE_CAP,
+                    max_steps,
+                    steps,
+                )
+                k0 += k1
+                jac[0, 0] = tan[0]
+                jac[1, 0] = tan[1]
+                jac[0, 1] = tan[2]
+                jac[1, 1] = tan[3]
+                return unshift(th1, k0), w1, st
+    th1, k1, w1, st, steps = taylor_arc_var(
+        -pi, pi, th, w, tan, e, sig, sqe, tol_t, n, OMEGA_SCALE_CAP, max_steps, steps
+    )
+    jac[0, 0] = tan[0]
+    jac[1, 0] = tan[1]
+    jac[0, 1] = tan[2]
+    jac[1, 1] = tan[3]
+    return unshift(th1, k0 + k1), w1, st
+
+
+@njit(cache=True)
+def _jac_kernel(theta, omega, e, sig, tol_t, tol, max_steps):
+    n = theta.shape[0]
+    th_out = np.empty(n)
+    w_out = np.empty(n)
+    jac = np.empty((n, 2, 2))
+    status = np.zeros(n, dtype=np.int64)
+    cand = _candidates(e)
+    for i in range(n):
+        a, b, st = _jac_one(theta[i], omega[i], e, sig, tol_t, tol, cand, max_steps, jac[i])
+        th_out[i] = a
+        w_out[i] = b
+        status[i] = st
+    return th_out, w_out, jac, status
+
+
+@njit(cache=True)
+def _jac_kernel_rk(theta, omega, e, sig, tol, max_steps):
+    """Plain DOP853 variational equations over the whole orbit (method="rk")."""
+    n = theta.shape[0]
+    th_out = np.empty(n)
+    w_out = np.empty(n)
+    jac = np.empty((n, 2, 2))
+    status = np.zeros(n, dtype=np.int64)
+    for i in range(n):
+        y, st = _rk_var(theta[i], omega[i], e, sig, tol, max_steps)
+        th_out[i] = y[0]
+        w_out[i] = y[1]
+        jac[i, 0, 0] = y[2]
+        jac[i, 0, 1] = y[3]
+        jac[i, 1, 0] = y[4]
+        jac[i, 1, 1] = y[5]
+        status[i] = st
+    return th_out, w_out, jac, status
+
+
+# ---------------------------------------------------------------- Python wrappers
+_METHODS = ("auto", "rk", "taylor")
+_MODES = {"auto": _MODE_AUTO, "rk": _MODE_RK, "taylor": _MODE_TAYLOR}
+
+
+def _check_common(e, sigma, tol, method):
+    e = check_real("e", e, lo=0.0, hi=1.0)
+    sigma = check_real("sigma", sigma, lo=0.0, hi=1.0)
+    tol = check_real("tol", tol, lo=0.0, hi=1e-3, hi_open=False)
+    if method not in _METHODS:
+        raise ParameterError(f"method={method!r} is not known; accepted: one of {_METHODS}")
+    return e, sigma, tol, _MODES[method]
+
+
+def _as_nodes(theta, omega):
+    th = np.atleast_1d(np.asarray(theta, dtype=np.float64))
+    w = np.atleast_1d(np.asarray(omega, dtype=np.float64))
+    if th.ndim != 1 or w.ndim != 1:
+        raise ParameterError(
+            f"theta/omega of shapes {th.shape}, {w.shape}; accepted: scalars or 1-D arrays"
+        )
+    if th.shape != w.shape:
+        if th.size == 1:
+            th = np.full(w.shape, th[0])
+        elif w.size == 1:
+            w = np.full(th.shape, w[0])
+        else:
+            raise ParameterError(
+                f"theta has {th.size} nodes and omega {w.size}; accepted: "
+                "equal lengths (or one of them a scalar)"
+            )
+    for name, arr in (("theta", th), ("omega", w)):
+        bad = ~np.isfinite(arr)
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            raise ParameterError(
+                f"{name}[{i}]={float(arr[i])!r} is not finite; accepted: finite numbers"
+            )
+    return np.ascontiguousarray(th), np.ascontiguousarray(w)
+
+
+def _raise_failed(status, theta, omega, what="node"):
+    bad = np.flatnonzero(
+        (status != STATUS_OK) & (status != STATUS_STOP_ABOVE) & (status != STATUS_STOP_BELOW)
+    )
+    if bad.size:
+        i = int(bad[0])
+        code = int(status[i])
+        raise IntegrationError(
+            f"{bad.size} {what}(s) failed; first: {what} {i} (theta={theta[i]!r}, "
+            f"omega={omega[i]!r}): status {code} ({STATUS_MESSAGES.get(code, '?')})"
+        )
+
+
+def map_nodes(
+    theta,
+    omega,
+    e,
+    sigma,
+    tol=1e-10,
+    *,
+    method="auto",
+    raise_on_fail=True,
+    parallel=False,
+    max_steps=DEFAULT_MAX_STEPS,
+    return_steps=False,
+):
+    """One aphelion-to-aphelion orbit for many independent nodes.
+
+    Parameters
+    ----------
+    theta, omega : float or 1-D array_like
+        Aphelion states (theta in rad from the pericentre direction, omega in units of n).
+    e, sigma : float
+        Eccentricity in (0, 1) and triaxiality (B - A)/C in (0, 1).
+    tol : float
+        The one accuracy parameter, in (0, 1e-3]: Taylor truncation error per step below
+        ``TAYLOR_TOL_FACTOR tol`` in theta and ``TAYLOR_TOL_FACTOR tol max(1, |omega|)`` in
+        omega (Runge-Kutta: ``RK_TOL_FACTOR``); far-field estimate below ``tol`` in
+        omega / max(1, |omega|) per arc and in theta on the incoming arc
+        (0.1 tol max(1, |omega|) on the outgoing arc).  tests/test_fast.py holds the
+        default to the requirement 1e-9 max(1, |omega|) in omega and 1e-6 rad in theta for
+        e <= 0.995, -1000 <= omega <= 12000 n.
+    method : {"auto", "rk", "taylor"}
+        "auto": near-field Taylor + far-field averaging transformation (fast);
+        "taylor": plain Taylor over the whole orbit; "rk": plain adaptive DOP853 over the
+        whole orbit (both with the omega error scale capped at OMEGA_SCALE_CAP; slower, and
+        at e >= 0.99, |omega| > 1000 n less accurate than "auto" because their many steps
+        accumulate error).
+    raise_on_fail : bool
+        If True (default) raise `IntegrationError` naming the first failed node;
+        otherwise return the status array.
+    parallel : bool
+        Spread nodes over numba threads.
+    max_steps : int
+        Runge-Kutta steps allowed per orbit.
+
+    Returns
+    -------
+    theta_out, omega_out : numpy.ndarray
+        theta unwrapped (theta_out ~ theta + 2 pi omega) and omega after one orbit.
+    status : numpy.ndarray of int
+        ``STATUS_OK`` (0) or a failure code (see ``STATUS_MESSAGES``).
+    steps : numpy.ndarray of int
+        Only with ``return_steps=True``: integrator (Taylor or Runge-Kutta) steps per node.
+    """
+    e, sigma, tol, mode = _check_common(e, sigma, tol, method)
+    max_steps = check_count("max_steps", max_steps, minimum=1)
+    th, w = _as_nodes(theta, omega)
+    kern = _map_nodes_kernel_par if parallel else _map_nodes_kernel
+    th1, w1, status, steps = kern(
+        th,
+        w,
+        e,
+        sigma,
+        tol * TAYLOR_TOL_FACTOR,
+        tol * RK_TOL_FACTOR,
+        tol * FAR_FRACTION,
+        mode,
+        max_steps,
+    )
+    if raise_on_fail:
+        _raise_failed(status, th, w)
+    if return_steps:
+        return th1, w1, status, steps
+    return th1, w1, status
+
+
+def map_nodes_jacobian(
+    theta,
+    omega,
+    e,
+    sigma,
+    tol=1e-10,
+    *,
+    raise_on_fail=True,
+    max_steps=DEFAULT_MAX_STEPS,
+    method="auto",
+):
+    """One orbit plus its 2x2 Jacobian d(theta', omega')/d(theta, omega).
+
+    method="auto" (default): the orbit of map_nodes (far field + Taylor near field); the
+    near field carries the variational equations in its Taylor recurrences (tangent
+    coefficients in the step-size rule, scaled by max(1, |tangent|)), the far-field arcs
+    are differentiated by central differences of their small terms (spinmodel/engine/
+    farfield.py ``far_dev``).  method="rk": plain DOP853 on the state and variational
+    equations over the whole orbit (variational components in the error norm, scaled by
+    max(1, |J_ij|)); 10-100x slower.
+
+    Returns
+    -------
+    theta_out, omega_out : numpy.ndarray, shape (n,)
+    jac : numpy.ndarray, shape (n, 2, 2)
+        ``jac[i] = [[dtheta'/dtheta, dtheta'/domega], [domega'/dtheta, domega'/domega]]``.
+    status : numpy.ndarray of int
+    """
+    e, sigma, tol, mode = _check_common(e, sigma, tol, method)
+    if mode == _MODE_TAYLOR:
+        raise ParameterError(f"method={method!r} is not known here; accepted: 'auto' or 'rk'")
+    max_steps = check_count("max_steps", max_steps, minimum=1)
+    th, w = _as_nodes(theta, omega)
+    if mode == _MODE_RK:
+        th1, w1, jac, status = _jac_kernel_rk(th, w, e, sigma, tol * RK_TOL_FACTOR, max_steps)
+    else:
+        th1, w1, jac, status = _jac_kernel(
+            th, w, e, sigma, tol * TAYLOR_TOL_FACTOR, tol * FAR_FRACTION, max_steps
+        )
+    if raise_on_fail:
+        _raise_failed(status, th, w)
+    return th1, w1, jac, status
+
+
+def iterate(
+    theta0,
+    omega0,
+    e,
+    sigma,
+    n_orbits,
+    tol=1e-10,
+    record_every=1,
+    *,
+    stop_above=None,
+    stop_below=None,
+    wrap=True,
+    method="auto",
+    raise_on_fail=True,
+    max_steps=DEFAULT_MAX_STEPS,
+    full_output=False,
+):
+    """Iterate the aphelion map along one trajectory inside compiled code.
+
+    Parameters
+    ----------
+    theta0, omega0 : float
+        Start state at aphelion.
+    n_orbits : int
+        Number of orbits (>= 1).
+    record_every : int
+        Record every k-th aphelion state; record 0 is the start state.
+    stop_above, stop_below : float, optional
+        Stop the chain after the first orbit whose end state has ``|omega| >= stop_above``
+        (e.g. fission) or ``|omega| <= stop_below``; that state is always recorded
+        (as the last record) and status is ``STATUS_STOP_ABOVE`` / ``STATUS_STOP_BELOW``.
+    wrap : bool
+        If True (default) theta is reduced to [0, 2 pi) after every orbit, exactly as
+        ``th - 2 pi floor(th / 2 pi)`` (the map is 2 pi-periodic in theta), so that long
+        chains keep full precision in sin 2 theta; ``info["turns"]`` counts the removed
+        turns (unwrapped angle = theta + 2 pi turns).  With False theta is left unwrapped
+        (it grows by ~2 pi omega per orbit and loses precision over long chains).
+
+    Returns
+    -------
+    theta_hist, omega_hist : numpy.ndarray
+        Recorded states (theta in [0, 2 pi) with ``wrap=True``, else unwrapped).
+    status : int
+        ``STATUS_OK``, a stop code, or (with ``raise_on_fail=False``) a failure code.
+    info : dict
+        Only with ``full_output=True``: ``orbit`` (orbit number of each record),
+        ``turns`` (whole turns removed by ``wrap`` up to each record), ``orbits_done`` and
+        ``stopped`` (None, "above" or "below").
+    """
+    e, sigma, tol, mode = _check_common(e, sigma, tol, method)
+    th0 = check_real("theta0", theta0)
+    w0 = check_real("omega0", omega0)
+    n_orbits = check_count("n_orbits", n_orbits, minimum=1)
+    record_every = check_count("record_every", record_every, minimum=1)
+    max_steps = check_count("max_steps", max_steps, minimum=1)
+    sa = math.inf if stop_above is None else check_real("stop_above", stop_above, lo=0.0)
+    sb = -1.0 if stop_below is None else check_real("stop_below", stop_below, lo=0.0, lo_open=False)
+    if sb >= sa:
+        raise ParameterError(
+            f"stop_below={stop_below!r} is not below stop_above="
+            f"{stop_above!r}; accepted: stop_below < stop_above"
+        )
+    th_h, w_h, orb, turns, status, done = _iterate_kernel(
+        th0,
+        w0,
+        e,
+        sigma,
+        tol * TAYLOR_TOL_FACTOR,
+        tol * RK_TOL_FACTOR,
+        tol * FAR_FRACTION,
+        mode,
+        n_orbits,
+        record_every,
+        sa,
+        sb,
+        max_steps,
+        bool(wrap),
+    )
+    status = int(status)
+    if raise_on_fail and status not in (STATUS_OK, STATUS_STOP_ABOVE, STATUS_STOP_BELOW):
+        raise IntegrationError(
+            f"iterate failed at orbit {int(done)} (start of that orbit: the state recorded "
+            f"last before it; theta0={th0!r}, omega0={w0!r}): status {status} "
+            f"({STATUS_MESSAGES.get(status, '?')})"
+        )
+    if full_output:
+        stopped = {STATUS_STOP_ABOVE: "above", STATUS_STOP_BELOW: "below"}.get(status)
+        return (
+            th_h,
+            w_h,
+            status,
+            {"orbit": orb, "orbits_done": int(done), "stopped": stopped, "turns": turns},
+        )
+    return th_h, w_h, status
+
+
+def warmup():
+    """Compile (or load from cache) the serial kernels."""
+    map_nodes([0.1], [100.0], 0.9684, 0.2)
+    iterate(0.1, 100.0, 0.9684, 0.2, 1)

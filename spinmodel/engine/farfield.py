@@ -1,0 +1,361 @@
+"""Far field of the one-orbit map: the averaging (near-identity) transformation.
+
+Where the torque is weak and the spin phase psi = 2 theta - 2 f turns quickly
+(E_c <= |E| <= pi) the motion is mapped to mean variables (theta_bar, omega_bar) in which
+it is uniform rotation plus a second-order phase drift; the transformation is an
+asymptotic series evaluated with truncated Taylor ("jet") arithmetic in E.  The theory,
+the error estimates and the choice of E_c are described in spinmodel/engine/api.py
+(module docstring, "Far field").  Units: E, theta in rad, omega in units of n.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+# fastmath "afn" only lets LLVM fuse sin/cos of one argument into sincos.
+_FM = {"afn"}
+
+# Series orders of the far-field transformation.
+_KW = 5  # terms 0.._KW in the omega series
+_KT = 3  # terms 0.._KT in the theta series
+_ND = _KW + _KT + 3
+_NCAND = 64  # candidate far-field boundaries (geometric in q)
+_GLX, _GLW = np.polynomial.legendre.leggauss(8)
+_GLX = np.ascontiguousarray(_GLX)
+_GLW = np.ascontiguousarray(_GLW)
+
+#: Share of tol granted to the theta error (and t(E_c) times the omega error) that the
+#: incoming far-field arc hands to the pericentre passage.  0.1 was tried: 30 % more steps
+#: and no gain at the worst-conditioned nodes (e = 0.995, |J| ~ 1e4), whose ~1e-7 rad error
+#: is the double-precision floor of a ~10^4 rad spin phase amplified by |J|.
+_INCOMING = 1.0
+#: The outgoing arc's theta error reaches theta' unamplified: it is held to
+#: _OUTGOING_THETA * tol * max(1, |omega|), i.e. relative to the ~2 pi |omega| rad of spin
+#: phase of the orbit (the incoming arc and the Runge-Kutta keep theta to tol absolute).
+_OUTGOING_THETA = 0.1
+#: Largest relative size of the neglected terms at which the far-field expansion is used.
+_R_MAX = 0.2
+
+
+# ---------------------------------------------------------------- Taylor jets
+@njit(cache=True, inline="always")
+def _mul(a, b, out, n):
+    for k in range(n):
+        s = 0.0 * a[0]
+        for j in range(k + 1):
+            s += a[j] * b[k - j]
+        out[k] = s
+
+
+@njit(cache=True)
+def _recip(a, out, n):
+    out[0] = 1.0 / a[0]
+    for k in range(1, n):
+        s = 0.0
+        for j in range(1, k + 1):
+            s += a[j] * out[k - j]
+        out[k] = -s * out[0]
+
+
+@njit(cache=True)
+def _jet(E0, wbar, e, sig, sqe):
+    """Far-field transformation coefficients at E0 for mean spin wbar.
+
+    Returns (C_omega, C_theta, est_omega, est_theta, ab, r): complex amplitudes of the
+    omega and theta corrections (multiply by exp(i psi), take Im), the first omitted
+    series terms, the signed second-order amplitude ab (omega carries -ab/2 cos 2 psi,
+    the mean phase drifts by -q ab per unit E) and the relative size r of what is
+    neglected beyond second order.
+    """
+    n = _ND
+    q = np.empty(n)
+    c0 = math.cos(E0)
+    s0 = math.sin(E0)
+    fact = 1.0
+    for k in range(n):
+        if k > 0:
+            fact *= k
+        m = k % 4
+        if m == 0:
+            ck = c0
+        elif m == 1:
+            ck = -s0
+        elif m == 2:
+            ck = -c0
+        else:
+            ck = s0
+        q[k] = -e * ck / fact
+    q[0] += 1.0
+    invq = np.empty(n)
+    _recip(q, invq, n)
+    g = np.empty(n)
+    _mul(invq, invq, g, n)
+    psip = np.empty(n)
+    for k in range(n):
+        psip[k] = 2.0 * wbar * q[k] - 2.0 * sqe * invq[k]
+    ipp = np.empty(n)
+    _recip(psip, ipp, n)
+    # omega series
+    u = g.copy()
+    tmp = np.empty(n)
+    Sw = np.zeros(n, dtype=np.complex128)
+    ik = 1.0 + 0.0j
+    for _k in range(_KW + 1):
+        for j in range(n):
+            Sw[j] += ik * u[j]
+        _mul(u, ipp, tmp, n)
+        for j in range(n - 1):
+            u[j] = (j + 1) * tmp[j + 1]
+        u[n - 1] = 0.0
+        ik *= 1.0j
+    est_w = 1.5 * sig * abs(u[0] * ipp[0])
+    # theta series: d(dtheta)/dE = q * domega  ->  H = -i q S_w / psi'
+    qi = np.empty(n)
+    _mul(q, ipp, qi, n)
+    qic = np.empty(n, dtype=np.complex128)
+    for j in range(n):
+        qic[j] = qi[j]
+    hj = np.empty(n, dtype=np.complex128)
+    _mul(qic, Sw, hj, n)
+    for j in range(n):
+        hj[j] *= -1.0j
+    ippc = np.empty(n, dtype=np.complex128)
+    for j in range(n):
+        ippc[j] = ipp[j]
+    tmpc = np.empty(n, dtype=np.complex128)
+    St = 0.0 + 0.0j
+    ij = 1.0 + 0.0j
+    for _jj in range(_KT + 1):
+        St += ij * hj[0]
+        _mul(hj, ippc, tmpc, n)
+        for j in range(n - 1):
+            hj[j] = (j + 1) * tmpc[j + 1]
+        hj[n - 1] = 0.0
+        ij *= 1.0j
+    est_t = 1.5 * sig * abs(hj[0] * ipp[0])
+    pref = 1.5 * sig * 1.0j * ipp[0]
+    Cw = pref * Sw[0]
+    Ct = pref * St
+    # second order: signed a b = (1.5 sigma q^-2)^2 q / psi'^3 and the relative size r of
+    # the terms neglected beyond it (adiabatic ratio and the next order in the torque)
+    a = 1.5 * sig * g[0] * ipp[0]
+    b = a * q[0] * ipp[0]
+    ab = a * b
+    r = (6.0 * e * abs(math.sin(E0)) + 1.0) * abs(ipp[0]) / q[0] + 4.0 * q[0] * abs(b)
+    return Cw, Ct, est_w, est_t, ab, r
+
+
+@njit(cache=True, inline="always", fastmath=_FM)
+def _expipsi(E, th, e, sqe):
+    cE = math.cos(E)
+    sE = math.sin(E)
+    q = 1.0 - e * cE
+    cf = (cE - e) / q
+    sf = sqe * sE / q
+    c2f = cf * cf - sf * sf
+    s2f = 2.0 * sf * cf
+    s2t = math.sin(2.0 * th)
+    c2t = math.cos(2.0 * th)
+    # exp(i(2 theta - 2 f)) = (c2t + i s2t)(c2f - i s2f)
+    return complex(c2t * c2f + s2t * s2f, s2t * c2f - c2t * s2f)
+
+
+@njit(cache=True)
+def _secular(Ec, wbar, e, sig, sqe):
+    """Second-order phase drift over the far-field arc [Ec, pi] (8-point Gauss).
+
+    Averaging the exact equations over the fast phase gives, beyond uniform rotation,
+    d(theta_bar)/dE = q (omega_bar - a b) with the signed leading amplitudes
+    a = 1.5 sigma q^-2 / psi' and b = a q / psi'.  Returns int_{Ec}^{pi} q a b dE.
+    """
+    half = 0.5 * (math.pi - Ec)
+    mid = 0.5 * (math.pi + Ec)
+    s = 0.0
+    for i in range(_GLX.shape[0]):
+        E = mid + half * _GLX[i]
+        q = 1.0 - e * math.cos(E)
+        pp = 2.0 * (wbar * q - sqe / q)
+        a = 1.5 * sig / (q * q * pp)
+        s += _GLW[i] * q * a * a * q / pp
+    return s * half
+
+
+@njit(cache=True)
+def _far_ok(Ec, wbar, e, sig, sqe, tol, est_ap_w, est_ap_t, e2_ap, incoming):
+    """Is the far-field arc [Ec, pi] acceptable for spin wbar? Uses the jet at Ec."""
+    qc = 1.0 - e * math.cos(Ec)
+    if wbar > 0.0 and wbar * qc * qc < 4.0 * sqe:
+        return False
+    Cw, Ct, ew, et, ab, r = _jet(Ec, wbar, e, sig, sqe)
+    return _est_ok(
+        Ec,
+        wbar,
+        e,
+        sig,
+        sqe,
+        tol,
+        ew + est_ap_w,
+        et + est_ap_t,
+        4.0 * abs(ab) * r + e2_ap,
+        r,
+        incoming,
+    )
+
+
+@njit(cache=True)
+def _est_ok(Ec, wbar, e, sig, sqe, tol, ibp_w, ibp_t, e2, r, incoming):
+    """Far-field error estimate test: omega to tol max(1,|omega|); theta to tol on the
+    incoming arc, to _OUTGOING_THETA tol max(1,|omega|) on the outgoing arc.
+
+    ibp_w, ibp_t: first omitted series terms (both ends); e2: size of the neglected
+    second-order omega terms (both ends); r: relative size of what is neglected beyond the
+    second-order phase drift.  On the incoming arc an omega error d turns into a theta
+    error d t(Ec) at pericentre, where the passage amplifies it (|J| up to 1e4 at
+    e = 0.995): there theta, and omega times t(Ec), are held to _INCOMING * tol.
+    """
+    if r > _R_MAX:
+        return False
+    limw = tol * max(1.0, abs(wbar))
+    limt = _OUTGOING_THETA * tol * max(1.0, abs(wbar))
+    if incoming:
+        tc = Ec - e * math.sin(Ec)
+        limw = min(limw, _INCOMING * tol / max(tc, 1e-12))
+        limt = _INCOMING * tol
+    if ibp_w + e2 > limw:
+        return False
+    return ibp_t + 4.0 * r * abs(_secular(Ec, wbar, e, sig, sqe)) <= limt
+
+
+@njit(cache=True)
+def _choose(cand, wbar, e, sig, sqe, tol, est_ap_w, est_ap_t, e2_ap, lo, incoming):
+    """Smallest candidate index >= lo that passes (binary search), or -1."""
+    nc = cand.shape[0]
+    if lo >= nc:
+        return -1
+    if not _far_ok(cand[nc - 1], wbar, e, sig, sqe, tol, est_ap_w, est_ap_t, e2_ap, incoming):
+        return -1
+    left = lo
+    right = nc - 1  # passes
+    while left < right:
+        mid = (left + right) // 2
+        if _far_ok(cand[mid], wbar, e, sig, sqe, tol, est_ap_w, est_ap_t, e2_ap, incoming):
+            right = mid
+        else:
+            left = mid + 1
+    return right
+
+
+@njit(cache=True)
+def _to_mean(E, th, w, e, sig, sqe, tol):
+    """(theta, omega) at E -> (theta_bar, omega_bar, est_w, est_t, a, b)."""
+    z = _expipsi(E, th, e, sqe)
+    wb = w
+    Cw = 0.0j
+    Ct = 0.0j
+    ew = 0.0
+    et = 0.0
+    a = 0.0
+    b = 0.0
+    for _it in range(8):
+        Cw, Ct, ew, et, a, b = _jet(E, wb, e, sig, sqe)
+        wn = w - (Cw * z).imag + 0.5 * a * (z * z).real
+        d = abs(wn - wb)
+        wb = wn
+        if d <= 1e-3 * tol * max(1.0, abs(w)):
+            break
+    Cw, Ct, ew, et, a, b = _jet(E, wb, e, sig, sqe)
+    wb = w - (Cw * z).imag + 0.5 * a * (z * z).real
+    tb = th - (Ct * z).imag
+    return tb, wb, ew, et, a, b
+
+
+@njit(cache=True)
+def _from_mean(E, tb, wb, e, sig, sqe, tol):
+    """(theta_bar, omega_bar) at E -> (theta, omega, est_w, est_t, a, b)."""
+    Cw, Ct, ew, et, a, b = _jet(E, wb, e, sig, sqe)
+    th = tb
+    for _it in range(20):
+        z = _expipsi(E, th, e, sqe)
+        tn = tb + (Ct * z).imag
+        d = abs(tn - th)
+        th = tn
+        if d <= 1e-6 * tol:
+            break
+    z = _expipsi(E, th, e, sqe)
+    w = wb + (Cw * z).imag - 0.5 * a * (z * z).real
+    return th, w, ew, et, a, b
+
+
+@njit(cache=True)
+def _candidates(e):
+    """Candidate far-field boundaries E_c, increasing: geometric in q (resolves the
+    pericentre region of very eccentric orbits) merged with a uniform grid in E."""
+    qlo = 2.0 * (1.0 - e)
+    qhi = 1.0 + 0.7 * e
+    ng = _NCAND if qlo < qhi else 0
+    nu = 16
+    out = np.empty(ng + nu)
+    for j in range(ng):
+        qj = qlo * (qhi / qlo) ** (j / (_NCAND - 1.0))
+        x = (1.0 - qj) / e
+        x = min(1.0, max(-1.0, x))
+        out[j] = math.acos(x)
+    for j in range(nu):
+        out[ng + j] = 0.15 + (2.6 - 0.15) * j / (nu - 1.0)
+    return np.sort(out)
+
+
+# ---------------------------------------------------------------- deviations (Jacobian)
+@njit(cache=True)
+def _to_mean_dev(E, th, w, e, sig, sqe):
+    """_to_mean converged to rounding; returns (theta_bar - theta, omega_bar - omega)."""
+    z = _expipsi(E, th, e, sqe)
+    dw = 0.0
+    for _it in range(30):
+        Cw, Ct, ew, et, ab, r = _jet(E, w + dw, e, sig, sqe)
+        dn = -(Cw * z).imag + 0.5 * ab * (z * z).real
+        d = abs(dn - dw)
+        dw = dn
+        if d <= 1e-17 * max(1.0, abs(w)):
+            break
+    Cw, Ct, ew, et, ab, r = _jet(E, w + dw, e, sig, sqe)
+    dw = -(Cw * z).imag + 0.5 * ab * (z * z).real
+    return -(Ct * z).imag, dw
+
+
+@njit(cache=True)
+def _from_mean_dev(E, tb, wb, e, sig, sqe):
+    """_from_mean converged to rounding; returns (theta - theta_bar, omega - omega_bar)."""
+    Cw, Ct, ew, et, ab, r = _jet(E, wb, e, sig, sqe)
+    c = 0.0
+    for _it in range(30):
+        z = _expipsi(E, tb + c, e, sqe)
+        cn = (Ct * z).imag
+        d = abs(cn - c)
+        c = cn
+        if d <= 1e-19 + 1e-16 * abs(c):
+            break
+    z = _expipsi(E, tb + c, e, sqe)
+    return c, (Cw * z).imag - 0.5 * ab * (z * z).real
+
+
+@njit(cache=True)
+def far_dev(E0, E1, th, w, e, sig, sqe):
+    """Far-field arc E0 -> E1 (through aphelion, E0 = -pi or E1 = pi) as deviations.
+
+    theta(E1) = theta + omega (t(E1) - t(E0)) + dtheta, omega(E1) = omega + domega, with
+    (dtheta, domega) formed from the small terms only (no rounding of the ~omega t part),
+    so that their finite differences give the arc's Jacobian to ~1e-12.  The secular
+    drift int q a b dE is over the arc that lies in [E_c, pi] by symmetry.
+    """
+    dtb, dwb = _to_mean_dev(E0, th, w, e, sig, sqe)
+    wb = w + dwb
+    dt = (E1 - e * math.sin(E1)) - (E0 - e * math.sin(E0))
+    ec = -E1 if E0 == -math.pi else E0
+    s = _secular(ec, wb, e, sig, sqe)
+    tb1 = th + dtb + wb * dt - s
+    c, dw1 = _from_mean_dev(E1, tb1, wb, e, sig, sqe)
+    return dtb + dwb * dt - s + c, dwb + dw1
