@@ -31,6 +31,7 @@ DEFAULT_Q = tuple(float(v) for v in np.geomspace(1e-3, 0.05, 24))
 
 def _barrier_chunk(e, sigma, k_crit, n_scan, n_theta):
     t0 = time.perf_counter()
+    c0 = time.process_time()
     br = barrier(e, sigma, k_crit, n_scan=n_scan, n_theta=n_theta)
     p = br.profile
     return {
@@ -42,6 +43,7 @@ def _barrier_chunk(e, sigma, k_crit, n_scan, n_theta):
         "msq": p.msq,
         "mean": p.mean,
         "seconds": time.perf_counter() - t0,
+        "cpu_seconds": time.process_time() - c0,
     }
 
 
@@ -66,16 +68,14 @@ def fission_time_years(
         return math.nan, math.nan
     if -r["omega_lower"] >= wf:
         return math.nan, math.nan  # both edges absorbing: not tabulated here
-    w = r["omega"]
-    sel = (w >= r["omega_lower"] - 1e-9) & (w <= r["omega_upper"] * 1.35)
     dt = diffusion_time_from_stats(
-        w[sel],
-        r["msq"][sel],
-        r["mean"][sel],
+        r["omega"],
+        r["msq"],
+        r["mean"],
         omega0,
         wf,
         r["omega_lower"],
-        k_eff=r["k_eff"][sel],
+        k_eff=r["k_eff"],
         n_fine=2001,
     )
     period_yr = 2 * math.pi / n / (86400.0 * 365.25)
@@ -162,11 +162,13 @@ def build_atlas(
     kk = np.full((ns, ne, nscan), np.nan)
     ms = np.full((ns, ne, nscan), np.nan)
     secs = np.empty((ns, ne))
+    cpus = np.empty((ns, ne))
     for (i, j), r in got.items():
         wb[j, i], wl[j, i], rate[i] = r["omega_upper"], r["omega_lower"], r["rate"]
         m = len(r["omega"])
         om[j, i, :m], kk[j, i, :m], ms[j, i, :m] = r["omega"], r["k_eff"], r["msq"]
         secs[j, i] = r["seconds"]
+        cpus[j, i] = r["cpu_seconds"]
     qm = np.empty((nh, ns, ne))
     ft = np.full((nh, ns, ne, nq), np.nan)
     fk = np.full((nh, ns, ne, nq), np.nan)
@@ -255,6 +257,11 @@ def build_atlas(
                     "long_name": "smallest K_eff on the way to fission (below ~3 "
                     "the diffusion time is a lower bound)",
                 },
+            ),
+            "chunk_cpu_seconds": (
+                ("sigma", "e"),
+                cpus,
+                {"units": "s", "long_name": "CPU time of each (e, sigma) chunk"},
             ),
             "chunk_seconds": (
                 ("sigma", "e"),
