@@ -125,3 +125,16 @@ def test_chaos_map_rejects_bad_input(kw, word):
     args.update(kw)
     with pytest.raises(ParameterError, match=word):
         chaos_map(**args)
+
+
+def test_early_stop_keeps_the_classification_and_saves_iterations():
+    rng = np.random.default_rng(3)
+    x0, p0 = rng.uniform(0, 2 * math.pi, (2, 60))
+    for K in (0.9, 1.5):
+        full = megno(standard_map(K), x0, p0, 400, period_x=2 * math.pi)
+        fast_ = megno(standard_map(K), x0, p0, 400, period_x=2 * math.pi, stop_above=20.0)
+        np.testing.assert_array_equal(classify(full["megno"]), classify(fast_["megno"]))
+        stopped = fast_["iterations"] < 400
+        assert np.all(fast_["megno"][stopped] > 20.0)
+        np.testing.assert_array_equal(fast_["megno"][~stopped], full["megno"][~stopped])
+    assert stopped.any()

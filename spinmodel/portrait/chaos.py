@@ -48,6 +48,11 @@ DEFAULT_THRESHOLD = 5.0
 #: quotients at 1e-7..1e-5 agree with the variational Jacobian to <= 3e-3 relative
 #: (tests/test_chaos.py checks one step against `spinmodel.fast.map_nodes_jacobian`).
 DEFAULT_D0 = 1e-6
+#: `chaos_map` stops iterating a cell once <Y> exceeds this (chaotic at every threshold
+#: tried, 3..10): in the sea this happens within ~10-30 orbits, which cuts the cost of a
+#: map several times; a sticky sea orbit that would later look regular is then counted as
+#: chaotic, which it is.
+DEFAULT_STOP = 20.0
 
 
 def megno(
@@ -60,6 +65,7 @@ def megno(
     period_x: float | None = None,
     period_y: float | None = None,
     seed: int = 0,
+    stop_above: float | None = None,
 ) -> dict:
     """MEGNO and finite-time Lyapunov exponent of many orbits of a 2-D map.
 
@@ -82,16 +88,22 @@ def megno(
         reduces its own output modulo the period gives the right tangent.
     seed : int
         Seed of the random initial tangent directions.
+    stop_above : float, optional
+        Stop iterating an orbit as soon as its <Y> exceeds this value (it is chaotic for any
+        threshold below it); its indicators are then those at that iteration.
 
     Returns
     -------
     dict
-        ``megno`` (<Y>_N), ``lyapunov`` (lambda_N, per iteration), ``x``, ``y`` (final
-        reference states), ``ok`` (False where ``step`` reported a failure or a non-finite
-        state; the indicators there are NaN).
+        ``megno`` (<Y>), ``lyapunov`` (lambda, per iteration), ``iterations`` (per orbit:
+        ``n_iter``, or fewer with ``stop_above``), ``x``, ``y`` (final reference states),
+        ``ok`` (False where ``step`` reported a failure or a non-finite state; the
+        indicators there are NaN).
     """
     n_iter = check_count("n_iter", n_iter, minimum=1)
     d0 = check_real("d0", d0, lo=0.0, lo_open=True)
+    if stop_above is not None:
+        stop_above = check_real("stop_above", stop_above, lo=2.0, lo_open=True)
     x = np.array(x0, dtype=float).ravel()
     y = np.array(y0, dtype=float).ravel()
     if x.shape != y.shape:
@@ -104,31 +116,46 @@ def megno(
     s_lin = np.zeros(n)  # sum delta_k
     s_w = np.zeros(n)  # sum k delta_k
     s_y = np.zeros(n)  # sum Y_j
+    iters = np.zeros(n, dtype=np.int64)
+    act = np.flatnonzero(ok)  # orbits still iterated
     for k in range(1, n_iter + 1):
-        out = step(np.concatenate([x, x + d0 * ux]), np.concatenate([y, y + d0 * uy]))
+        if act.size == 0:
+            break
+        m = act.size
+        xs, ys = x[act], y[act]
+        out = step(np.concatenate([xs, xs + d0 * ux[act]]), np.concatenate([ys, ys + d0 * uy[act]]))
         xa, ya = np.asarray(out[0], float), np.asarray(out[1], float)
+        good = np.ones(m, dtype=bool)
         if len(out) > 2:
             st = np.asarray(out[2])
-            ok &= (st[:n] == 0) & (st[n:] == 0)
-        vx = _image(xa[n:] - xa[:n], period_x) / d0
-        vy = _image(ya[n:] - ya[:n], period_y) / d0
+            good &= (st[:m] == 0) & (st[m:] == 0)
+        vx = _image(xa[m:] - xa[:m], period_x) / d0
+        vy = _image(ya[m:] - ya[:m], period_y) / d0
         g = np.hypot(vx, vy)
-        good = np.isfinite(g) & (g > 0.0) & np.isfinite(xa[:n]) & np.isfinite(ya[:n])
-        ok &= good
+        good &= np.isfinite(g) & (g > 0.0) & np.isfinite(xa[:m]) & np.isfinite(ya[:m])
         g = np.where(good, g, 1.0)
         delta = np.log(g)
-        s_lin += delta
-        s_w += k * delta
-        s_y += 2.0 * s_w / k
-        ux, uy = np.where(good, vx / g, 1.0), np.where(good, vy / g, 0.0)
-        x, y = np.where(ok, xa[:n], x), np.where(ok, ya[:n], y)
+        s_lin[act] += delta
+        s_w[act] += k * delta
+        s_y[act] += 2.0 * s_w[act] / k
+        iters[act] = k
+        ux[act], uy[act] = np.where(good, vx / g, 1.0), np.where(good, vy / g, 0.0)
+        xn = xa[:m]
         if period_x is not None:
-            x = x - period_x * np.floor(x / period_x)
-    mean_y = s_y / n_iter
-    lyap = s_lin / n_iter
+            xn = xn - period_x * np.floor(xn / period_x)
+        x[act] = np.where(good, xn, xs)
+        y[act] = np.where(good, ya[:m], ys)
+        ok[act] &= good
+        keep = good
+        if stop_above is not None:
+            keep = keep & (s_y[act] / k <= stop_above)
+        act = act[keep]
+    it = np.maximum(iters, 1)
+    mean_y = s_y / it
+    lyap = s_lin / it
     mean_y[~ok] = np.nan
     lyap[~ok] = np.nan
-    return {"megno": mean_y, "lyapunov": lyap, "x": x, "y": y, "ok": ok}
+    return {"megno": mean_y, "lyapunov": lyap, "x": x, "y": y, "ok": ok, "iterations": iters}
 
 
 def _image(d, period):
@@ -164,7 +191,8 @@ def _spin_rows(
     tol: float,
     d0: float,
     seed: int,
-) -> tuple[np.ndarray, np.ndarray]:
+    stop_above: float | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """MEGNO and FTLE of the exact map on the grid theta x omega (one executor chunk)."""
     from .. import fast
 
@@ -173,9 +201,22 @@ def _spin_rows(
         return th1, w1, st
 
     tt, ww = np.meshgrid(theta, omega)
-    res = megno(step, tt.ravel(), ww.ravel(), orbits, d0=d0, period_x=math.pi, seed=seed)
+    res = megno(
+        step,
+        tt.ravel(),
+        ww.ravel(),
+        orbits,
+        d0=d0,
+        period_x=math.pi,
+        seed=seed,
+        stop_above=stop_above,
+    )
     shape = (omega.size, theta.size)
-    return res["megno"].reshape(shape), res["lyapunov"].reshape(shape)
+    return (
+        res["megno"].reshape(shape),
+        res["lyapunov"].reshape(shape),
+        res["iterations"].reshape(shape),
+    )
 
 
 def chaos_map(
@@ -194,6 +235,7 @@ def chaos_map(
     d0: float = DEFAULT_D0,
     rows_per_chunk: int | None = None,
     seed: int = 0,
+    stop_above: float | None = DEFAULT_STOP,
 ) -> xr.Dataset:
     """MEGNO chaos map of the exact aphelion map on a (theta, omega) grid.
 
@@ -222,12 +264,15 @@ def chaos_map(
         Omega lines per chunk (default: about four chunks per worker).
     seed : int
         Seed of the initial tangent directions.
+    stop_above : float or None
+        A cell is no longer iterated once its <Y> exceeds this (must exceed ``threshold``;
+        None: every cell runs ``orbits`` orbits).
 
     Returns
     -------
     xarray.Dataset
-        ``megno`` and ``lyapunov`` on (omega, theta), ``chaotic`` (int8 flag),
-        ``sea_fraction`` on omega, with units, long names and provenance.
+        ``megno``, ``lyapunov`` and ``iterations`` on (omega, theta), ``chaotic`` (int8
+        flag), ``sea_fraction`` on omega, with units, long names and provenance.
     """
     from ..executor import Chunk, SerialExecutor
 
@@ -241,6 +286,8 @@ def chaos_map(
     n_theta = check_count("n_theta", n_theta, minimum=1)
     orbits = check_count("orbits", orbits, minimum=1)
     threshold = check_real("threshold", threshold, lo=2.0, lo_open=True)
+    if stop_above is not None and not stop_above > threshold:
+        raise ParameterError(f"stop_above={stop_above!r} is not above threshold={threshold!r}")
     executor = executor or SerialExecutor()
     omega = np.linspace(omega_min, omega_max, n_omega)
     theta = (np.arange(n_theta) + 0.5) * math.pi / n_theta
@@ -251,24 +298,29 @@ def chaos_map(
         Chunk(
             key=k,
             func=_spin_rows,
-            args=(e, sigma, theta, omega[rows[k]], orbits, tol, d0, seed + k),
+            args=(e, sigma, theta, omega[rows[k]], orbits, tol, d0, seed + k, stop_above),
             label=f"omega {omega[rows[k][0]]:g}..{omega[rows[k][-1]]:g} n",
         )
         for k in keys
     ]
     mg = np.full((n_omega, n_theta), np.nan)
     ly = np.full((n_omega, n_theta), np.nan)
+    it = np.zeros((n_omega, n_theta), np.int64)
 
     def on_result(k, res):
-        mg[rows[k]], ly[rows[k]] = res
+        mg[rows[k]], ly[rows[k]], it[rows[k]] = res
         if progress is not None:
             progress(len(rows[k]))
 
     executor.run(chunks, on_result)
-    return _assemble(e, sigma, theta, omega, mg, ly, orbits, tol, threshold, d0, seed)
+    return _assemble(
+        e, sigma, theta, omega, mg, ly, it, orbits, tol, threshold, d0, seed, stop_above
+    )
 
 
-def _assemble(e, sigma, theta, omega, mg, ly, orbits, tol, threshold, d0, seed) -> xr.Dataset:
+def _assemble(
+    e, sigma, theta, omega, mg, ly, it, orbits, tol, threshold, d0, seed, stop_above
+) -> xr.Dataset:
     from ..provenance import provenance
 
     chaotic = classify(mg, threshold)
@@ -290,6 +342,15 @@ def _assemble(e, sigma, theta, omega, mg, ly, orbits, tol, threshold, d0, seed) 
                 {
                     "units": "1/orbit",
                     "long_name": f"finite-time Lyapunov exponent over {orbits} orbits",
+                },
+            ),
+            "iterations": (
+                ("omega", "theta"),
+                it,
+                {
+                    "units": "orbit",
+                    "long_name": "orbits iterated (fewer than orbits: stopped "
+                    "once <Y> exceeded stop_above)",
                 },
             ),
             "chaotic": (
@@ -326,5 +387,6 @@ def _assemble(e, sigma, theta, omega, mg, ly, orbits, tol, threshold, d0, seed) 
         megno_threshold=threshold,
         shadow_distance=d0,
         seed=seed,
+        megno_stop_above=stop_above,
     )
     return ds
