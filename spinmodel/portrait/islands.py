@@ -1,0 +1,417 @@
+"""Periodic orbits, islands and invariant circles of the exact aphelion map of a spin model.
+
+The aphelion map Phi(theta, omega) (`spinmodel.aphelion`, `spinmodel.fast`) is reversible,
+Phi^-1 = R Phi R with R(theta, omega) = (-theta, omega), and commutes with the half-turn
+theta -> theta + pi. It is wrapped here as a `ReversibleMap` with angle period L = pi, so
+Fix(R) (mod pi) is the pair of lines theta = 0 and theta = pi/2, the winding m of a period-k
+orbit is its number of half-turns (Phi^k(x) = x + (m pi, 0)) and its rotation number is
+nu = m/k = lim (theta_k - theta_0)/(k pi) ~ 2 omega (omega in n). A period-1 resonance at
+omega ~ m/2 has nu = m; the rotational invariant circles between the resonances m/2 and
+(m+1)/2 have nu in (m, m+1).
+
+Backends: "fast" (the compiled engine, `spinmodel.fast.map_nodes` for the map and
+`map_nodes_jacobian` (variational equations) or central finite differences of map_nodes
+for the Jacobian), "cvodes" and "idas" (CasADi, `AphelionMap.__call__` and `.jacobian`
+from the integrators' forward sensitivities).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ParameterError, check_count, check_real
+from ..model import SpinModel
+from . import greene as G
+from .periodic import PeriodicOrbit, ReversibleMap, find_symmetric_orbits, refine_orbit
+
+__all__ = [
+    "BandTest",
+    "SYMMETRY_LINES",
+    "band_circles",
+    "island_area",
+    "spin_map",
+    "symmetric_orbits",
+]
+
+#: Fix(R) modulo pi at aphelion.
+SYMMETRY_LINES = (0.0, math.pi / 2)
+#: Tolerance of the fast engine here (one-orbit noise ~1e-9 at 1000 n).
+FAST_TOL = 1e-12
+#: Step of the central finite-difference Jacobian (rad and n).
+FD_STEP = 1e-6
+
+
+def spin_map(
+    model: SpinModel,
+    backend: str = "fast",
+    *,
+    tol: float = FAST_TOL,
+    jacobian: str = "variational",
+    settings=None,
+) -> ReversibleMap:
+    """The exact aphelion map of ``model`` as a `ReversibleMap` (angle period pi).
+
+    Parameters
+    ----------
+    model : SpinModel
+    backend : {"fast", "cvodes", "idas"}
+    tol : float
+        Fast-engine tolerance.
+    jacobian : {"variational", "fd"}
+        Fast backend only: the engine's variational equations, or central differences of
+        the map with step `FD_STEP` (20-50 times cheaper; relative accuracy ~1e-4).
+    settings : IntegratorSettings, optional
+        CasADi backends.
+    """
+    if not isinstance(model, SpinModel):
+        raise ParameterError(f"model={model!r} is not a SpinModel")
+    if backend not in ("fast", "cvodes", "idas"):
+        raise ParameterError(f"backend={backend!r} is unknown; accepted: fast, cvodes, idas")
+    if jacobian not in ("variational", "fd"):
+        raise ParameterError(f"jacobian={jacobian!r} is unknown; accepted: variational, fd")
+    e, sig = model.e, model.sigma
+    if backend == "fast":
+        from .. import fast
+
+        def advance(X):
+            X = np.asarray(X, dtype=float)
+            t1, w1, _ = fast.map_nodes(X[:, 0].copy(), X[:, 1].copy(), e, sig, tol=tol)
+            return np.column_stack([t1, w1])
+
+        if jacobian == "variational":
+
+            def step(X):
+                X = np.asarray(X, dtype=float)
+                t1, w1, J, _ = fast.map_nodes_jacobian(
+                    X[:, 0].copy(), X[:, 1].copy(), e, sig, tol=tol
+                )
+                return np.column_stack([t1, w1]), np.asarray(J)
+        else:
+
+            def step(X):
+                X = np.asarray(X, dtype=float)
+                n = X.shape[0]
+                h = FD_STEP
+                d = np.array([[h, 0.0], [-h, 0.0], [0.0, h], [0.0, -h]])
+                Y = np.concatenate([X[None, :, :], X[None, :, :] + d[:, None, :]]).reshape(-1, 2)
+                out = advance(Y).reshape(5, n, 2)
+                J = np.empty((n, 2, 2))
+                J[:, :, 0] = (out[1] - out[2]) / (2 * h)
+                J[:, :, 1] = (out[3] - out[4]) / (2 * h)
+                return out[0], J
+
+        name = f"aphelion map (fast tol={tol:g}, {jacobian} Jacobian)"
+    else:
+        from ..aphelion import AphelionMap
+        from ..errors import IntegrationError
+        from ..model import sensitivity_functions
+
+        amap = AphelionMap(model, backend=backend, settings=settings)
+        # The integrator's own forward sensitivities (CVODES on the E-domain ODE, IDAS on
+        # the time DAE); called directly because AphelionMap.jacobian passes z0 to the
+        # IDAS sensitivity Function, which has no such input.
+        S = sensitivity_functions(amap.settings)
+
+        def advance(X):
+            X = np.asarray(X, dtype=float)
+            t1, w1 = amap(X[:, 0], X[:, 1])
+            return np.column_stack([t1, w1])
+
+        def step(X):
+            X = np.asarray(X, dtype=float)
+            out = np.empty((X.shape[0], 2))
+            J = np.empty((X.shape[0], 2, 2))
+            for i, (th, w) in enumerate(X):
+                try:
+                    r = S(x0=[th, w], p=model.p)
+                except RuntimeError as exc:
+                    raise IntegrationError(
+                        f"{backend} sensitivities failed from theta={th!r}, "
+                        f"omega={w!r}: {str(exc).splitlines()[-1]}"
+                    ) from None
+                out[i] = np.asarray(r["xf"], dtype=float)[:, -1]
+                J[i] = np.asarray(r["J"], dtype=float)
+            return out, J
+
+        name = f"aphelion map ({amap.describe()})"
+
+    def reversor(X):
+        X = np.asarray(X, dtype=float)
+        return np.column_stack([-X[:, 0], X[:, 1]])
+
+    return ReversibleMap(advance, step, reversor, math.pi, name)
+
+
+def _line(theta_s: float):
+    def line(w):
+        w = np.asarray(w, dtype=float)
+        return np.column_stack([np.full_like(w, theta_s), w])
+
+    return line
+
+
+def symmetric_orbits(
+    model: SpinModel | ReversibleMap,
+    omega_min: float,
+    omega_max: float,
+    period: int,
+    *,
+    step: float | None = None,
+    lines: Sequence[float] = SYMMETRY_LINES,
+    winding: int | Sequence[int] | None = None,
+    closure_tol: float = 1e-6,
+    backend: str = "fast",
+    jacobian: str = "fd",
+    progress: Callable[[int], None] | None = None,
+) -> list[PeriodicOrbit]:
+    """Symmetric period-k orbits of the aphelion map with a point on theta = 0 or pi/2.
+
+    Parameters
+    ----------
+    model : SpinModel or ReversibleMap
+        The body (wrapped with `spin_map`) or an already wrapped map.
+    omega_min, omega_max : float
+        Band of aphelion spin searched on the lines, units of n.
+    period : int
+        k.
+    step : float, optional
+        Bracketing grid spacing in omega (n); default 1/(40 k) n.
+    lines : sequence of float
+        Symmetry lines (rad).
+    winding : int or sequence of int, optional
+        Keep only these half-turn counts m.
+    closure_tol : float
+        Largest accepted closure residual (rad / n).
+    backend, jacobian : str
+        See `spin_map`.
+
+    Returns
+    -------
+    list of PeriodicOrbit
+        Distinct orbits, sorted by the omega of their first point. Symmetric even-period
+        orbits whose two symmetric points both lie on Fix(Phi R) (the aphelion states whose
+        orbit is symmetric about pericentre) and none on theta = 0, pi/2 are not found here.
+    """
+    pm = model if isinstance(model, ReversibleMap) else spin_map(model, backend, jacobian=jacobian)
+    period = check_count("period", period, minimum=1)
+    omega_min = check_real("omega_min", omega_min)
+    omega_max = check_real("omega_max", omega_max)
+    if omega_max <= omega_min:
+        raise ParameterError(f"omega_max={omega_max} is not above omega_min={omega_min}")
+    step = 1.0 / (40 * period) if step is None else check_real("step", step, lo=0.0)
+    grid = np.arange(omega_min, omega_max + step / 2, step)
+    out: list[PeriodicOrbit] = []
+    for s in lines:
+        for orb in find_symmetric_orbits(
+            pm,
+            _line(float(s)),
+            grid,
+            period,
+            winding=winding,
+            closure_tol=closure_tol,
+            progress=progress,
+        ):
+            if not any(orb.same_as(o, math.pi, tol=1e-5) for o in out):
+                out.append(orb)
+    out.sort(key=lambda o: o.points[0][1])
+    return out
+
+
+# ---------------------------------------------------------------- invariant circles
+@dataclass(frozen=True)
+class BandTest:
+    """Greene's test of the noble circles of one half-integer band of spin.
+
+    Attributes
+    ----------
+    m : int
+        Band between the resonances m/2 and (m+1)/2 n (rotation numbers nu in (m, m+1)).
+    tests : tuple of CircleTest
+        One per noble fraction tested (nu = m + noble).
+    """
+
+    m: int
+    tests: tuple
+
+    @property
+    def exists(self) -> bool:
+        """Some tested circle of the band exists."""
+        return any(t.verdict == "exists" for t in self.tests)
+
+    @property
+    def broken(self) -> bool:
+        """Every tested circle of the band is broken."""
+        return all(t.verdict == "broken" for t in self.tests)
+
+    def omega_range(self, test) -> tuple[float, float]:
+        """Range of aphelion omega over the points of the test's longest orbit (n)."""
+        orbs = [o for o in test.orbits if o is not None]
+        if not orbs:
+            return (math.nan, math.nan)
+        w = np.asarray(orbs[-1].points)[:, 1]
+        return float(w.min()), float(w.max())
+
+
+#: Fractional parts of the noble rotation numbers tested in each band:
+#: [0; 2, 1, 1, ...] = 1/phi^2 and [0; 1, 1, ...] = 1/phi.
+NOBLE_HEADS = ((0, 2), (0,))
+
+
+def band_circles(
+    model: SpinModel | ReversibleMap,
+    m: int,
+    *,
+    qmax: int = 34,
+    heads: Sequence[Sequence[int]] = NOBLE_HEADS,
+    qmin: int = 3,
+    points_per_q: int = 12,
+    window: float = 0.15,
+    backend: str = "fast",
+    jacobian: str = "fd",
+    progress=None,
+) -> BandTest:
+    """Greene's residue test of the noble circles between the resonances m/2 and (m+1)/2.
+
+    For each noble fraction g (continued fraction [head; 1, 1, ...]) the rotation number
+    is nu = m + g; its convergents P/q = m + p/q give symmetric period-q orbits with
+    m q + p half-turns, searched on both symmetry lines for aphelion spins within
+    ``window`` n of (m + p/q)/2 (the symmetric points of such an orbit deviate from its mean
+    spin by about the update amplitude, ~0.1 n at 1100 n) on a grid of step
+    1/(2 points_per_q q) n (the symmetric residual winds once per ~1/(2q) n).
+    """
+    m = int(m)
+    pm = model if isinstance(model, ReversibleMap) else spin_map(model, backend, jacobian=jacobian)
+    tests = []
+    for head in heads:
+        g = G.noble(head)
+
+        def find(q, p):
+            step = 0.5 / (points_per_q * q)
+            c = (m + p / q) / 2
+            return symmetric_orbits(pm, c - window, c + window, q, step=step, winding=m * q + p)
+
+        tests.append(
+            G.residue_sequence(find, g, qmax, head=list(head), qmin=qmin, progress=progress)
+        )
+        tests[-1] = _shift_nu(tests[-1], m)
+    return BandTest(m=m, tests=tuple(tests))
+
+
+def _shift_nu(t, m):
+    from dataclasses import replace
+
+    return replace(t, nu=m + t.nu)
+
+
+# ---------------------------------------------------------------- islands
+def _trapped_cycles(
+    pm: ReversibleMap,
+    orbit: PeriodicOrbit,
+    starts,
+    cycles: int,
+    omega_band: float,
+    theta_band: float,
+):
+    """Which starts (n, 2) stay within the band around x_0 under Phi^k for ``cycles``."""
+    k = orbit.period
+    x0 = np.asarray(orbit.points[0])
+    X = np.asarray(starts, dtype=float).copy()
+    alive = np.ones(X.shape[0], dtype=bool)
+    hist = [X.copy()]
+    for _ in range(cycles):
+        Y = X[alive]
+        for _ in range(k):
+            Y = np.asarray(pm.advance(Y), dtype=float)
+            Y[:, 0] = np.mod(Y[:, 0], math.pi)
+        X[alive] = Y
+        dth = np.abs(np.mod(X[:, 0] - x0[0] + math.pi / 2, math.pi) - math.pi / 2)
+        ok = (np.abs(X[:, 1] - x0[1]) < omega_band) & (dth < theta_band)
+        alive &= ok
+        hist.append(X.copy())
+        if not np.any(alive):
+            break
+    return alive, np.stack(hist, axis=1)
+
+
+def _polygon_area(pts, centre) -> float:
+    """Area enclosed by points of an invariant curve around ``centre`` (sorted by angle)."""
+    d = np.asarray(pts, dtype=float) - np.asarray(centre, dtype=float)
+    d[:, 0] = np.mod(d[:, 0] + math.pi / 2, math.pi) - math.pi / 2
+    ang = np.arctan2(d[:, 1], d[:, 0])
+    o = np.argsort(ang)
+    x, y = d[o, 0], d[o, 1]
+    return float(0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
+
+
+def island_area(
+    model: SpinModel | ReversibleMap,
+    orbit: PeriodicOrbit,
+    *,
+    cycles: int = 1000,
+    bisections: int = 8,
+    omega_band: float | None = None,
+    theta_band: float = 0.45 * math.pi,
+    backend: str = "fast",
+) -> tuple[float, float]:
+    """Area of one island around an elliptic periodic point, and its half-width in omega.
+
+    Method: starts (theta_0, omega_0 + d) on the line through the elliptic point x_0 are
+    iterated under Phi^k for ``cycles`` cycles; a start is inside the island when every
+    cycle stays within ``omega_band`` (default 0.25 n / k) and ``theta_band`` of x_0.
+    d is bisected (``bisections`` times, up and down separately) for the last trapped
+    start; the area is that of the polygon through that start's ``cycles`` points sorted
+    by angle around x_0 (the last invariant curve found, assumed star-shaped about x_0),
+    in rad n. The chain has k such islands (same area, by area preservation).
+
+    Returns
+    -------
+    area : float
+        Area of one island, rad n (0 if even the smallest start escapes).
+    half_width : float
+        min(d_up, d_down), n.
+
+    Notes
+    -----
+    An estimate: sticky layers can keep a chaotic start trapped for longer than
+    ``cycles`` (area too large) and the bisection assumes a single boundary along the line.
+    """
+    pm = model if isinstance(model, ReversibleMap) else spin_map(model, backend)
+    k = orbit.period
+    band = 0.25 / k if omega_band is None else float(omega_band)
+    x0 = np.asarray(orbit.points[0])
+    lo = np.zeros(2)
+    hi = np.full(2, band)
+    best = [None, None]
+    for _ in range(bisections):
+        mid = 0.5 * (lo + hi)
+        starts = np.array([[x0[0], x0[1] + mid[0]], [x0[0], x0[1] - mid[1]]])
+        alive, hist = _trapped_cycles(pm, orbit, starts, cycles, band, theta_band)
+        for i in range(2):
+            if alive[i]:
+                lo[i] = mid[i]
+                best[i] = hist[i]
+            else:
+                hi[i] = mid[i]
+    i = int(np.argmin(lo))
+    if best[i] is None or lo[i] == 0.0:
+        return 0.0, 0.0
+    return _polygon_area(best[i], x0), float(lo[i])
+
+
+def refine_spin_orbit(
+    model: SpinModel | ReversibleMap,
+    x0,
+    period: int,
+    *,
+    winding: int | None = None,
+    backend: str = "fast",
+    jacobian: str = "variational",
+    tol: float = 1e-9,
+) -> PeriodicOrbit:
+    """2-D Newton refinement of a periodic orbit of the aphelion map on any backend."""
+    pm = model if isinstance(model, ReversibleMap) else spin_map(model, backend, jacobian=jacobian)
+    return refine_orbit(pm, x0, period, winding=winding, tol=tol, max_step=0.05)
