@@ -9,7 +9,7 @@ import click
 from spinmodel import SpinModel, bodies
 from spinmodel.io import write_netcdf_atomic
 
-from .common import check_output_folder, model_options, output_option, user_errors
+from .common import claim_output, model_options, output_option, user_errors
 
 
 @click.command("area")
@@ -18,15 +18,19 @@ from .common import check_output_folder, model_options, output_option, user_erro
               help="theta-star store to diagnose (default: the bundled one).")
 @click.option("--exact", is_flag=True, help="Diagnose the exact map instead (fast engine).")
 @click.option("--interpolation", type=click.Choice(["bicubic", "linear"]), default="bicubic",
-              show_default=True)
-@click.option("--omega-min", type=float, default=955.0, show_default=True)
-@click.option("--omega-max", type=float, default=975.0, show_default=True)
-@click.option("--omega-points", type=int, default=201, show_default=True)
-@click.option("--theta-points", type=int, default=32, show_default=True)
+              show_default=True, help="Interpolation of the surrogate store.")
+@click.option("--omega-min", type=float, default=955.0, show_default=True,
+              help="Lowest aphelion spin of the grid, units of n.")
+@click.option("--omega-max", type=float, default=975.0, show_default=True,
+              help="Highest aphelion spin of the grid, units of n.")
+@click.option("--omega-points", type=int, default=201, show_default=True,
+              help="Spin points of the grid, both ends included (>= 2).")
+@click.option("--theta-points", type=int, default=32, show_default=True,
+              help="Angle points over [0, pi), spacing pi/N (>= 1).")
 @output_option("area.nc")
 @user_errors
 def area_cmd(body, e, sigma, surrogate, exact, interpolation, omega_min, omega_max,
-             omega_points, theta_points, output):
+             omega_points, theta_points, output, overwrite):
     """Map det J - 1 over (omega, theta): 0 for an area-preserving map.
 
     A negative departure near an elliptic fixed point makes the surrogate map an attractor
@@ -36,18 +40,19 @@ def area_cmd(body, e, sigma, surrogate, exact, interpolation, omega_min, omega_m
     from spinmodel.bundled import bundled_path
     from spinmodel.surrogate import Surrogate, open_store
 
-    check_output_folder(output)
     b, e, sigma = bodies.resolve(body, e, sigma)
     common = dict(omega_min=omega_min, omega_max=omega_max, omega_points=omega_points,
                   theta_points=theta_points)
-    if exact:
-        ds = det_map("exact", model=SpinModel(e, sigma), **common)
-    else:
-        path = surrogate or bundled_path(b.name if b else None, sigma, "theta-star")
-        sur = Surrogate(open_store(path, e=e, sigma=sigma, kind="theta-star"),
-                        method=interpolation)
-        ds = det_map("surrogate", sur=sur, **common)
-    write_netcdf_atomic(ds, output)
+    path = None if exact else (surrogate or bundled_path(b.name if b else None, sigma,
+                                                         "theta-star"))
+    with claim_output(output, inputs=[("--surrogate", path)], overwrite=overwrite):
+        if exact:
+            ds = det_map("exact", model=SpinModel(e, sigma), **common)
+        else:
+            sur = Surrogate(open_store(path, e=e, sigma=sigma, kind="theta-star"),
+                            method=interpolation)
+            ds = det_map("surrogate", sur=sur, **common)
+        write_netcdf_atomic(ds, output)
     a = ds.attrs
     click.echo(f"{a['map']}: max |det J - 1| = {a['max_abs_departure']:.3e} "
                f"({'expanding' if a['departure_sign'] > 0 else 'contracting'}) at omega = "

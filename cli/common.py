@@ -1,7 +1,8 @@
-"""Options and error handling shared by the subcommands."""
+"""Options, the output policy and error handling shared by the subcommands."""
 
 from __future__ import annotations
 
+import contextlib
 import functools
 from pathlib import Path
 
@@ -17,24 +18,41 @@ class UserError(click.ClickException):
 
 
 def user_errors(func):
-    """Turn SpinModelError into a one-line click error (exit code 2, no traceback)."""
+    """Turn SpinModelError and OS errors into a one-line click error (exit code 2)."""
 
     @functools.wraps(func)
     def wrapper(*args, **kwargs):
         try:
             return func(*args, **kwargs)
         except SpinModelError as exc:
-            raise UserError(str(exc)) from None
+            raise UserError(str(exc).splitlines()[0] if str(exc) else repr(exc)) from None
+        except OSError as exc:  # a full disk, a permission, a vanished folder ...
+            where = f"{exc.filename}: " if getattr(exc, "filename", None) else ""
+            raise UserError(f"{where}{exc.strerror or exc}") from None
+
+    return wrapper
+
+
+def _check_model_choice(func):
+    @functools.wraps(func)
+    def wrapper(*args, **kwargs):
+        if kwargs.get("body") is not None and kwargs.get("e") is not None:
+            raise UserError(f"--body {kwargs['body']!r} with --e={kwargs['e']!r}: a catalogue "
+                            "body has its own eccentricity; accepted: --body NAME, or --e with "
+                            "--sigma for an explicit model")
+        return func(*args, **kwargs)
 
     return wrapper
 
 
 def model_options(func):
-    """--body, --e, --sigma."""
+    """--body, --e, --sigma (--body and --e exclude each other)."""
+    func = _check_model_choice(func)
     func = click.option("--sigma", type=float, default=None,
                         help="Triaxiality (B-A)/C in (0, 1); overrides the body's assumed value.")(func)
     func = click.option("--e", "e", type=float, default=None,
-                        help="Eccentricity in (0, 1), instead of a catalogue body.")(func)
+                        help="Eccentricity in (0, 1) of an explicit model, instead of a "
+                             "catalogue body (not with --body).")(func)
     func = click.option("--body", default=None, metavar="NAME",
                         help='Catalogue body (default "2006 HY51"; see `spinmodel bodies`).')(func)
     return func
@@ -46,16 +64,88 @@ def integrator_option(default: str = "cvodes"):
                         help="Exact-map backend: CasADi CVODES, CasADi IDAS or the compiled engine.")
 
 
+def overwrite_option(func):
+    return click.option("--overwrite", is_flag=True,
+                        help="Replace an existing output (written atomically at the end); "
+                             "without it an existing output is refused.")(func)
+
+
 def output_option(default: str | None):
-    return click.option("--output", "-o", type=click.Path(dir_okay=False, path_type=Path),
-                        default=default, show_default=True, help="netCDF file to write.")
+    """--output/-o and --overwrite."""
+
+    def deco(func):
+        func = overwrite_option(func)
+        return click.option("--output", "-o", type=click.Path(dir_okay=False, path_type=Path),
+                            default=default, show_default=True,
+                            help="netCDF file to write.")(func)
+
+    return deco
 
 
 def check_output_folder(path: Path) -> None:
-    """Refuse an output path whose folder does not exist, before any work is done."""
-    folder = path.parent if str(path.parent) else Path(".")
-    if not folder.is_dir():
-        raise UserError(f"--output {str(path)!r}: folder {str(folder)!r} does not exist")
+    """Refuse an output path whose folder does not exist or is not writable, before any work."""
+    from spinmodel.io import check_output
+
+    check_output(path)
+
+
+def notice(message: str) -> None:
+    """A one-line notice on standard error."""
+    click.echo(message, err=True)
+
+
+#: What the running command has claimed, for the line printed on an interruption.
+RUN_STATE: dict = {}
+
+
+@contextlib.contextmanager
+def claim_output(path: Path, *, inputs=(), overwrite: bool = False, existing: str = "refuse",
+                 checkpointed: bool = False):
+    """The output policy, around a command's whole work.
+
+    Checks the output path (folder writable, not an input), refuses an existing output
+    unless ``overwrite`` (``existing="check"``: the command decides, e.g. a grid that is
+    already complete), and holds the output's lock until the command ends.
+
+    Parameters
+    ----------
+    path : Path
+        The output.
+    inputs : iterable of (option, path)
+        The command's input files.
+    overwrite : bool
+        ``--overwrite``.
+    existing : {"refuse", "check"}
+        What to do with an existing output when not overwriting.
+    checkpointed : bool
+        The command keeps finished pieces in ``OUTPUT.parts/`` (for the interruption line).
+    """
+    from spinmodel.io import OutputLock, check_output, refuse_existing
+
+    check_output(path, inputs=inputs)
+    with OutputLock(path):
+        if existing == "refuse":
+            refuse_existing(path, overwrite)
+        RUN_STATE.clear()
+        RUN_STATE.update(output=Path(path), checkpointed=checkpointed)
+        yield Path(path)
+
+
+def interrupted_line() -> str:
+    """What an interrupted command kept and how to resume it."""
+    out = RUN_STATE.get("output")
+    if out is None:
+        return "interrupted; nothing was written"
+    parts = out.with_name(out.name + ".parts")
+    if not RUN_STATE.get("checkpointed") or not parts.is_dir():
+        return f"interrupted; nothing was written ({out} is written only when complete)"
+    pieces = len(list(parts.glob("part_*.npz")))
+    bar = RUN_STATE.get("progress")
+    done = ""
+    if bar is not None and bar.total:
+        done = f" ({bar.done} of {bar.total} {bar.unit}s)"
+    return (f"interrupted; kept {pieces} finished piece(s){done} in {parts}/; rerun the same "
+            "command to resume")
 
 
 def executor_options(func):

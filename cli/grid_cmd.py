@@ -10,10 +10,12 @@ from spinmodel import bodies
 from spinmodel.grid import DEFAULTS, GridBuild, GridSpec
 
 from .common import (
-    check_output_folder,
+    claim_output,
     executor_options,
     integrator_option,
     model_options,
+    notice,
+    overwrite_option,
     user_errors,
 )
 from .progress import ResumableProgress
@@ -36,11 +38,13 @@ from .progress import ResumableProgress
 @click.option("--tol", type=float, default=1e-10, show_default=True,
               help="Tolerance of the fast engine.")
 @click.option("--block-rows", type=int, default=8, show_default=True,
-              help="omega rows per block (the unit saved as it finishes).")
+              help="omega rows per block (the unit saved as it finishes); a resume needs the "
+                   "same value.")
 @integrator_option("fast")
 @executor_options
 @click.option("--output", "-o", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Store to write (default: KIND.nc).")
+@overwrite_option
 @click.option("--check", "check_path", type=click.Path(dir_okay=False, path_type=Path),
               default=None, help="Instead of building: check STORE against the exact map.")
 @click.option("--samples", type=int, default=200, show_default=True,
@@ -48,7 +52,8 @@ from .progress import ResumableProgress
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of --check's sample.")
 @user_errors
 def grid_cmd(body, e, sigma, kind, from_store, omega_min, omega_max, omega_step, theta_points, tol,
-             block_rows, integrator, workers, scheduler, output, check_path, samples, seed):
+             block_rows, integrator, workers, scheduler, output, overwrite, check_path, samples,
+             seed):
     """Build a gridded update function (surrogate store) from the exact map.
 
     Rerunning the same command after an interruption resumes: finished omega-blocks are kept
@@ -71,7 +76,7 @@ def grid_cmd(body, e, sigma, kind, from_store, omega_min, omega_max, omega_step,
         return
     b, e, sigma = bodies.resolve(body, e, sigma)
     if kind == "symplectic":
-        _symplectic(b, e, sigma, from_store, omega_min, omega_max, output)
+        _symplectic(b, e, sigma, from_store, omega_min, omega_max, output, overwrite)
         return
     d = DEFAULTS[kind]
     spec = GridSpec(
@@ -82,21 +87,21 @@ def grid_cmd(body, e, sigma, kind, from_store, omega_min, omega_max, omega_step,
         theta_points=d["theta_points"] if theta_points is None else theta_points,
         integrator=integrator, tol=tol, body=b.name if b else "")
     output = output or Path(f"{kind}.nc")
-    check_output_folder(output)
-    build = GridBuild(spec, output, block_rows=block_rows)
-    state = build.check_compatible()
-    if state == "done":
-        click.echo(f"{output} is complete for this grid; nothing to do")
-        return
-    with make_executor(workers, scheduler) as ex, \
-            ResumableProgress("node", f"grid {kind}") as bar:
-        ds = build.run(ex, progress=bar.update, on_start=bar.on_start)
+    build = GridBuild(spec, output, block_rows=block_rows, overwrite=overwrite, notice=notice)
+    with claim_output(output, overwrite=overwrite, existing="check", checkpointed=True):
+        state = build.check_compatible()
+        if state == "done":
+            click.echo(f"{output} is complete for this grid; nothing to do")
+            return
+        with make_executor(workers, scheduler) as ex, \
+                ResumableProgress("node", f"grid {kind}") as bar:
+            ds = build.run(ex, progress=bar.update, on_start=bar.on_start)
     click.echo(f"wrote {output}: {kind} {ds.sizes['omega']} x {spec.theta_points} nodes, "
                f"omega {spec.omega_min:g}..{spec.omega_max:g} n step {spec.omega_step:g}, "
                f"e={e}, sigma={sigma}, {ex.describe()}")
 
 
-def _symplectic(body, e, sigma, from_store, omega_min, omega_max, output) -> None:
+def _symplectic(body, e, sigma, from_store, omega_min, omega_max, output, overwrite) -> None:
     """Fit the generating function of a theta-star store and write it."""
     import time
 
@@ -105,13 +110,13 @@ def _symplectic(body, e, sigma, from_store, omega_min, omega_max, output) -> Non
     from spinmodel.symplectic import fit_generating_function, write_symplectic
 
     output = output or Path("symplectic.nc")
-    check_output_folder(output)
     src = from_store or bundled_path(body.name if body else None, sigma, "theta-star")
-    store = open_store(src, e=e, sigma=sigma, kind="theta-star")
-    t = time.perf_counter()
-    click.echo(f"fitting V(theta*, omega') to {src} ...", err=True)
-    ds = fit_generating_function(store, omega_min, omega_max)
-    write_symplectic(ds, output)
+    with claim_output(output, inputs=[("--from", src)], overwrite=overwrite):
+        store = open_store(src, e=e, sigma=sigma, kind="theta-star")
+        t = time.perf_counter()
+        click.echo(f"fitting V(theta*, omega') to {src} ...", err=True)
+        ds = fit_generating_function(store, omega_min, omega_max)
+        write_symplectic(ds, output)
     a = ds.attrs
     top = a["omega_prime_min"] + (a["omega_prime_points"] - 1) * a["omega_prime_step"]
     click.echo(f"wrote {output}: symplectic surrogate over omega' {a['omega_prime_min']:g}.."

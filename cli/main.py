@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import signal
 import sys
 
 import click
@@ -13,17 +14,40 @@ from .bodies_cmd import bodies_cmd
 from .breakup_cmd import breakup_cmd
 from .grid_cmd import grid_cmd
 from .plot_cmd import plot_cmd
+from .portrait_cmd import portrait_cmd
 from .resonance_cmd import resonance_cmd
 from .trace_cmd import trace_cmd
 from .walk_cmd import walk_cmd
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, handled like Ctrl-C: pieces kept, workers stopped, lock released."""
+
+
+def _on_sigterm(signum, frame):
+    raise Terminated
+
+
 class OneLineErrors(click.Group):
-    """A group whose usage errors are one line ("Error: ...", exit code 2), like ours."""
+    """A group whose usage errors are one line ("Error: ...", exit code 2), like ours.
+
+    Ctrl-C (and SIGTERM) print one line saying what was kept and how to resume, with exit
+    code 130 (143 for SIGTERM).
+    """
 
     def main(self, *args, standalone_mode: bool = True, **kwargs):
         if not standalone_mode:
             return super().main(*args, standalone_mode=False, **kwargs)
+        from spinmodel.provenance import set_command
+
+        from .common import interrupted_line
+
+        argv = kwargs.get("args", args[0] if args else None)
+        set_command(["spinmodel", *(sys.argv[1:] if argv is None else argv)])
+        try:
+            previous = signal.signal(signal.SIGTERM, _on_sigterm)
+        except ValueError:  # not the main thread
+            previous = None
         try:
             code = super().main(*args, standalone_mode=False, **kwargs)
         except click.UsageError as exc:  # no usage block, no "Try --help" line
@@ -32,9 +56,15 @@ class OneLineErrors(click.Group):
         except click.ClickException as exc:
             exc.show()
             sys.exit(exc.exit_code)
-        except click.exceptions.Abort:
-            click.echo("Aborted!", err=True)
-            sys.exit(1)
+        except (click.exceptions.Abort, KeyboardInterrupt) as exc:
+            cause = exc if isinstance(exc, KeyboardInterrupt) else (
+                exc.__cause__ or exc.__context__)
+            click.echo(interrupted_line(), err=True)
+            sys.exit(143 if isinstance(cause, Terminated) else 130)
+        finally:
+            set_command(None)
+            if previous is not None:
+                signal.signal(signal.SIGTERM, previous)
         sys.exit(code if isinstance(code, int) else 0)
 
 
@@ -50,6 +80,7 @@ cli.add_command(grid_cmd)
 cli.add_command(walk_cmd)
 cli.add_command(resonance_cmd)
 cli.add_command(plot_cmd)
+cli.add_command(portrait_cmd)
 cli.add_command(area_cmd)
 cli.add_command(breakup_cmd)
 

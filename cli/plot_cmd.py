@@ -7,7 +7,7 @@ from pathlib import Path
 
 import click
 
-from .common import check_output_folder, model_options, user_errors
+from .common import claim_output, model_options, overwrite_option, user_errors
 from .progress import progress_bar
 
 FIGURE_NAMES = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "stationary", "capture",
@@ -38,8 +38,10 @@ def _bar(total, unit, desc):
 @click.option("--dpi", type=int, default=110, show_default=True, help="Resolution of a PNG.")
 @click.option("--output", "-o", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Image to write: .png, .pdf or .svg by extension (default FIGURE.png).")
+@overwrite_option
 @user_errors
-def plot_cmd(figure, datasets, body, e, sigma, quick, orbits, chain, omega, dpi, output):
+def plot_cmd(figure, datasets, body, e, sigma, quick, orbits, chain, omega, dpi, output,
+             overwrite):
     """Draw FIGURE from DATASETS (netCDF files the toolkit wrote), or compute what it needs.
 
     \b
@@ -57,15 +59,21 @@ def plot_cmd(figure, datasets, body, e, sigma, quick, orbits, chain, omega, dpi,
     compiled fast engine, walks on the bundled surrogate stores (capture: the theta-star
     store). For section a resonance scan alone is completed with fast-engine traces.
     """
-    from spinmodel import plot
-    from spinmodel.errors import ParameterError, check_count, check_real
-    from spinmodel.io import open_checked
+    from spinmodel.errors import ParameterError
 
     output = output or Path(f"{figure}.png")
     if output.suffix.lower() not in (".png", ".pdf", ".svg"):
         raise ParameterError(f"--output {str(output)!r}: extension {output.suffix!r} is not "
                              "supported; accepted: .png, .pdf, .svg")
-    check_output_folder(output)
+    with claim_output(output, inputs=[("DATASETS", p) for p in datasets], overwrite=overwrite):
+        _plot(figure, datasets, body, e, sigma, quick, orbits, chain, omega, dpi, output)
+
+
+def _plot(figure, datasets, body, e, sigma, quick, orbits, chain, omega, dpi, output):
+    from spinmodel import plot
+    from spinmodel.errors import check_count, check_real
+    from spinmodel.io import open_checked
+
     check_count("dpi", dpi, minimum=10)
     check_real("omega", omega)
     if orbits is not None:

@@ -15,20 +15,27 @@ class ResumableProgress:
     """A progress bar that starts when a resumable run knows how much is already done.
 
     Pass ``on_start`` and ``update`` to the library's run functions; use as a context
-    manager so that the bar is closed even when the run is interrupted.
+    manager so that the bar is closed even when the run is interrupted. It also counts what
+    is done, for the line printed on an interruption.
     """
 
     def __init__(self, unit: str, desc: str) -> None:
+        from .common import RUN_STATE
+
         self.unit, self.desc, self.bar = unit, desc, None
+        self.total, self.done = 0, 0
+        RUN_STATE["progress"] = self
 
     def on_start(self, total: int, done: int) -> None:
         import click
 
+        self.total, self.done = total, done
         self.bar = progress_bar(total=total, unit=self.unit, desc=self.desc, initial=done)
         if done:
             click.echo(f"resuming: {done} of {total} {self.unit}s already done", err=True)
 
     def update(self, k: int) -> None:
+        self.done += k
         self.bar.update(k)
 
     def __enter__(self):

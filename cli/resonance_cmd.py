@@ -10,10 +10,10 @@ import numpy as np
 
 from spinmodel import SpinModel, bodies
 from spinmodel import resonance as res
-from spinmodel.errors import ParameterError
+from spinmodel.errors import ParameterError, check_count
 from spinmodel.io import open_checked, write_netcdf_atomic
 
-from .common import check_output_folder, model_options, output_option, user_errors
+from .common import claim_output, model_options, output_option, user_errors
 from .progress import progress_bar
 
 
@@ -57,54 +57,58 @@ def resonance_cmd() -> None:
                    "captured endpoint instead of --theta0/--omega0.")
 @click.option("--abstol", type=float, default=res.DEFAULT_ABSTOL, show_default=True,
               help="Newton tolerance on max|G| (keep above the ~1e-9 noise floor).")
-@click.option("--max-iter", type=int, default=20, show_default=True)
+@click.option("--max-iter", type=int, default=20, show_default=True,
+              help="Most Newton iterations (>= 1).")
 @click.option("--island-orbits", type=int, default=res.PAPER_ORBITS, show_default=True,
               help="Orbits a start must stay trapped in the island estimate.")
 @output_option("resonance_find.nc")
 @user_errors
 def find_cmd(body, e, sigma, theta0, omega0, half_turns, period, from_walk, abstol, max_iter,
-             island_orbits, output) -> None:
+             island_orbits, output, overwrite) -> None:
     """Newton-refine a resonance (CasADi rootfinder, CVODES sensitivities) and classify it."""
-    check_output_folder(output)
-    name, model = _model(body, e, sigma)
-    t0 = time.perf_counter()
-    kw = dict(period=period, abstol=abstol, max_iter=max_iter, island_orbits=island_orbits)
-    if from_walk is None:
-        fp = res.find_fixed_point(model, theta0, omega0, half_turns=half_turns, **kw)
-        ds = res.fixed_points_dataset([fp], model, body=name, integrator="cvodes")
-        click.echo(_describe(fp))
-    else:
-        walk = open_checked(from_walk, required=("theta_final", "omega_final", "captured"))
-        cap = np.asarray(walk["captured"].values, dtype=bool).ravel()
-        th = np.asarray(walk["theta_final"].values, dtype=float).ravel()
-        om = np.asarray(walk["omega_final"].values, dtype=float).ravel()
-        chains = np.flatnonzero(cap)
-        if chains.size == 0:
-            raise ParameterError(f"{from_walk!r} has no captured chain; nothing to refine")
-        points, used, failures = [], [], []
-        with progress_bar(total=chains.size, unit="chain", desc="find") as bar:
-            for c in chains:
-                try:
-                    points.append(res.find_fixed_point(model, th[c], om[c], **kw))
-                    used.append(int(c))
-                except res.FixedPointError as exc:
-                    failures.append(f"chain {c}: {exc}")
-                bar.update(1)
-        if not points:
-            raise res.FixedPointError(f"no captured endpoint of {from_walk!r} converged; "
-                                      f"first: {failures[0]}")
-        for msg in failures:
-            click.echo(f"warning: {msg}", err=True)
-        ds = res.fixed_points_dataset(
-            points, model, body=name, integrator="cvodes", source=str(from_walk),
-            extra_coords={"chain": ("point", np.asarray(used),
-                                    {"long_name": "walk chain the point was refined from"})})
-        kinds = [p.kind for p in points]
-        click.echo(f"{len(points)} of {chains.size} captured endpoints refined "
-                   f"({kinds.count('elliptic')} elliptic, {kinds.count('hyperbolic')} "
-                   f"hyperbolic, {kinds.count('parabolic')} parabolic)")
-    write_netcdf_atomic(ds, output)
-    click.echo(f"wrote {output} in {time.perf_counter() - t0:.1f} s")
+    with claim_output(output, inputs=[("--from-walk", from_walk)], overwrite=overwrite):
+        name, model = _model(body, e, sigma)
+        check_count("max_iter", max_iter, minimum=1)
+        check_count("island_orbits", island_orbits, minimum=1)
+        t0 = time.perf_counter()
+        kw = dict(period=period, abstol=abstol, max_iter=max_iter, island_orbits=island_orbits)
+        if from_walk is None:
+            fp = res.find_fixed_point(model, theta0, omega0, half_turns=half_turns, **kw)
+            ds = res.fixed_points_dataset([fp], model, body=name, integrator="cvodes")
+            click.echo(_describe(fp))
+        else:
+            walk = open_checked(from_walk, required=("theta_final", "omega_final", "captured"))
+            cap = np.asarray(walk["captured"].values, dtype=bool).ravel()
+            th = np.asarray(walk["theta_final"].values, dtype=float).ravel()
+            om = np.asarray(walk["omega_final"].values, dtype=float).ravel()
+            chains = np.flatnonzero(cap)
+            if chains.size == 0:
+                raise ParameterError(f"{from_walk!r} has no captured chain; nothing to refine")
+            points, used, failures = [], [], []
+            with progress_bar(total=chains.size, unit="chain", desc="find") as bar:
+                for c in chains:
+                    try:
+                        points.append(res.find_fixed_point(model, th[c], om[c], **kw))
+                        used.append(int(c))
+                    except res.FixedPointError as exc:
+                        failures.append(f"chain {c}: {exc}")
+                    bar.update(1)
+            if not points:
+                raise res.FixedPointError(f"no captured endpoint of {from_walk!r} converged; "
+                                          f"first: {failures[0]}")
+            for msg in failures:
+                click.echo(f"warning: {msg}", err=True)
+            ds = res.fixed_points_dataset(
+                points, model, body=name, integrator="cvodes", source=str(from_walk),
+                extra_coords={"chain": ("point", np.asarray(used),
+                                        {"units": "1", "long_name":
+                                         "walk chain the point was refined from"})})
+            kinds = [p.kind for p in points]
+            click.echo(f"{len(points)} of {chains.size} captured endpoints refined "
+                       f"({kinds.count('elliptic')} elliptic, {kinds.count('hyperbolic')} "
+                       f"hyperbolic, {kinds.count('parabolic')} parabolic)")
+        write_netcdf_atomic(ds, output)
+        click.echo(f"wrote {output} in {time.perf_counter() - t0:.1f} s")
 
 
 @resonance_cmd.command("scan")
@@ -119,28 +123,34 @@ def find_cmd(body, e, sigma, theta0, omega0, half_turns, period, from_walk, abst
               show_default=True, help="Final Newton + monodromy: CasADi/CVODES or the fast engine.")
 @click.option("--island/--no-island", default=True, show_default=True,
               help="Estimate island half-widths of elliptic points.")
-@click.option("--island-orbits", type=int, default=100, show_default=True)
+@click.option("--island-orbits", type=int, default=100, show_default=True,
+              help="Orbits a start must stay trapped in the island estimate (>= 1).")
 @output_option("resonance_scan.nc")
 @user_errors
 def scan_cmd(body, e, sigma, omega_min, omega_max, step, refine, island, island_orbits,
-             output) -> None:
+             output, overwrite) -> None:
     """All symmetric period-1 resonances in an omega band (theta = 0 and pi/2 lines)."""
-    check_output_folder(output)
-    name, model = _model(body, e, sigma)
-    t0 = time.perf_counter()
-    pts = res.scan_fixed_points(model, omega_min, omega_max, step=step, refine=refine,
-                                island=island, island_orbits=island_orbits)
-    ds = res.fixed_points_dataset(pts, model, body=name, integrator=refine,
-                                  omega_min=omega_min, omega_max=omega_max, step=step)
-    write_netcdf_atomic(ds, output)
-    wall = time.perf_counter() - t0
-    ell = [p for p in pts if p.kind == "elliptic"]
-    agree, rest = res.criterion_agreement(pts)
-    low = f"lowest elliptic omega {min(p.omega for p in ell):.4f} n" if ell else "no elliptic point"
-    click.echo(f"{len(pts)} period-1 points in [{omega_min}, {omega_max}] n: {len(ell)} elliptic, "
-               f"{low}; Jacobian class agrees with Omega < 1/pi at {agree}/{rest} restoring "
-               f"roots (the other {len(pts) - rest} have trace > 2); "
-               f"wrote {output} in {wall:.1f} s")
+    with claim_output(output, inputs=(), overwrite=overwrite):
+        name, model = _model(body, e, sigma)
+        check_count("island_orbits", island_orbits, minimum=1)
+        t0 = time.perf_counter()
+        click.echo(f"scanning {omega_min:g}..{omega_max:g} n for period-1 points (step "
+                   f"{step:g} n, refine {refine}) ...", err=True)
+        pts = res.scan_fixed_points(model, omega_min, omega_max, step=step, refine=refine,
+                                    island=island, island_orbits=island_orbits)
+        ds = res.fixed_points_dataset(pts, model, body=name, integrator=refine,
+                                      omega_min=omega_min, omega_max=omega_max, step=step)
+        write_netcdf_atomic(ds, output)
+        wall = time.perf_counter() - t0
+        ell = [p for p in pts if p.kind == "elliptic"]
+        agree, rest = res.criterion_agreement(pts)
+        low = (f"lowest elliptic omega {min(p.omega for p in ell):.4f} n" if ell
+               else "no elliptic point")
+        click.echo(f"{len(pts)} period-1 points in [{omega_min}, {omega_max}] n: "
+                   f"{len(ell)} elliptic, "
+                   f"{low}; Jacobian class agrees with Omega < 1/pi at {agree}/{rest} restoring "
+                   f"roots (the other {len(pts) - rest} have trace > 2); "
+                   f"wrote {output} in {wall:.1f} s")
 
 
 @resonance_cmd.command("verify")
@@ -149,29 +159,29 @@ def scan_cmd(body, e, sigma, omega_min, omega_max, step, refine, island, island_
               help="Start aphelion angle, rad.")
 @click.option("--omega0", type=float, default=res.PAPER_OMEGA0, show_default=True,
               help="Start aphelion spin rate, units of n.")
-@click.option("--orbits", type=int, default=res.PAPER_ORBITS, show_default=True)
+@click.option("--orbits", type=int, default=res.PAPER_ORBITS, show_default=True,
+              help="Exact orbits integrated from the start (>= 1).")
 @click.option("--integrator", type=click.Choice(["cvodes", "idas", "fast"]), default="cvodes",
               show_default=True, help="Backend of the verification orbits.")
 @output_option("resonance_verify.nc")
 @user_errors
-def verify_cmd(body, e, sigma, theta0, omega0, orbits, integrator, output) -> None:
+def verify_cmd(body, e, sigma, theta0, omega0, orbits, integrator, output,
+               overwrite) -> None:
     """Integrate exact orbits from a start and measure its circulation around the resonance."""
-    check_output_folder(output)
-    name, model = _model(body, e, sigma)
-    from spinmodel.errors import check_count
-
-    check_count("orbits", orbits, minimum=1)
-    t0 = time.perf_counter()
-    fp = res.find_fixed_point(model, theta0, omega0)
-    click.echo("resonance: " + _describe(fp))
-    ds = res.verify_orbit(model, theta0, omega0, orbits, fixed_point=fp, backend=integrator,
-                          body=name)
-    write_netcdf_atomic(ds, output)
-    a = ds.attrs
-    circ = a.get("circulations", math.nan)
-    click.echo(f"{orbits} orbits with {integrator}: omega in [{a['omega_min']:.6f}, "
-               f"{a['omega_max']:.6f}] n (band {a['omega_max'] - a['omega_min']:.4f} n), "
-               f"{circ:.2f} circulations ({a['mean_rotation']:.4f} per orbit vs rotation "
-               f"number {fp.stability.rotation_number:.4f}), "
-               f"{'inside' if a['inside_island'] else 'NOT inside'} the island; "
-               f"wrote {output} in {time.perf_counter() - t0:.1f} s")
+    with claim_output(output, inputs=(), overwrite=overwrite):
+        name, model = _model(body, e, sigma)
+        check_count("orbits", orbits, minimum=1)
+        t0 = time.perf_counter()
+        fp = res.find_fixed_point(model, theta0, omega0)
+        click.echo("resonance: " + _describe(fp))
+        ds = res.verify_orbit(model, theta0, omega0, orbits, fixed_point=fp, backend=integrator,
+                              body=name)
+        write_netcdf_atomic(ds, output)
+        a = ds.attrs
+        circ = a.get("circulations", math.nan)
+        click.echo(f"{orbits} orbits with {integrator}: omega in [{a['omega_min']:.6f}, "
+                   f"{a['omega_max']:.6f}] n (band {a['omega_max'] - a['omega_min']:.4f} n), "
+                   f"{circ:.2f} circulations ({a['mean_rotation']:.4f} per orbit vs rotation "
+                   f"number {fp.stability.rotation_number:.4f}), "
+                   f"{'inside' if a['inside_island'] else 'NOT inside'} the island; "
+                   f"wrote {output} in {time.perf_counter() - t0:.1f} s")

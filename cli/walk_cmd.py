@@ -11,9 +11,10 @@ from spinmodel import bodies
 
 from .common import (
     UserError,
-    check_output_folder,
+    claim_output,
     executor_options,
     model_options,
+    notice,
     output_option,
     user_errors,
 )
@@ -36,12 +37,15 @@ KIND_OF = {"fast": "random-theta", "theta-star": "theta-star"}
 @click.option("--interpolation", type=click.Choice(["bicubic", "linear"]), default=None,
               help="Surrogate interpolation (default: linear for fast, which the convergence "
                    "study shows robust at low spin; bicubic for theta-star, as the authors).")
-@click.option("--chains", type=int, default=100, show_default=True)
+@click.option("--chains", type=int, default=100, show_default=True,
+              help="Number of chains (independent spin histories), >= 1.")
 @click.option("--orbits", type=int, default=5_000_000, show_default=True,
               help="Most orbits per chain.")
-@click.option("--seed", type=int, default=0, show_default=True)
+@click.option("--seed", type=int, default=0, show_default=True,
+              help="Seed of the chains' random streams, an integer in [0, 2^64 - 1]; chain c "
+                   "of seed s is the same in every run.")
 @click.option("--record-every", type=int, default=None,
-              help="Keep every k-th aphelion spin (default: ~1000 records per chain).")
+              help="Keep every k-th aphelion spin, k >= 1 (default: ~1000 records per chain).")
 @click.option("--omega0-min", type=float, default=None,
               help="Start spins uniform from, n (default 20; for --method symplectic the "
                    "surrogate's lower edge + 1 n).")
@@ -65,7 +69,7 @@ KIND_OF = {"fast": "random-theta", "theta-star": "theta-star"}
 @user_errors
 def walk_cmd(body, e, sigma, method, surrogate, resolution, interpolation, chains, orbits,
              seed, record_every, omega0_min, omega0_max, threshold, fission_hours,
-             capture_width, capture_delta, n_stuck, tol, workers, scheduler, output):
+             capture_width, capture_delta, n_stuck, tol, workers, scheduler, output, overwrite):
     """Run an ensemble of spin histories and print its statistics.
 
     With no arguments: the paper's fast-method ensemble for 2006 HY51 at sigma = 0.2
@@ -78,13 +82,15 @@ def walk_cmd(body, e, sigma, method, surrogate, resolution, interpolation, chain
     from spinmodel.surrogate import Surrogate, open_store
     from spinmodel.walk import DEFAULT_DELTA_RAD_DAY, CaptureDetector, WalkSpec, run_ensemble
 
-    check_output_folder(output)
     omega0_default = omega0_min is None
     omega0_min = 20.0 if omega0_default else omega0_min
     interpolation = interpolation or ("linear" if method == "fast" else "bicubic")
     b, e, sigma = bodies.resolve(body, e, sigma)
     chains = check_count("chains", chains, minimum=1)
     orbits = check_count("orbits", orbits, minimum=1)
+    if record_every is None:
+        record_every = max(1, orbits // 1000)
+    record_every = check_count("record_every", record_every, minimum=1)
     if capture_delta is None:
         delta_n = (DEFAULT_DELTA_RAD_DAY / b.n_rad_per_day if b is not None
                    else CaptureDetector.delta)
@@ -96,6 +102,7 @@ def walk_cmd(body, e, sigma, method, surrogate, resolution, interpolation, chain
     if fission_hours is not None:
         b = b.with_fission_period(fission_hours)
     sur = None
+    path = None
     if method == "symplectic":
         from spinmodel.symplectic import SymplecticSurrogate, open_symplectic
 
@@ -112,15 +119,17 @@ def walk_cmd(body, e, sigma, method, surrogate, resolution, interpolation, chain
         sur.ds.attrs["source_path"] = str(path)
     spec = WalkSpec(
         method=method, e=e, sigma=sigma, chains=chains, orbits=orbits, seed=seed,
-        record_every=record_every or max(1, orbits // 1000), omega0_min=omega0_min,
+        record_every=record_every, omega0_min=omega0_min,
         omega0_max=omega0_max, threshold=threshold,
         fission_omega=b.fission_omega if b is not None else math.inf,
         detector=CaptureDetector(width=capture_width, delta=delta_n, n_stuck=n_stuck),
         interpolation=interpolation, body=b.name if b else "", tol=tol)
-    with make_executor(workers, scheduler) as ex, \
+    with claim_output(output, inputs=[("--surrogate", path)], overwrite=overwrite,
+                      checkpointed=True), \
+            make_executor(workers, scheduler) as ex, \
             ResumableProgress("chain", f"walk {method}") as bar:
         ds = run_ensemble(spec, sur, ex, output=output, progress=bar.update,
-                          on_start=bar.on_start)
+                          on_start=bar.on_start, notice=notice, overwrite=overwrite)
     click.echo(format_summary(ds, b))
     click.echo(f"wrote {output}")
 

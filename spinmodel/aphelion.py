@@ -13,11 +13,15 @@ from collections.abc import Callable
 import numpy as np
 import xarray as xr
 
-from .errors import IntegrationError, ParameterError, check_count, check_real
+from .errors import IntegrationError, ParameterError, check_count, check_real, check_size
 from .model import SpinModel, integrator, sensitivity_functions
 from .orbit import cos_sin_true_anomaly, mean_anomaly, r_over_a, solve_kepler, true_anomaly
 from .provenance import provenance
 from .settings import BACKENDS, IntegratorSettings, default_settings
+
+#: Largest trace accepted (orbits; held in memory, 24 bytes each) and checkpoint segments.
+MAX_TRACE_ORBITS = 2e8
+MAX_SEGMENTS = 1e6
 
 #: Default tolerance of the fast engine.
 FAST_TOL = 1e-10
@@ -282,9 +286,13 @@ def trace_dataset(theta, omega, amap: AphelionMap, *, body: str | None = None,
                                        "aphelion angle of the long axis from pericentre, unwrapped"}),
             "omega": ("orbit", omega, {"units": "n", "long_name": "aphelion spin rate"}),
             "d_omega": ("orbit", d_omega, {"units": "n", "long_name":
-                                           "spin update omega[k] - omega[k-1]"}),
+                                           "spin update omega[k] - omega[k-1] over the orbit "
+                                           "ending at aphelion k",
+                                           "comment": "NaN at the first orbit of the trace: "
+                                           "no earlier state to difference with"}),
         },
-        coords={"orbit": ("orbit", orbit, {"long_name": "aphelion passage (0 = start)"})},
+        coords={"orbit": ("orbit", orbit, {"units": "1",
+                                           "long_name": "aphelion passage (0 = start)"})},
         attrs=provenance(kind="trace", body=body, e=amap.model.e, sigma=amap.model.sigma,
                          integrator=amap.describe()),
     )
@@ -301,7 +309,9 @@ __all__ = ["AphelionMap", "theta_star", "trace_dataset", "solve_kepler", "cos_si
 def run_trace(amap: AphelionMap, theta0: float, omega0: float, orbits: int, *,
               output=None, checkpoint_every: int | None = None, body: str | None = None,
               progress: Callable[[int], None] | None = None,
-              on_start: Callable[[int, int], None] | None = None) -> xr.Dataset:
+              on_start: Callable[[int, int], None] | None = None,
+              notice: Callable[[str], None] | None = None,
+              overwrite: bool = False) -> xr.Dataset:
     """A long exact trace in checkpointed segments; resumes an interrupted run.
 
     Parameters
@@ -317,6 +327,10 @@ def run_trace(amap: AphelionMap, theta0: float, omega0: float, orbits: int, *,
         until the trace is complete, so an interruption loses at most one segment.
     checkpoint_every : int, optional
         Orbits per segment (default 10,000 on the fast engine, 50 on CasADi backends).
+    overwrite : bool
+        Discard a partial run of other settings in ``OUTPUT.parts/`` instead of refusing it.
+    notice : callable, optional
+        Receives one-line notices (a damaged checkpoint segment recomputed).
 
     Returns
     -------
@@ -328,20 +342,32 @@ def run_trace(amap: AphelionMap, theta0: float, omega0: float, orbits: int, *,
     orbits = check_count("orbits", orbits, minimum=1)
     theta0 = check_real("theta0", theta0)
     omega0 = check_real("omega0", omega0)
-    every = checkpoint_every or (10_000 if amap.backend == "fast" else 50)
-    every = check_count("checkpoint_every", every, minimum=1)
+    if checkpoint_every is None:
+        checkpoint_every = 10_000 if amap.backend == "fast" else 50
+    every = check_count("checkpoint_every", checkpoint_every, minimum=1)
+    check_size("trace orbits", orbits, MAX_TRACE_ORBITS, "fewer --orbits (a trace is held in "
+               "memory: 24 bytes per orbit)")
     n_seg = math.ceil(orbits / every)
+    check_size("checkpoint segments", n_seg, MAX_SEGMENTS, "a larger --checkpoint-every")
     store = None
     segments: dict[int, dict] = {}
     if output is not None:
         spec = {"kind": "trace", "e": amap.model.e, "sigma": amap.model.sigma,
                 "integrator": amap.describe(), "theta0": theta0, "omega0": omega0,
-                "orbits": orbits, "checkpoint_every": every, "body": body or ""}
-        store = PartStore(output, spec)
-        store.resume("trace")
-        for k in sorted(store.done(range(n_seg))):
+                "orbits": orbits, "checkpoint_every": every, "body": body or "",
+                "parts_layout": 1}
+        store = PartStore(output, spec, notice=notice)
+        store.resume("trace", discard_other=overwrite)
+
+        def valid(k, seg):
+            n = min(every, orbits - k * every)
+            return 0 <= k < n_seg and all(
+                name in seg and seg[name].shape == (n,)
+                for name in ("theta_reduced", "omega", "turns"))
+
+        for k, seg in sorted(store.load_valid(range(n_seg), valid).items()):
             if k == len(segments):  # only a contiguous prefix is usable
-                segments[k] = store.load(k)
+                segments[k] = seg
     done = sum(seg["omega"].size for seg in segments.values())
     if on_start is not None:
         on_start(orbits, done)
@@ -353,16 +379,20 @@ def run_trace(amap: AphelionMap, theta0: float, omega0: float, orbits: int, *,
         last = segments[len(segments) - 1]
         th, om = float(last["theta_reduced"][-1]), float(last["omega"][-1])
         turns = float(last["turns"][-1])
-    for k in range(len(segments), n_seg):
-        n = min(every, orbits - k * every)
-        t_red, w_seg, t_turns = amap.iterate_reduced(th, om, n)
-        seg = {"theta_reduced": t_red[1:], "omega": w_seg[1:], "turns": turns + t_turns[1:]}
+    try:
+        for k in range(len(segments), n_seg):
+            n = min(every, orbits - k * every)
+            t_red, w_seg, t_turns = amap.iterate_reduced(th, om, n)
+            seg = {"theta_reduced": t_red[1:], "omega": w_seg[1:], "turns": turns + t_turns[1:]}
+            if store is not None:
+                store.save(k, seg)
+            segments[k] = seg
+            th, om, turns = float(t_red[-1]), float(w_seg[-1]), float(seg["turns"][-1])
+            if progress is not None:
+                progress(n)
+    finally:
         if store is not None:
-            store.save(k, seg)
-        segments[k] = seg
-        th, om, turns = float(t_red[-1]), float(w_seg[-1]), float(seg["turns"][-1])
-        if progress is not None:
-            progress(n)
+            store.discard_if_empty()
     theta = np.concatenate([[theta0]] + [segments[k]["theta_reduced"]
                                          + 2 * math.pi * segments[k]["turns"]
                                          for k in range(n_seg)])
@@ -370,10 +400,9 @@ def run_trace(amap: AphelionMap, theta0: float, omega0: float, orbits: int, *,
     ds = trace_dataset(theta, omega, amap, body=body)
     if store is not None:
         from .io import write_netcdf_atomic
+        from .provenance import set_history
 
-        meta = store.meta()
-        ds.attrs["created"] = meta["created"]
-        ds.attrs["command"] = meta["command"]
+        set_history(ds.attrs, store.meta())
         write_netcdf_atomic(ds, output)
         store.remove()
     return ds

@@ -68,9 +68,10 @@ def check_real(name: str, value, *, lo: float | None = None, hi: float | None = 
     return x
 
 
-def check_count(name: str, value, *, minimum: int = 1) -> int:
-    """Return ``value`` as an int >= ``minimum`` or raise `ParameterError`."""
-    accepted = f"an integer >= {minimum}"
+def check_count(name: str, value, *, minimum: int = 1, maximum: int | None = None) -> int:
+    """Return ``value`` as an int in [``minimum``, ``maximum``] or raise `ParameterError`."""
+    accepted = (f"an integer >= {minimum}" if maximum is None
+                else f"an integer in [{minimum}, {maximum}]")
     if isinstance(value, bool):
         raise ParameterError(f"{name}={value!r} is not an integer; accepted: {accepted}")
     try:
@@ -80,9 +81,33 @@ def check_count(name: str, value, *, minimum: int = 1) -> int:
         raise ParameterError(f"{name}={value!r} is not an integer; accepted: {accepted}") from None
     if n != as_float:
         raise ParameterError(f"{name}={value!r} is not an integer; accepted: {accepted}")
-    if n < minimum:
+    if n < minimum or (maximum is not None and n > maximum):
         raise ParameterError(f"{name}={value!r} is out of range; accepted: {accepted}")
     return n
+
+
+#: Largest seed of the counter-based random streams (a 64-bit unsigned integer).
+MAX_SEED = 2**64 - 1
+
+
+def check_size(what: str, count: float, limit: float, hint: str) -> None:
+    """Refuse a run whose size ``count`` (nodes, orbits, checkpoint pieces) exceeds ``limit``.
+
+    Checked before any work, so that an absurd request (e.g. a 1e-7 n grid step) fails at
+    once with a message instead of running for hours or exhausting memory.
+
+    Parameters
+    ----------
+    what : str
+        What is counted, as the user knows it (e.g. "grid nodes").
+    count, limit : float
+        The requested size and the largest accepted.
+    hint : str
+        How to ask for less (e.g. "a coarser --omega-step").
+    """
+    if count > limit:
+        raise ParameterError(f"{what} = {count:.3g} is more than this toolkit accepts "
+                             f"({limit:.3g}); accepted: {hint}")
 
 
 def _describe(lo, hi, lo_open, hi_open) -> str:

@@ -11,6 +11,9 @@ from __future__ import annotations
 
 import multiprocessing as mp
 import os
+import re
+import threading
+import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -57,11 +60,18 @@ class Executor:
     def close(self) -> None:
         """Release pools or client connections."""
 
+    def abort(self) -> None:
+        """Stop at once after an error or interruption (default: `close`)."""
+        self.close()
+
     def __enter__(self):
         return self
 
-    def __exit__(self, *exc):
-        self.close()
+    def __exit__(self, exc_type, *exc):
+        if exc_type is None:
+            self.close()
+        else:
+            self.abort()
 
     def describe(self) -> str:
         return f"{self.name}({self.workers})"
@@ -88,8 +98,49 @@ class SerialExecutor(Executor):
             raise ChunkFailure(failures)
 
 
+#: Seconds between a worker's checks that its parent process is alive.
+WATCHDOG_PERIOD = 0.5
+
+
+def _parent_watchdog(parent_pid: int, period: float) -> None:
+    """Exit this process as soon as ``parent_pid`` is no longer its parent."""
+    while True:
+        if os.getppid() != parent_pid:
+            os._exit(1)
+        time.sleep(period)
+
+
+def worker_init(parent_pid: int, period: float = WATCHDOG_PERIOD) -> None:
+    """Initializer of every local worker: exit when the parent dies.
+
+    A killed parent (kill -9, SIGTERM, a crash) cannot shut its pool down, and its workers
+    would wait for work forever. On Linux the kernel sends the worker SIGKILL when the
+    parent exits (``prctl(PR_SET_PDEATHSIG)``); on every platform a daemon thread also checks
+    every ``period`` seconds that the parent is still the one that started it.
+    """
+    if os.getppid() != parent_pid:  # the parent died before this worker started
+        os._exit(1)
+    if os.uname().sysname == "Linux":  # pragma: no branch - the CI platform
+        try:
+            import ctypes
+            import signal
+
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(1, int(signal.SIGKILL), 0, 0, 0)  # PR_SET_PDEATHSIG = 1
+            if os.getppid() != parent_pid:  # died between the check and prctl
+                os._exit(1)
+        except (OSError, AttributeError):  # pragma: no cover - no usable libc
+            pass
+    threading.Thread(target=_parent_watchdog, args=(parent_pid, period), daemon=True,
+                     name="spinmodel-parent-watchdog").start()
+
+
 class ProcessExecutor(Executor):
-    """Run chunks on ``workers`` local processes (spawned, so each has its own CasADi)."""
+    """Run chunks on ``workers`` local processes (spawned, so each has its own CasADi).
+
+    The workers exit when this process dies (`worker_init`), so a killed run leaves none
+    behind.
+    """
 
     name = "processes"
 
@@ -100,8 +151,14 @@ class ProcessExecutor(Executor):
     def _new_pool(self):
         if self._pool is not None:
             self._pool.shutdown(wait=False, cancel_futures=True)
-        self._pool = ProcessPoolExecutor(self.workers, mp_context=mp.get_context("spawn"))
+        self._pool = ProcessPoolExecutor(self.workers, mp_context=mp.get_context("spawn"),
+                                         initializer=worker_init, initargs=(os.getpid(),))
         return self._pool
+
+    def worker_pids(self) -> list[int]:
+        """Process ids of the live workers (for tests and diagnostics)."""
+        procs = getattr(self._pool, "_processes", None) or {}
+        return [p.pid for p in procs.values() if p.is_alive()]
 
     def run(self, chunks, on_result, retries=1):
         pending = list(chunks)
@@ -147,6 +204,19 @@ class ProcessExecutor(Executor):
             self._pool.shutdown(wait=True, cancel_futures=True)
             self._pool = None
 
+    def abort(self):
+        """Terminate the workers at once (after an error or Ctrl-C): nothing is waited for."""
+        if self._pool is None:
+            return
+        procs = list((getattr(self._pool, "_processes", None) or {}).values())
+        for p in procs:
+            if p.is_alive():
+                p.terminate()
+        self._pool.shutdown(wait=False, cancel_futures=True)
+        for p in procs:
+            p.join(timeout=5)
+        self._pool = None
+
 
 class DaskExecutor(Executor):
     """Run chunks on an existing dask.distributed cluster (or a given Client)."""
@@ -160,10 +230,12 @@ class DaskExecutor(Executor):
             raise ParameterError("--scheduler needs dask.distributed; install the "
                                  "'distributed' extra: pip install 'spinmodel[distributed]'") from exc
         if client is None:
+            scheduler = check_scheduler_address(scheduler)
             try:
                 client = Client(scheduler, timeout="10s")
-            except (OSError, TimeoutError) as exc:
-                raise ParameterError(f"scheduler={scheduler!r}: cannot connect ({exc}); "
+            except Exception as exc:  # noqa: BLE001 - OSError, TimeoutError, ValueError, ...
+                first = (str(exc).strip().splitlines() or [exc.__class__.__name__])[0]
+                raise ParameterError(f"scheduler={scheduler!r}: cannot connect ({first[:200]}); "
                                      "accepted: the address of a running dask scheduler, "
                                      "e.g. tcp://host:8786") from None
             self._owns = True
@@ -194,6 +266,20 @@ class DaskExecutor(Executor):
     def close(self):
         if self._owns:
             self.client.close()
+
+
+_ADDRESS = re.compile(r"^(?:(tcp|tls|inproc|ucx|ws|wss)://)?(\[[0-9a-fA-F:]+\]|[\w.-]+)(?::(\d+))?$")
+
+
+def check_scheduler_address(address) -> str:
+    """Return a dask scheduler address ``[PROTOCOL://]HOST[:PORT]`` or raise `ParameterError`."""
+    accepted = "the address of a running dask scheduler, e.g. tcp://host:8786"
+    text = "" if address is None else str(address).strip()
+    m = _ADDRESS.match(text)
+    if not m or (m.group(3) is not None and not 0 < int(m.group(3)) < 65536):
+        raise ParameterError(f"scheduler={address!r} is not a scheduler address; "
+                             f"accepted: {accepted}")
+    return text
 
 
 def _check_workers(workers) -> int:

@@ -25,22 +25,28 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from .errors import ParameterError, StoreError, check_count, check_real
+from .errors import ParameterError, StoreError, check_count, check_real, check_size
 from .io import write_netcdf_atomic
 from .model import check_sigma
 from .orbit import check_eccentricity
-from .parts import PartStore
-from .provenance import provenance
+from .parts import PartStore, normalise, spec_diff
+from .provenance import provenance, set_history
 
 KINDS = ("random-theta", "theta-star")
 LAYOUT_VERSION = 1
+#: Layout of the checkpoint pieces (each records the omega rows it holds).
+PARTS_LAYOUT = 2
+#: Largest grid accepted (nodes) and largest number of checkpoint pieces.
+MAX_NODES = 1e8
+MAX_PIECES = 1e6
 
 #: Defaults per kind: the paper's fast-method grid (pi/10 x 20 n from 20 n) and a
-#: theta-star grid small enough to ship (the authors' is -1000..1600 n, 10001 x 151).
+#: theta-star grid small enough to ship (the authors' is -1000..1600 n, 10001 x 151); the
+#: latter is the bundled store's grid (0.26 n divides 1600 - (-399.92) n).
 DEFAULTS = {
     "random-theta": {"omega_min": -1000.0, "omega_max": 2000.0, "omega_step": 20.0,
                      "theta_points": 11},
-    "theta-star": {"omega_min": -100.0, "omega_max": 1600.0, "omega_step": 0.26,
+    "theta-star": {"omega_min": -399.92, "omega_max": 1600.0, "omega_step": 0.26,
                    "theta_points": 31},
 }
 
@@ -106,10 +112,14 @@ class GridSpec:
             raise ParameterError(f"omega_max={self.omega_max!r} must exceed "
                                  f"omega_min={self.omega_min!r}")
         span = (self.omega_max - self.omega_min) / self.omega_step
+        check_size("grid nodes", (span + 1) * self.theta_points, MAX_NODES,
+                   "a coarser --omega-step, a narrower omega range or fewer --theta-points")
         if abs(span - round(span)) > 1e-6:
+            up = round(self.omega_min + math.ceil(span) * self.omega_step, 10)
             raise ParameterError(
                 f"omega_step={self.omega_step!r} does not divide omega_max - omega_min = "
-                f"{self.omega_max - self.omega_min!r}; accepted: a step that divides the range")
+                f"{self.omega_max - self.omega_min!r}; accepted: a step that divides the range "
+                f"(e.g. omega_max={up!r} n, the next node up)")
 
     @property
     def n_omega(self) -> int:
@@ -168,7 +178,8 @@ def content_checksum(ds: xr.Dataset) -> str:
 
 
 def make_dataset(spec: GridSpec, data: dict[str, np.ndarray], *, integrator_description: str,
-                 created: str | None = None, command: str | None = None) -> xr.Dataset:
+                 created: str | None = None, command: str | None = None,
+                 meta: dict | None = None) -> xr.Dataset:
     """The store's Dataset: dims (omega, theta|theta_star), units, provenance, checksum."""
     tdim = theta_dim(spec.kind)
     long = {
@@ -193,6 +204,8 @@ def make_dataset(spec: GridSpec, data: dict[str, np.ndarray], *, integrator_desc
         theta_points=spec.theta_points, integrator=integrator_description,
         integrator_backend=spec.integrator, tol=spec.tol, layout_version=LAYOUT_VERSION,
         grid_spec=spec.to_json())
+    if meta is not None:
+        set_history(attrs, meta)
     if created is not None:
         attrs["created"] = created
     if command is not None:
@@ -227,20 +240,36 @@ class GridBuild:
     output : path
         The netCDF file; blocks in progress live in ``OUTPUT.parts/`` (see `PartStore`).
     block_rows : int
-        omega rows per block (one chunk of work).
+        omega rows per block (one chunk of work and one checkpoint piece). It shapes the
+        pieces, so it is part of the checkpoint's spec: a resume with another value is
+        refused, naming it.
+    overwrite : bool
+        Rebuild even when ``output`` already holds a store (replaced atomically at the
+        end), and discard a partial build of other settings.
+    notice : callable, optional
+        Receives one-line notices (damaged pieces recomputed, discarded partial builds).
     """
 
-    def __init__(self, spec: GridSpec, output, block_rows: int = 8) -> None:
+    def __init__(self, spec: GridSpec, output, block_rows: int = 8, *, overwrite: bool = False,
+                 notice: Callable[[str], None] | None = None) -> None:
         self.spec = spec
         self.output = Path(output)
         self.block_rows = check_count("block_rows", block_rows, minimum=1)
-        self.store = PartStore(self.output, asdict(spec))
-        self.parts = self.store.folder
+        self.overwrite = bool(overwrite)
+        self.notice = notice
         self.n_blocks = math.ceil(spec.n_omega / self.block_rows)
+        check_size("checkpoint pieces (omega blocks)", self.n_blocks, MAX_PIECES,
+                   "a larger --block-rows or a coarser --omega-step")
+        self.store = PartStore(self.output, self.parts_spec(), notice=notice)
+        self.parts = self.store.folder
+
+    def parts_spec(self) -> dict:
+        """Everything that shapes the checkpoint pieces: the grid, block size and layout."""
+        return {**asdict(self.spec), "block_rows": self.block_rows, "parts_layout": PARTS_LAYOUT}
 
     def check_compatible(self) -> str:
         """'done', 'resume' or 'new'; refuse a store or partial build of another grid."""
-        if self.output.exists():
+        if self.output.exists() and not self.overwrite:
             from .surrogate import open_store
 
             ds = open_store(self.output)
@@ -249,24 +278,48 @@ class GridBuild:
                 raise StoreError(
                     f"{str(self.output)!r} already holds another grid or model "
                     f"({_diff(old, self.spec)}); refusing to mix them: choose another --output "
-                    "or remove the file")
+                    "or remove the file (or pass --overwrite)")
             return "done"
         old = self.store.existing_spec()
         if old is None:
             return "new"
-        old = GridSpec(**old)
-        if old != self.spec:
+        if old != normalise(self.parts_spec()):
+            what = "another grid or model" if any(
+                old.get(k) != v for k, v in normalise(asdict(self.spec)).items()) else \
+                "the same grid with other checkpoint settings"
+            detail = spec_diff(old, self.parts_spec())
+            if self.overwrite:
+                self.store.remove()
+                if self.notice is not None:
+                    self.notice(f"--overwrite: discarded the partial build in "
+                                f"{str(self.parts)!r} ({detail})")
+                return "new"
+            hint = (f"; rerun with --block-rows {old['block_rows']} to finish it"
+                    if "block_rows" in old and old.get("block_rows") != self.block_rows
+                    and what.startswith("the same") else "; rerun that command to finish it")
             raise StoreError(
-                f"{str(self.parts)!r} holds a partial build of another grid or model "
-                f"({_diff(old, self.spec)}); rerun that command to finish it, or remove "
-                "the folder")
+                f"{str(self.parts)!r} holds a partial build of {what} ({detail}); a resume "
+                f"would not reproduce the uninterrupted store{hint}, or remove the folder "
+                "(or pass --overwrite)")
         return "resume"
-
-    def done_blocks(self) -> set[int]:
-        return self.store.done(range(self.n_blocks))
 
     def block_rows_of(self, b: int) -> slice:
         return slice(b * self.block_rows, min((b + 1) * self.block_rows, self.spec.n_omega))
+
+    def _valid_piece(self, b: int, arrays: dict) -> bool:
+        """A piece holds exactly the rows of block b, for every variable of the kind."""
+        if not 0 <= b < self.n_blocks:
+            return False
+        rows = self.block_rows_of(b)
+        shape = (rows.stop - rows.start, self.spec.theta_points)
+        rec = arrays.get("rows")
+        if rec is None or rec.tolist() != [rows.start, rows.stop]:
+            return False
+        return all(v in arrays and arrays[v].shape == shape for v in variables(self.spec.kind))
+
+    def done_blocks(self) -> set[int]:
+        """Blocks whose piece is saved and valid (damaged pieces are removed)."""
+        return set(self.store.load_valid(range(self.n_blocks), self._valid_piece))
 
     def _rows_in(self, blocks) -> int:
         return sum(self.block_rows_of(b).stop - self.block_rows_of(b).start for b in blocks)
@@ -296,28 +349,41 @@ class GridBuild:
                 label=f"block {b} (omega {omegas[rows][0]:g}..{omegas[rows][-1]:g} n)"))
 
         def on_result(b, data):
-            self.store.save(b, data)
+            rows = self.block_rows_of(b)
+            self.store.save(b, {**data, "rows": np.array([rows.start, rows.stop])})
             if progress is not None:
                 progress(self._rows_in([b]) * thetas.size)
 
-        executor.run(chunks, on_result)
+        try:
+            executor.run(chunks, on_result)
+        finally:
+            self.store.discard_if_empty()
         return self.assemble()
 
     def assemble(self) -> xr.Dataset:
-        """Join the blocks into the final store (atomic write) and remove the parts."""
-        missing = set(range(self.n_blocks)) - self.done_blocks()
+        """Join the blocks into the final store (atomic write) and remove the parts.
+
+        Every piece is checked to hold exactly its block's rows before it is used, and every
+        row must be filled once, so the checksum is computed over the right data.
+        """
+        pieces = self.store.load_valid(range(self.n_blocks), self._valid_piece)
+        missing = set(range(self.n_blocks)) - set(pieces)
         if missing:
             raise StoreError(f"cannot assemble {str(self.output)!r}: {len(missing)} block(s) "
-                             "missing")
-        data = {v: np.empty((self.spec.n_omega, self.spec.theta_points))
+                             "missing or damaged; rerun the command to recompute them")
+        data = {v: np.full((self.spec.n_omega, self.spec.theta_points), np.nan)
                 for v in variables(self.spec.kind)}
+        filled = np.zeros(self.spec.n_omega, dtype=np.int64)
         for b in range(self.n_blocks):
-            blk = self.store.load(b)
+            rows = self.block_rows_of(b)
             for v in data:
-                data[v][self.block_rows_of(b)] = blk[v]
+                data[v][rows] = pieces[b][v]
+            filled[rows] += 1
+        if not np.all(filled == 1):  # pragma: no cover - guaranteed by the block layout
+            raise StoreError(f"cannot assemble {str(self.output)!r}: blocks do not tile the grid")
         meta = self.store.meta()
         ds = make_dataset(self.spec, data, integrator_description=integrator_description(self.spec),
-                          created=meta["created"], command=meta["command"])
+                          meta=meta)
         write_netcdf_atomic(ds, self.output)
         self.store.remove()
         return ds

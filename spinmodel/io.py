@@ -1,14 +1,27 @@
-"""netCDF input and output: atomic writes, checked reads."""
+"""netCDF input and output: atomic, durable writes; checked reads; the output policy.
+
+The output policy (one for every command that writes a file):
+
+* an output path is checked before any work: its folder exists and is writable, it is not
+  a folder, and it is not one of the run's inputs (`check_output`);
+* an existing output is refused unless the run is told to overwrite it (or it is that
+  run's own partial result, which is resumed: see `spinmodel.parts`);
+* while a run writes an output, it holds an exclusive lock on it (`OutputLock`), so a
+  second run on the same output is refused at once instead of racing the first;
+* every file is written to a temporary name, flushed to disk (fsync) and renamed, and the
+  folder is fsynced after the rename, so a crash leaves the old file or the new one.
+"""
 
 from __future__ import annotations
 
+import errno
 import os
 import tempfile
 from pathlib import Path
 
 import xarray as xr
 
-from .errors import StoreError
+from .errors import ParameterError, StoreError
 
 
 def encoding_for(ds: xr.Dataset, *, complevel: int = 4) -> dict:
@@ -26,14 +39,50 @@ def _umask() -> int:
     return mask
 
 
+def folder_of(path) -> Path:
+    """The folder a path is in ("." for a bare file name)."""
+    path = Path(path)
+    return path.parent if str(path.parent) else Path(".")
+
+
+def fsync_file(path) -> None:
+    """Flush a written file's data to disk."""
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def fsync_folder(folder) -> None:
+    """Flush a folder's entries (a rename in it) to disk, where the platform allows it."""
+    try:
+        fd = os.open(folder, os.O_RDONLY)
+    except OSError:  # pragma: no cover - e.g. platforms without directory descriptors
+        return
+    try:
+        os.fsync(fd)
+    except OSError:  # pragma: no cover - some file systems refuse fsync on folders
+        pass
+    finally:
+        os.close(fd)
+
+
+def replace_durably(tmp, path) -> None:
+    """fsync ``tmp``, rename it to ``path`` and fsync the folder."""
+    fsync_file(tmp)
+    os.replace(tmp, path)
+    fsync_folder(folder_of(path))
+
+
 def write_netcdf_atomic(ds: xr.Dataset, path, *, compress: bool = True) -> Path:
     """Write ``ds`` to ``path`` as netCDF4 through a temporary file and a rename.
 
     A reader never sees a half-written file: the data go to a temporary file in the same
-    folder, which replaces ``path`` only once it is complete.
+    folder, which is flushed to disk and replaces ``path`` only once it is complete.
     """
     path = Path(path)
-    folder = path.parent if str(path.parent) else Path(".")
+    folder = folder_of(path)
     if not folder.is_dir():
         raise StoreError(f"cannot write {str(path)!r}: folder {str(folder)!r} does not exist")
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
@@ -42,7 +91,7 @@ def write_netcdf_atomic(ds: xr.Dataset, path, *, compress: bool = True) -> Path:
         ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4",
                      encoding=encoding_for(ds) if compress else None)
         os.chmod(tmp, 0o666 & ~_umask())
-        os.replace(tmp, path)
+        replace_durably(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
@@ -64,3 +113,124 @@ def open_checked(path, *, required: tuple[str, ...] = ()) -> xr.Dataset:
     if missing:
         raise StoreError(f"{str(path)!r} lacks variable(s) {', '.join(missing)}")
     return ds
+
+
+# ----------------------------------------------------------------------------- output policy
+def _same_file(a: Path, b: Path) -> bool:
+    try:
+        if a.exists() and b.exists():
+            return os.path.samefile(a, b)
+    except OSError:
+        pass
+    return os.path.realpath(a) == os.path.realpath(b)
+
+
+def check_output(path, *, inputs=(), option: str = "--output") -> Path:
+    """Check an output path before any work; return it.
+
+    Refuses (`StoreError`, one line) a path whose folder does not exist or is not writable,
+    a path that is a folder, and a path that is one of ``inputs`` (so that a run never
+    writes over what it reads). Writability is tested by creating and removing a file in
+    the folder, which also catches read-only file systems and permissions that ``os.access``
+    can misjudge (e.g. for root).
+
+    Parameters
+    ----------
+    path : path
+        The output file.
+    inputs : iterable of (name, path)
+        The run's input files with the option that names each (e.g. ``("--surrogate", p)``).
+    option : str
+        The option that names the output, for messages.
+    """
+    path = Path(path)
+    folder = folder_of(path)
+    if not folder.is_dir():
+        what = "is not a folder" if folder.exists() else "does not exist"
+        raise StoreError(f"{option} {str(path)!r}: folder {str(folder)!r} {what}")
+    if path.is_dir():
+        raise StoreError(f"{option} {str(path)!r} is a folder; accepted: a file path")
+    for name, src in inputs:
+        if src is not None and _same_file(path, Path(src)):
+            raise ParameterError(f"{option} {str(path)!r} is also the input {name}; a run "
+                                 "never writes over its input; accepted: another output path")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".probe", dir=folder)
+    except OSError as exc:
+        raise StoreError(f"{option} {str(path)!r}: cannot write in folder {str(folder)!r} "
+                         f"({exc.strerror or exc})") from None
+    os.close(fd)
+    os.unlink(tmp)
+    return path
+
+
+def refuse_existing(path, overwrite: bool, option: str = "--output") -> None:
+    """Refuse an existing output unless ``overwrite``."""
+    path = Path(path)
+    if path.exists() and not overwrite:
+        raise StoreError(f"{option} {str(path)!r} already exists; accepted: --overwrite to "
+                         "replace it, or another output path")
+
+
+class OutputLock:
+    """An exclusive, non-blocking lock on one output (and its ``.parts`` folder).
+
+    The lock is ``fcntl.flock`` on a hidden file ``.NAME.lock`` beside the output: the kernel
+    releases it when the holder exits, however it exits (kill -9 included), so a lock is
+    never left stale. The file is removed on release; a run that obtained the lock on a file
+    that was removed meanwhile (compare inodes) tries again, so removal is race-free.
+
+    Raises
+    ------
+    StoreError
+        On entry, when another process holds the lock (one line naming its process id).
+    """
+
+    def __init__(self, path, option: str = "--output") -> None:
+        self.path = Path(path)
+        self.option = option
+        self.lock_path = folder_of(self.path) / f".{self.path.name}.lock"
+        self._fd: int | None = None
+
+    def acquire(self) -> OutputLock:
+        import fcntl
+
+        for _ in range(100):
+            fd = os.open(self.lock_path, os.O_RDWR | os.O_CREAT, 0o644)
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except OSError as exc:
+                if exc.errno not in (errno.EAGAIN, errno.EACCES, errno.EWOULDBLOCK):
+                    os.close(fd)
+                    raise
+                holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "?"
+                os.close(fd)
+                raise StoreError(f"{self.option} {str(self.path)!r} is being written by another "
+                                 f"spinmodel run (process {holder}); wait for it to finish or "
+                                 "choose another output path") from None
+            try:
+                same = os.fstat(fd).st_ino == os.stat(self.lock_path).st_ino
+            except FileNotFoundError:
+                same = False
+            if same:
+                os.ftruncate(fd, 0)
+                os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+                self._fd = fd
+                return self
+            os.close(fd)  # removed by its previous holder meanwhile: lock the new one
+        raise StoreError(f"cannot lock {str(self.lock_path)!r}")  # pragma: no cover
+
+    def release(self) -> None:
+        if self._fd is None:
+            return
+        try:
+            self.lock_path.unlink(missing_ok=True)
+        finally:
+            os.close(self._fd)  # closing releases the flock
+            self._fd = None
+
+    def __enter__(self) -> OutputLock:
+        return self.acquire()
+
+    def __exit__(self, *exc) -> None:
+        self.release()

@@ -1,23 +1,56 @@
 """Checkpoint folders: finished pieces of a long run, saved as they finish.
 
 A run that writes OUTPUT keeps its finished pieces in ``OUTPUT.parts/``: ``spec.json``
-(what is being computed; a rerun with another spec is refused), ``meta.json``
-(provenance fixed at the first start, so a resumed run writes the same attributes) and
-one ``part_KEY.npz`` per finished piece, each written atomically.
+(everything that shapes the pieces; a rerun with another spec is refused, naming the
+differing settings), ``meta.json`` (provenance fixed at the first start, so a resumed run
+writes the same attributes, plus the CF ``history`` line of every run that contributed) and
+one ``part_KEY.npz`` per finished piece. Every file is written to a temporary name, flushed
+to disk and renamed. A piece that cannot be read back (a truncated or damaged file) is
+removed and recomputed, with a one-line notice.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
 from .errors import StoreError
-from .provenance import provenance
+from .io import replace_durably
+from .provenance import history_line, provenance
+
+_PART = re.compile(r"^part_(\d+)\.npz$")
+
+
+def normalise(spec: dict) -> dict:
+    """``spec`` as it reads back from JSON (tuples become lists, keys sorted)."""
+    return json.loads(json.dumps(spec, sort_keys=True))
+
+
+def spec_diff(old: dict, new: dict) -> str:
+    """The settings that differ, ``name: OLD there vs NEW asked``, comma-separated."""
+    old, new = normalise(old), normalise(new)
+    keys = list(new) + [k for k in old if k not in new]
+    out = []
+    for k in keys:
+        a, b = old.get(k, "(not recorded)"), new.get(k, "(not recorded)")
+        if a != b:
+            if isinstance(a, dict) and isinstance(b, dict):
+                out.append(spec_diff(a, b))
+            else:
+                out.append(f"{k}: {_short(a)} there vs {_short(b)} asked")
+    return ", ".join(out)
+
+
+def _short(v) -> str:
+    text = repr(v)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 class PartStore:
@@ -28,13 +61,18 @@ class PartStore:
     output : path
         The final output; the folder is ``OUTPUT.parts`` beside it.
     spec : dict
-        JSON-serialisable description of the run; must match to resume.
+        JSON-serialisable description of everything that shapes the pieces; must match to
+        resume.
+    notice : callable, optional
+        Receives one-line notices (a damaged piece removed for recomputation).
     """
 
-    def __init__(self, output, spec: dict) -> None:
+    def __init__(self, output, spec: dict, notice: Callable[[str], None] | None = None) -> None:
         self.output = Path(output)
         self.folder = self.output.with_name(self.output.name + ".parts")
         self.spec = spec
+        self.notice = notice
+        self._created = False
 
     @property
     def spec_file(self) -> Path:
@@ -50,58 +88,138 @@ class PartStore:
             raise StoreError(f"{str(self.spec_file)!r} is corrupted; remove "
                              f"{str(self.folder)!r} to start afresh") from None
 
-    def resume(self, what: str = "run") -> None:
-        """Open the folder for this spec, refusing a partial ``what`` with other settings."""
+    def check(self, what: str = "run") -> str:
+        """'new' or 'resume'; refuse a partial ``what`` with other settings, naming them."""
         old = self.existing_spec()
-        if old is not None and old != json.loads(json.dumps(self.spec, sort_keys=True)):
-            raise StoreError(f"{str(self.folder)!r} holds a partial {what} with other settings; "
-                             "rerun that command to finish it, or remove the folder")
+        if old is None:
+            return "new"
+        if old != normalise(self.spec):
+            raise StoreError(f"{str(self.folder)!r} holds a partial {what} with other settings "
+                             f"({spec_diff(old, self.spec)}); a resume would not reproduce "
+                             "the uninterrupted result: rerun that command to finish it, "
+                             "or remove the folder (or pass --overwrite)")
+        return "resume"
+
+    def resume(self, what: str = "run", *, discard_other: bool = False) -> str:
+        """Open the folder for this spec, refusing a partial ``what`` with other settings.
+
+        With ``discard_other`` a partial run of other settings is removed instead (with a
+        notice), and this run starts afresh.
+        """
+        try:
+            state = self.check(what)
+        except StoreError:
+            if not discard_other:
+                raise
+            detail = spec_diff(self.existing_spec() or {}, self.spec)
+            self.remove()
+            if self.notice is not None:
+                self.notice(f"--overwrite: discarded the partial {what} in {str(self.folder)!r} "
+                            f"({detail})")
+            state = "new"
         self.open()
+        return state
 
     def open(self) -> None:
-        """Create the folder and its spec/meta files on a first start."""
-        self.folder.mkdir(exist_ok=True)
+        """Create the folder and its spec/meta files on a first start; record this run."""
+        if not self.folder.exists():
+            self.folder.mkdir()
+            self._created = True
         if not self.spec_file.exists():
             self._write_text(self.spec_file, json.dumps(self.spec, sort_keys=True))
-        meta = self.folder / "meta.json"
-        if not meta.exists():
-            self._write_text(meta, json.dumps(provenance()))
+        meta_file = self.folder / "meta.json"
+        if not meta_file.exists():
+            meta = provenance()
+            meta["history"] = [history_line(meta["created"], meta["command"])]
+        else:
+            meta = self.meta()
+            meta.setdefault("history", [history_line(meta["created"], meta["command"])])
+            meta["history"].append(history_line())
+        self._write_text(meta_file, json.dumps(meta))
 
     def meta(self) -> dict:
-        return json.loads((self.folder / "meta.json").read_text())
+        try:
+            return json.loads((self.folder / "meta.json").read_text())
+        except ValueError:
+            raise StoreError(f"{str(self.folder / 'meta.json')!r} is corrupted; remove "
+                             f"{str(self.folder)!r} to start afresh") from None
 
     def _path(self, key: int) -> Path:
         return self.folder / f"part_{int(key):06d}.npz"
 
+    def keys(self) -> set[int]:
+        """Keys of every piece in the folder (one directory listing)."""
+        try:
+            names = os.listdir(self.folder)
+        except FileNotFoundError:
+            return set()
+        return {int(m.group(1)) for m in map(_PART.match, names) if m}
+
     def done(self, keys) -> set[int]:
-        return {k for k in keys if self._path(k).exists()}
+        """The keys among ``keys`` whose piece is in the folder."""
+        have = self.keys()
+        return {k for k in keys if k in have}
 
     def save(self, key: int, arrays: dict[str, np.ndarray]) -> None:
-        """Save one finished piece atomically."""
+        """Save one finished piece atomically and durably."""
         fd, tmp = tempfile.mkstemp(prefix=".part.", suffix=".npz.tmp", dir=self.folder)
         os.close(fd)
         try:
             with open(tmp, "wb") as fh:
                 np.savez(fh, **arrays)
-            os.replace(tmp, self._path(key))
+            replace_durably(tmp, self._path(key))
         except BaseException:
             Path(tmp).unlink(missing_ok=True)
             raise
 
     def load(self, key: int) -> dict[str, np.ndarray]:
+        """A piece's arrays; `StoreError` when it cannot be read."""
         try:
-            with np.load(self._path(key)) as z:
+            with open(self._path(key), "rb") as fh, np.load(fh) as z:
                 return {k: z[k] for k in z.files}
-        except (OSError, ValueError) as exc:
-            raise StoreError(f"checkpoint {str(self._path(key))!r} is unreadable ({exc}); "
-                             "delete it to recompute that piece") from None
+        except Exception as exc:  # noqa: BLE001 - zipfile, OSError, ValueError, EOFError...
+            raise StoreError(f"checkpoint {str(self._path(key))!r} is unreadable "
+                             f"({exc.__class__.__name__}); delete it to recompute that "
+                             "piece") from None
+
+    def load_valid(self, keys, validate: Callable[[int, dict], bool] | None = None
+                   ) -> dict[int, dict[str, np.ndarray]]:
+        """Every readable, valid piece among ``keys``; damaged ones are removed.
+
+        A piece that cannot be read, or that ``validate(key, arrays)`` rejects, is deleted
+        (so that it is recomputed) with a one-line notice.
+        """
+        out = {}
+        for k in sorted(self.done(keys)):
+            try:
+                arrays = self.load(k)
+                ok = validate is None or validate(k, arrays)
+            except StoreError:
+                ok = False
+            if ok:
+                out[k] = arrays
+            else:
+                self._path(k).unlink(missing_ok=True)
+                if self.notice is not None:
+                    self.notice(f"checkpoint piece {str(self._path(k))!r} is damaged; "
+                                "recomputing it")
+        return out
 
     def remove(self) -> None:
         shutil.rmtree(self.folder, ignore_errors=True)
 
+    def discard_if_empty(self) -> None:
+        """Remove the folder when this run created it and saved no piece (a failed start)."""
+        if self._created and self.folder.exists() and not self.keys():
+            self.remove()
+
     @staticmethod
     def _write_text(path: Path, text: str) -> None:
         fd, tmp = tempfile.mkstemp(prefix=".", suffix=".tmp", dir=path.parent)
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
+        try:
+            with os.fdopen(fd, "w") as fh:
+                fh.write(text)
+            replace_durably(tmp, path)
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise

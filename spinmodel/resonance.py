@@ -796,7 +796,7 @@ def fixed_points_dataset(points: Sequence[FixedPoint], model: SpinModel, *,
                        {"units": "1",
                         "long_name": "half-turns m per cycle: theta_k = theta + m pi"}),
         "period": ("point", col(lambda p: p.period, np.int64),
-                   {"units": "orbit", "long_name": "orbits per cycle k"}),
+                   {"units": "1", "long_name": "orbits per cycle k"}),
         "stability": ("point", np.array([p.stability.kind for p in points], dtype=object),
                       {"long_name": "linear stability (elliptic / hyperbolic / parabolic)"}),
         "trace": ("point", col(lambda p: p.stability.trace),
@@ -809,8 +809,9 @@ def fixed_points_dataset(points: Sequence[FixedPoint], model: SpinModel, *,
                             {"units": "1",
                              "long_name": "imaginary part of the monodromy eigenvalues"}),
         "monodromy": (("point", "row", "col"), mono,
-                      {"units": "1 (rad/n for d theta/d omega)", "long_name":
-                       "monodromy matrix d(theta_k, omega_k)/d(theta, omega)"}),
+                      {"units": "1", "long_name":
+                       "monodromy matrix d(theta_k, omega_k)/d(theta, omega) (theta in rad "
+                       "and omega in n, both dimensionless)"}),
         "residue": ("point", col(lambda p: p.stability.residue),
                     {"units": "1", "long_name": "Greene residue (2 - trace)/4"}),
         "rotation_number": ("point", col(lambda p: p.stability.rotation_number),
@@ -819,26 +820,31 @@ def fixed_points_dataset(points: Sequence[FixedPoint], model: SpinModel, *,
         "Omega": ("point", col(lambda p: p.Omega),
                   {"units": "n", "long_name": "local update amplitude: half the peak-to-peak of "
                    "d_omega over omega +- 1/2 n at the point's theta"}),
-        "paper_criterion": ("point", col(lambda p: p.paper_criterion, bool),
-                            {"long_name": "Omega < n/pi (the paper's stability condition)"}),
-        "restoring": ("point", col(lambda p: p.restoring, bool),
-                      {"long_name": "trace < 2: the update opposes an omega offset (the "
-                       "paper's minus-sign root)"}),
+        "paper_criterion": ("point", col(lambda p: p.paper_criterion, np.int8),
+                            {"units": "1", "long_name": "Omega < n/pi (the paper's stability "
+                             "condition)", "flag_values": np.array([0, 1], np.int8),
+                             "flag_meanings": "false true"}),
+        "restoring": ("point", col(lambda p: p.restoring, np.int8),
+                      {"units": "1", "long_name": "trace < 2: the update opposes an omega "
+                       "offset (the paper's minus-sign root)",
+                       "flag_values": np.array([0, 1], np.int8), "flag_meanings": "false true"}),
         "island": ("point", col(lambda p: p.island),
                    {"units": "n", "long_name": "island half-width along omega at fixed theta "
                     "(NaN when not elliptic or not estimated)"}),
         "residual": ("point", col(lambda p: p.residual),
-                     {"units": "rad or n", "long_name":
-                      "max |Phi^k(x) - x - (m pi, 0)| at the point"}),
+                     {"units": "1", "long_name":
+                      "max |Phi^k(x) - x - (m pi, 0)| at the point (theta in rad and omega "
+                      "in n, both dimensionless)"}),
         "iterations": ("point", col(lambda p: p.iterations, np.int64),
                        {"units": "1", "long_name": "Newton iterations"}),
         "method": ("point", np.array([p.method for p in points], dtype=object),
                    {"long_name": "casadi: CVODES Newton and monodromy; fast: compiled engine "
                     "root and variational Jacobian"}),
     }
-    coords = {"point": ("point", np.arange(n), {"long_name": "periodic point index"}),
+    coords = {"point": ("point", np.arange(n), {"units": "1",
+                                                "long_name": "periodic point index"}),
               "eig": ("eig", np.arange(2),
-                      {"long_name": "eigenvalue index (largest modulus first)"})}
+                      {"units": "1", "long_name": "eigenvalue index (largest modulus first)"})}
     if extra_coords:
         coords.update(extra_coords)
     return xr.Dataset(data, coords=coords,

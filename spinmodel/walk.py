@@ -32,11 +32,17 @@ import numba as nb
 import numpy as np
 import xarray as xr
 
-from .errors import ParameterError, StoreError, check_count, check_real
+from .errors import MAX_SEED, ParameterError, StoreError, check_count, check_real, check_size
 from .interp import pad_table, padded_eval, padded_eval_pair
 from .symplectic import symplectic_step
 
 METHODS = ("fast", "theta-star", "symplectic", "exact")
+#: Largest ensemble accepted: stored omega records (8 bytes each) and chains (each with a
+#: 6000-bin histogram).
+MAX_RECORDS = 5e8
+MAX_CHAINS = 1e5
+#: Layout of the checkpoint pieces: keyed by their first chain, each holding its chains.
+PARTS_LAYOUT = 2
 STOP_REASONS = ("completed", "captured", "fission", "left surrogate below",
                 "left surrogate above", "integration failure")
 (COMPLETED, CAPTURED, FISSION, LEFT_BELOW, LEFT_ABOVE, FAILED) = range(6)
@@ -367,9 +373,17 @@ class WalkSpec:
         check_count("chains", self.chains, minimum=1)
         check_count("orbits", self.orbits, minimum=1)
         check_count("record_every", self.record_every, minimum=1)
-        check_count("seed", self.seed, minimum=0)
+        check_count("seed", self.seed, minimum=0, maximum=MAX_SEED)
         check_real("omega0_min", self.omega0_min)
         check_real("omega0_max", self.omega0_max)
+        check_real("threshold", self.threshold)
+        if not (self.fission_omega == math.inf or math.isfinite(self.fission_omega)):
+            check_real("fission_omega", self.fission_omega)
+        check_real("tol", self.tol, lo=0.0)
+        check_size("stored records (chains x records per chain)",
+                   self.chains * (self.orbits // self.record_every + 1), MAX_RECORDS,
+                   "fewer --chains or a larger --record-every")
+        check_size("chains", self.chains, MAX_CHAINS, "fewer --chains")
         if self.omega0_max < self.omega0_min:
             raise ParameterError(f"omega0_max={self.omega0_max!r} is below "
                                  f"omega0_min={self.omega0_min!r}")
@@ -508,7 +522,9 @@ def check_start_range(spec: WalkSpec, surrogate) -> None:
 def run_ensemble(spec: WalkSpec, surrogate=None, executor=None, *, output=None,
                  chunk_chains: int | None = None,
                  progress: Callable[[int], None] | None = None,
-                 on_start: Callable[[int, int], None] | None = None) -> xr.Dataset:
+                 on_start: Callable[[int, int], None] | None = None,
+                 notice: Callable[[str], None] | None = None,
+                 overwrite: bool = False) -> xr.Dataset:
     """Run an ensemble of chains; checkpointed when ``output`` is given.
 
     Parameters
@@ -522,7 +538,13 @@ def run_ensemble(spec: WalkSpec, surrogate=None, executor=None, *, output=None,
         Final netCDF file; finished chunks of chains are kept in ``OUTPUT.parts/`` so that
         an interrupted run resumes without losing a finished chain.
     chunk_chains : int, optional
-        Chains per chunk (default: about four chunks per worker).
+        Chains per chunk (default: about four chunks per worker). Each chain has its own
+        random stream, so neither this nor the executor shapes the results: a run resumes
+        with any number of workers, locally or on dask.
+    overwrite : bool
+        Discard a partial run of other settings in ``OUTPUT.parts/`` instead of refusing it.
+    notice : callable, optional
+        Receives one-line notices (a damaged checkpoint piece recomputed).
 
     Returns
     -------
@@ -545,32 +567,43 @@ def run_ensemble(spec: WalkSpec, surrogate=None, executor=None, *, output=None,
         check_start_range(spec, surrogate)
         tables = surrogate_tables(surrogate, spec.method)
     per = chunk_chains or max(1, math.ceil(spec.chains / (4 * max(1, executor.workers))))
-    keys = list(range(math.ceil(spec.chains / per)))
-    ranges = {k: np.arange(k * per, min((k + 1) * per, spec.chains)) for k in keys}
+    per = check_count("chunk_chains", per, minimum=1)
     store = None
-    results: dict[int, dict] = {}
+    results: dict[int, dict] = {}  # keyed by a piece's first chain
     if output is not None:
         sd = spec.to_dict()
         sd["surrogate_checksum"] = surrogate.ds.attrs.get("checksum") if surrogate else ""
-        sd["chunk_chains"] = per
-        store = PartStore(output, sd)
-        store.resume("walk")
-        for k in store.done(keys):
-            results[k] = store.load(k)
+        sd["parts_layout"] = PARTS_LAYOUT
+        store = PartStore(output, sd, notice=notice)
+        store.resume("walk", discard_other=overwrite)
+        results = store.load_valid(store.keys(), lambda k, a: _valid_piece(spec, k, a))
+    done = np.zeros(spec.chains, dtype=bool)
+    for k in sorted(results):
+        if np.any(done[results[k]["chains"]]):  # pragma: no cover - pieces are disjoint
+            raise StoreError(f"{str(store.folder)!r} holds overlapping pieces; remove it")
+        done[results[k]["chains"]] = True
+    todo = np.flatnonzero(~done)
     if on_start is not None:
-        on_start(spec.chains, sum(len(ranges[k]) for k in results))
-    chunks = [Chunk(key=k, func=walk_chunk, args=(spec, tables, ranges[k]),
-                    label=f"chains {ranges[k][0]}..{ranges[k][-1]}")
-              for k in keys if k not in results]
+        on_start(spec.chains, int(done.sum()))
+    chunks = []
+    for lo in range(0, todo.size, per):
+        ch = todo[lo:lo + per]
+        chunks.append(Chunk(key=int(ch[0]), func=walk_chunk, args=(spec, tables, ch),
+                            label=f"chains {ch[0]}..{ch[-1]}"))
 
     def on_result(k, res):
         if store is not None:
             store.save(k, res)
         results[k] = res
         if progress is not None:
-            progress(len(ranges[k]))
+            progress(len(res["chains"]))
 
-    executor.run(chunks, on_result)
+    try:
+        executor.run(chunks, on_result)
+    finally:
+        if store is not None:
+            store.discard_if_empty()
+    keys = sorted(results)
     ds = _assemble(spec, [results[k] for k in keys], surrogate,
                    meta=store.meta() if store is not None else None)
     if output is not None:
@@ -579,6 +612,18 @@ def run_ensemble(spec: WalkSpec, surrogate=None, executor=None, *, output=None,
         write_netcdf_atomic(ds, output)
         store.remove()
     return ds
+
+
+def _valid_piece(spec: WalkSpec, key: int, a: dict) -> bool:
+    """A walk piece holds its chains (first = key) with arrays of the spec's shapes."""
+    need = {"f": (NF,), "i": (NI,), "rec": (spec.n_records,), "hist": (spec.n_bins,),
+            "starts": (3,)}
+    ch = a.get("chains")
+    if ch is None or ch.ndim != 1 or ch.size == 0 or int(ch[0]) != key:
+        return False
+    if ch.min() < 0 or ch.max() >= spec.chains or np.unique(ch).size != ch.size:
+        return False
+    return all(n in a and a[n].shape == (ch.size, *shape) for n, shape in need.items())
 
 
 def _hist_median(hist: np.ndarray, lo: float, width: float) -> np.ndarray:
@@ -594,7 +639,7 @@ def _hist_median(hist: np.ndarray, lo: float, width: float) -> np.ndarray:
 
 
 def _assemble(spec: WalkSpec, parts: list[dict], surrogate, meta=None) -> xr.Dataset:
-    from .provenance import provenance
+    from .provenance import provenance, set_history
 
     f = np.concatenate([p["f"] for p in parts])
     i = np.concatenate([p["i"] for p in parts])
@@ -608,13 +653,14 @@ def _assemble(spec: WalkSpec, parts: list[dict], surrogate, meta=None) -> xr.Dat
     captured = i[:, _I_CAPT].astype(bool)
     step = np.arange(spec.n_records) * spec.record_every
     n_ = xr.Dataset(coords={
-        "chain": ("chain", chain, {"long_name": "chain index (its random stream)"}),
-        "step": ("step", step, {"long_name": "orbit of the recorded aphelion"}),
+        "chain": ("chain", chain, {"units": "1", "long_name": "chain index (its random stream)"}),
+        "step": ("step", step, {"units": "1", "long_name": "orbit number of the recorded "
+                                "aphelion (one record every record_every orbits)"}),
         "omega_bin": ("omega_bin", spec.hist_min + spec.hist_bin * (np.arange(spec.n_bins) + 0.5),
                       {"units": "n", "long_name": "centre of omega histogram bin"}),
     })
     def var(dims, data, units, long):
-        return (dims, data, {"units": units, "long_name": long} if units else {"long_name": long})
+        return (dims, data, {"units": units or "1", "long_name": long})
 
     ds = n_.assign(
         omega_start=var("chain", starts[:, 0], "n", "start spin"),
@@ -636,10 +682,11 @@ def _assemble(spec: WalkSpec, parts: list[dict], surrogate, meta=None) -> xr.Dat
         omega=var(("chain", "step"), rec, "n", "aphelion spin, every record_every-th orbit"),
         omega_hist=var("omega_bin", hist.sum(axis=0), "", "aphelion states per bin, all chains"),
     )
+    ds["stop_reason"].attrs["units"] = "1"
     ds["stop_reason"].attrs["flag_values"] = np.arange(len(STOP_REASONS), dtype=np.int8)
     ds["stop_reason"].attrs["flag_meanings"] = " ".join(r.replace(" ", "_") for r in STOP_REASONS)
     ds["captured"] = ds.captured.astype(np.int8)
-    ds["captured"].attrs = {"long_name": "captured in resonance (authors' detector)",
+    ds["captured"].attrs = {"long_name": "captured in resonance (authors' detector)", "units": "1",
                             "flag_values": np.array([0, 1], np.int8),
                             "flag_meanings": "free captured"}
     stats = ensemble_statistics(ds, hist, spec)
@@ -655,8 +702,7 @@ def _assemble(spec: WalkSpec, parts: list[dict], surrogate, meta=None) -> xr.Dat
         surrogate_checksum=surrogate.ds.attrs.get("checksum") if surrogate is not None else None,
         surrogate_grid=surrogate.ds.attrs.get("grid_spec") if surrogate is not None else None)
     if meta is not None:
-        attrs["created"] = meta["created"]
-        attrs["command"] = meta["command"]
+        set_history(attrs, meta)
     ds.attrs = attrs
     for k, v in stats.items():
         ds[k] = ((), v[0], {"long_name": v[2], "units": v[3],
@@ -701,9 +747,9 @@ def ensemble_statistics(ds: xr.Dataset, hist: np.ndarray, spec: WalkSpec, n_boot
         "stat_fraction_captured": (float(capt.mean()), ci(capt[idx].mean(axis=1)),
                                    "fraction of chains captured", "1"),
         "stat_capture_q25": (q(corb, 0.25), ci([q(r, 0.25) for r in corb[idx]]),
-                             "orbits by which 25 % of chains were captured", "orbit"),
+                             "orbits by which 25 % of chains were captured", "1"),
         "stat_capture_q50": (q(corb, 0.5), ci([q(r, 0.5) for r in corb[idx]]),
-                             "orbits by which 50 % of chains were captured", "orbit"),
+                             "orbits by which 50 % of chains were captured", "1"),
     }
     k = int((ds.fission_orbit.values >= 0).sum())
     upper = float(beta.ppf(0.95, k + 1, n - k)) if k < n else 1.0

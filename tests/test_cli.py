@@ -21,7 +21,7 @@ def test_trace_writes_a_dataset(tmp_path):
         assert ds.sizes["orbit"] == 4
         assert ds.attrs["body"] == "2006 HY51" and ds.attrs["sigma"] == 0.2
         assert ds.omega.attrs["units"] == "n"
-        assert "trace --orbits 3" in ds.attrs["command"] or ds.attrs["command"]
+        assert ds.attrs["command"].startswith("spinmodel trace --orbits 3 --omega0 50 -o ")
 
 
 def test_trace_explicit_model(tmp_path):
@@ -162,3 +162,19 @@ def test_symplectic_grid_and_walk(tmp_path):
     _assert_user_error(run("walk", "--method", "symplectic", "--sigma", "0.4", "--workers", "1",
                            "-o", str(tmp_path / "w3.nc")),
                        "no bundled symplectic store", tmp_path / "w3.nc")
+
+
+def test_every_option_of_every_command_has_help():
+    import click
+
+    missing = []
+
+    def walk(cmd, path):
+        for p in cmd.params:
+            if isinstance(p, click.Option) and not (p.help or "").strip():
+                missing.append(f"{path} {p.opts[0]}")
+        for name, sub in getattr(cmd, "commands", {}).items():
+            walk(sub, f"{path} {name}")
+
+    walk(cli, "spinmodel")
+    assert missing == []

@@ -112,8 +112,12 @@ def test_resume_after_kill_gives_the_uninterrupted_file(tmp_path):
     ref, got = open_store(a / "store.nc"), open_store(b / "store.nc")
     for v in ref.variables:
         assert np.array_equal(ref[v].values, got[v].values), v
-    assert {k: v for k, v in ref.attrs.items() if k != "created"} == \
-           {k: v for k, v in got.attrs.items() if k != "created"}
+    # everything but the times agrees; the resumed file's history names both runs
+    assert {k: v for k, v in ref.attrs.items() if k not in ("created", "history")} == \
+           {k: v for k, v in got.attrs.items() if k not in ("created", "history")}
+    cmd = ref.attrs["command"]
+    assert [ln.split(": ", 1)[1] for ln in got.attrs["history"].splitlines()] == [cmd, cmd]
+    assert [ln.split(": ", 1)[1] for ln in ref.attrs["history"].splitlines()] == [cmd]
 
 
 def test_refuses_another_grid_or_model_for_an_existing_store(tmp_path):
