@@ -112,9 +112,10 @@ def _heyoka_map(e, sigma, theta, omega):
     hy = pytest.importorskip("heyoka")
     u, v = hy.make_vars("u", "v")
     ecc = hy.time
-    q = 1.0 - e * hy.cos(ecc)
-    cf = (hy.cos(ecc) - e) / q
-    sf = math.sqrt(1 - e * e) * hy.sin(ecc) / q
+    s2 = hy.sin(ecc / 2.0) ** 2  # q and cos E - e without cancellation near pericentre
+    q = (1.0 - e) + 2.0 * e * s2
+    cf = ((1.0 - e) - 2.0 * s2) / q
+    sf = math.sqrt((1.0 - e) * (1.0 + e)) * hy.sin(ecc) / q
     ph = 2.0 * (theta + omega * (ecc - e * hy.sin(ecc) + math.pi) + u)
     torque = hy.sin(ph) * (cf * cf - sf * sf) - hy.cos(ph) * (2.0 * sf * cf)
     ta = hy.taylor_adaptive(
@@ -133,15 +134,17 @@ def _heyoka_map(e, sigma, theta, omega):
     [
         (0.999, 1000.0, 0.3),
         (0.999, 10000.0, 1.9),
+        (0.9999, 1000.0, 0.3),
         (0.9999, 10000.0, 0.3),
         pytest.param(
             0.9999,
-            1000.0,
+            300.0,
             0.3,
             marks=pytest.mark.xfail(
                 strict=True,
-                reason="measured 2.7e-9 |omega| and 8e-6 rad against heyoka (issue 14 "
-                "report): above the 1e-9 / 1e-6 requirement at e = 0.9999, |omega| <= 1000 n",
+                reason="engine 9de829e measured 2.1e-9 |omega| and 1.9e-6 rad against this "
+                "reference (issue 14 report): above the 1e-9 / 1e-6 requirement at "
+                "e = 0.9999, omega = 300 n",
             ),
         ),
     ],

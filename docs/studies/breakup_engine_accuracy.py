@@ -4,7 +4,8 @@ Run: python docs/studies/breakup_engine_accuracy.py [--quick] > table.txt
 Prints one row per (e, omega, theta): the one-orbit kick, the relative omega error
 |omega'_fast - omega'_ref| / |omega|, the theta error (rad), and the errors of fast at
 tol 1e-12 (self-convergence). The reference integrates u = theta - theta_free(E),
-v = omega - omega_0 in the eccentric anomaly E (no code shared with spinmodel.fast).
+v = omega - omega_0 in the eccentric anomaly E (no code shared with spinmodel.fast), with
+q = (1 - e) + 2 e sin^2(E/2) so that nothing cancels near pericentre.
 """
 
 from __future__ import annotations
@@ -23,9 +24,12 @@ def reference_integrator(e: float, sigma: float, tol: float = 1e-15):
     u, v = hy.make_vars("u", "v")
     ecc = hy.time
     th0, w0 = hy.par[0], hy.par[1]
-    q = 1.0 - e * hy.cos(ecc)
-    sqe = math.sqrt(1 - e * e)
-    cf = (hy.cos(ecc) - e) / q
+    # q = 1 - e cos E and cos E - e written without cancellation near pericentre (with
+    # 1 - e cos E, heyoka's own result at e = 0.9999 moves by ~4e-10 |omega| and ~1e-6 rad)
+    s2 = hy.sin(ecc / 2.0) ** 2
+    q = (1.0 - e) + 2.0 * e * s2
+    sqe = math.sqrt((1.0 - e) * (1.0 + e))
+    cf = ((1.0 - e) - 2.0 * s2) / q
     sf = sqe * hy.sin(ecc) / q
     phase = 2.0 * (th0 + w0 * (ecc - e * hy.sin(ecc) + math.pi) + u)
     torque = hy.sin(phase) * (cf * cf - sf * sf) - hy.cos(phase) * (2.0 * sf * cf)
