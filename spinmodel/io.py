@@ -216,9 +216,20 @@ class OutputLock:
                 os.ftruncate(fd, 0)
                 os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
                 self._fd = fd
+                self._remove_stale_temporaries()
                 return self
             os.close(fd)  # removed by its previous holder meanwhile: lock the new one
         raise StoreError(f"cannot lock {str(self.lock_path)!r}")  # pragma: no cover
+
+    def _remove_stale_temporaries(self) -> None:
+        """Temporary files of this output left by a writer that was killed (we hold the lock)."""
+        import re
+
+        own = re.compile(rf"^\.{re.escape(self.path.name)}\.[A-Za-z0-9_]{{8}}\.(tmp|probe)$")
+        folder = folder_of(self.path)
+        for tmp in folder.glob(f".{self.path.name}.*"):
+            if own.match(tmp.name):
+                tmp.unlink(missing_ok=True)
 
     def release(self) -> None:
         if self._fd is None:
