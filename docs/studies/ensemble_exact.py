@@ -8,7 +8,7 @@ uniform in OMEGA0_MIN..OMEGA0_MAX, default the walk's 20..970 n; theta_0 uniform
 [0, pi); the first two draws of each chain's counter-based stream,
 `spinmodel.walk.chain_uniforms`), so that surrogate walks with the same seed run from the
 same starts.  Every chain runs ORBITS orbits of the compiled exact engine
-(`spinmodel.fast.iterate`, tol 1e-10, theta wrapped) in segments of 50,000 orbits; after
+(`spinmodel.fast.iterate`, tol 1e-10, theta wrapped) in segments of 10,000 orbits; after
 each segment its records (every RECORD_EVERY-th aphelion spin, default 10) and its state
 are written to OUT_DIR/chain_NNNN.npz, so an interrupted run resumes from the last segment.
 When all chains are done, OUT_DIR/ensemble.nc holds ``omega`` on (chain, step) in the
@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-SEGMENT = 50_000
+SEGMENT = 10_000
 E = 0.9684
 
 

@@ -48,12 +48,16 @@ def analyse(path: str, burn_in: int) -> dict:
     every = int(ds.attrs["record_every"])
     rec = ds.omega.values
     k0 = burn_in // every + 1
-    x = rec[:, k0:]
+    # thin to at most ~2000 records per chain (every >= 1 orbit): the spin's correlation
+    # time is far longer than the thinned spacing, so no information is lost
+    thin = max(1, (rec.shape[1] - k0) // 2000)
+    x = rec[:, k0::thin]
+    every *= thin
     keep = np.isfinite(x).sum(axis=1) > 0
     x = x[keep]
     block = max(1, BLOCK_ORBITS // every)
     st = sample_statistics(x, PROBS, block=block, n_boot=400)
-    tau = autocorrelation_time(x[:, :: max(1, 1000 // every)], 2000) * max(1, 1000 // every)
+    tau = autocorrelation_time(x, x.shape[1] // 2)
     stopped = int((ds.stop_reason.values != 0).sum())
     return {
         "name": f"{ds.attrs['method']} {ds.attrs.get('interpolation', '')}".strip(),
