@@ -7,8 +7,11 @@ Model: e = 0.9684, sigma = 0.2, rho = 0.6, start theta = 0.7 rad at aphelion, at
 spin rates and obliquities (tilt axis along the pericentre line) with a 2 deg wobble for the
 tilted cases. The calls are interleaved (fast, CVODES, IDAS, fast, ...) so that the load
 of the shared machine hits every method alike; medians and the CVODES/fast ratio are
-printed. Accuracy: every method's end state against CVODES at abstol 1e-14 (attitude
-matrix entries, and body rates relative to max(1, |w|)).
+printed. Accuracy: every method's end state against the compiled engine at tol 1e-13
+(attitude matrix entries, and body rates relative to max(1, |w|)); that reference agrees
+with itself at tol 1e-12 to 2e-10 at 200 n, 10 deg, while CVODES at abstol 1e-14 is 1e-7
+away from it (CVODES at that tolerance reports steps below rounding of t), so CVODES's
+error column is also the agreement of two independent integrators.
 """
 
 from __future__ import annotations
@@ -24,7 +27,6 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
-from spinmodel.settings import IntegratorSettings  # noqa: E402
 from spinmodel.spin3d import AphelionMap3D, SpinModel3D  # noqa: E402
 from spinmodel.spin3d.model import quat_matrix  # noqa: E402
 
@@ -56,7 +58,7 @@ def main():
     maps = {"fast": AphelionMap3D(model, "fast"), "cvodes": AphelionMap3D(model, "cvodes")}
     if not a.no_idas:
         maps["idas"] = AphelionMap3D(model, "idas")
-    ref_map = AphelionMap3D(model, "cvodes", settings=IntegratorSettings(abstol=1e-14))
+    ref_map = AphelionMap3D(model, "fast", tol=1e-13)
     maps["fast"](model.state(0.7, 20.0))  # compile / load the kernels
     rows = []
     for omega, obl in CASES:

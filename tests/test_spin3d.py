@@ -171,9 +171,9 @@ def test_torque_free_conserves_angular_momentum_and_energy_over_1e4_orbits():
     T = rotational_energy(hist, SIGMA, RHO)
     dL = np.linalg.norm(L - L[0], axis=-1).max() / np.linalg.norm(L[0])
     dT = np.abs(T / T[0] - 1).max()
-    # measured: dL 2e-9, dT 1e-9 over 1e4 orbits (6e5 steps at local tolerance 3e-12)
-    assert dL < 1e-8
-    assert dT < 1e-8
+    # measured (tol 1e-10, 5e5 steps): dL 3.5e-11, dT 9.9e-11, |q| - 1 at most 1.5e-13
+    assert dL < 1e-9
+    assert dT < 1e-9
     assert np.abs(info["quat_drift"]).max() < 1e-11
 
 

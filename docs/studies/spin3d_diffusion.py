@@ -62,11 +62,26 @@ def run(out: Path, n_starts, orbits, tol, planar_starts):
             print(folder.name, i, flush=True)
 
 
+LAGS = (1, 10, 100)
+LAG_FIG = 10
+
+
+def msd(series, lag):
+    """Per chain: mean of (x[t + lag] - x[t])^2 / lag over all origins t (overlapping)."""
+    x = np.asarray(series)
+    return np.mean((x[:, lag:] - x[:, :-lag]) ** 2, axis=1) / lag
+
+
 def boot(values, n=2000, seed=1):
+    """Mean over chains and its bootstrap 95 % interval (chains resampled)."""
     rng = np.random.default_rng(seed)
     v = np.asarray(values)
     means = np.array([v[rng.integers(0, v.size, v.size)].mean() for _ in range(n)])
-    return float(v.mean()), float(np.percentile(means, 2.5)), float(np.percentile(means, 97.5))
+    return [float(v.mean()), float(np.percentile(means, 2.5)), float(np.percentile(means, 97.5))]
+
+
+def rates(series):
+    return {f"D_lag{lag}": boot(msd(series, lag)) for lag in LAGS if lag < np.shape(series)[1]}
 
 
 def load_case(out: Path, obl, rho):
@@ -81,39 +96,41 @@ def load_case(out: Path, obl, rho):
 def summary(out: Path, orbits, planar_starts):
     res = []
     om = np.load(out / f"planar_{planar_starts}_{orbits}.npz")["omega"]
-    for n_use, label in ((planar_starts, "planar (all starts)"),):
-        dw2 = (om[:n_use, -1] - om[:n_use, 0]) ** 2 / orbits
-        res.append({"case": label, "starts": int(n_use), "D_omega_z": boot(dw2)})
+    res.append({"case": "planar (all starts)", "starts": int(om.shape[0]), "omega": rates(om)})
     for obl, rho in CASES:
         rows = load_case(out, obl, rho)
         if not rows:
             continue
         n = len(rows)
-        dz = [(r["omega_z"][-1] - r["omega_z"][0]) ** 2 / orbits for r in rows]
-        dp = [(r["omega"][-1] - r["omega"][0]) ** 2 / orbits for r in rows]
-        dpl = (om[:n, -1] - om[:n, 0]) ** 2 / orbits
         _, b, c = moments(SIGMA, rho)
+        deg = math.degrees
         res.append(
             {
                 "case": f"obliquity {obl:g} deg, rho {rho:g}",
+                "rho": rho,
                 "starts": n,
-                "D_omega_z": boot(dz),
-                "D_omega_planar": boot(dp),
-                "D_planar_same_starts": boot(dpl),
-                "nutation_deg_max": math.degrees(max(float(r["nutation"].max()) for r in rows)),
-                "nutation_deg_median_end": math.degrees(
-                    float(np.median([r["nutation"][-1] for r in rows]))
+                "omega_z": rates([r["omega_z"] for r in rows]),
+                "spin_l": rates([r["spin_l"] for r in rows]),
+                "planar_same_starts": rates(om[:n]),
+                "fraction_ever_tumbling": float(
+                    np.mean([r["energy_ratio"].min() < b / c for r in rows])
                 ),
+                "fraction_tumbling_at_end": float(
+                    np.mean([r["energy_ratio"][-1] < b / c for r in rows])
+                ),
+                "nutation_deg_median_end": deg(float(np.median([r["nutation"][-1] for r in rows]))),
+                "nutation_deg_max": deg(max(float(r["nutation"].max()) for r in rows)),
                 "energy_ratio_min": min(float(r["energy_ratio"].min()) for r in rows),
                 "B_over_C": b / c,
                 "obliquity_deg_start": obl,
-                "obliquity_deg_end_median": math.degrees(
+                "obliquity_deg_end_median": deg(
                     float(np.median([r["obliquity"][-1] for r in rows]))
                 ),
-                "obliquity_deg_end_range": [
-                    math.degrees(min(float(r["obliquity"].min()) for r in rows)),
-                    math.degrees(max(float(r["obliquity"].max()) for r in rows)),
+                "obliquity_deg_range": [
+                    deg(min(float(r["obliquity"].min()) for r in rows)),
+                    deg(max(float(r["obliquity"].max()) for r in rows)),
                 ],
+                "spin_l_min": min(float(r["spin_l"].min()) for r in rows),
                 "max_abs_quat_drift": max(float(np.abs(r["drift"]).max()) for r in rows),
             }
         )
@@ -127,45 +144,32 @@ def figure(out: Path, path: Path, orbits, planar_starts):
     import matplotlib.pyplot as plt
 
     res = summary(out, orbits, planar_starts)
-    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
-    pl = res[0]["D_omega_z"]
-    ax[0].axhspan(pl[1], pl[2], color="0.85", label=f"planar ({res[0]['starts']} starts)")
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
+    key = f"D_lag{LAG_FIG}"
+    pl = res[0]["omega"][key]
+    ax[0].axhspan(pl[1], pl[2], color="0.85", label=f"planar omega ({res[0]['starts']} starts)")
     for r in res[1:]:
-        obl = r["obliquity_deg_start"]
-        rho = float(r["case"].split("rho ")[1])
-        mk = "o" if rho == 0.6 else "s"
-        m, lo, hi = r["D_omega_z"]
-        ax[0].errorbar(
-            [obl],
-            [m],
-            yerr=[[m - lo], [hi - m]],
-            fmt=mk,
-            color="C0" if rho == 0.6 else "C1",
-            label=f"3D omega_z, rho={rho:g}" if obl == 30 else None,
-        )
-        m, lo, hi = r["D_planar_same_starts"]
-        ax[0].errorbar(
-            [obl + 1.0],
-            [m],
-            yerr=[[m - lo], [hi - m]],
-            fmt="x",
-            color="0.4",
-            label="planar, same starts" if obl == 30 and rho == 0.6 else None,
-        )
+        obl, rho = r["obliquity_deg_start"], r["rho"]
+        col = "C0" if rho == 0.6 else "C1"
+        for dx, var, mk in ((0.0, "omega_z", "o"), (1.5, "spin_l", "s")):
+            m, lo, hi = r[var][key]
+            lab = f"3D {var}, rho={rho:g}" if obl == 30 else None
+            ax[0].errorbar([obl + dx], [m], yerr=[[m - lo], [hi - m]], fmt=mk, color=col, label=lab)
+        m, lo, hi = r["planar_same_starts"][key]
+        lab = "planar, same starts" if obl == 30 and rho == 0.6 else None
+        ax[0].errorbar([obl - 1.5], [m], yerr=[[m - lo], [hi - m]], fmt="x", color="0.4", label=lab)
     ax[0].set_xlabel("initial obliquity (deg)")
-    ax[0].set_ylabel(f"<(omega_N - omega_0)^2>/N, N = {orbits} (n^2 per orbit)")
+    ax[0].set_ylabel(f"<(x[t+{LAG_FIG}] - x[t])^2>/{LAG_FIG} (n^2 per orbit)")
     ax[0].legend(fontsize=7)
     for obl, rho in CASES:
         rows = load_case(out, obl, rho)
         if rows:
-            ax[1].plot(
-                np.degrees(np.array([r["nutation"] for r in rows])).max(axis=0),
-                label=f"{obl:g} deg, rho={rho:g}",
-            )
-    ax[1].set_yscale("log")
+            nut = np.degrees(np.array([r["nutation"] for r in rows]))
+            ax[1].plot(np.median(nut, axis=0), label=f"{obl:g} deg, rho={rho:g}")
     ax[1].set_xlabel("orbit")
-    ax[1].set_ylabel("largest nutation over the ensemble (deg)")
+    ax[1].set_ylabel("median nutation (angle L to C axis), deg")
     ax[1].legend(fontsize=7)
+    fig.suptitle(f"3D spin in the chaotic sea, 300-700 n (e=0.9684, sigma=0.2), {orbits} orbits")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
 

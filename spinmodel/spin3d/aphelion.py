@@ -15,6 +15,7 @@ omega : planar rate d(theta)/dt, units of n (= wz in the planar limit).
 omega_x, omega_y, omega_z : body-frame rates, n.
 energy_ratio : L^2 / (2 T C); 1 for rotation about C, B/C at the separatrix, below B/C
     the body tumbles about its long axis (non-principal, long-axis mode).
+spin_l : |L| / C, units of n (|omega| in the planar limit; conserved between torques).
 In the planar limit (obliquity 0, w along C) theta and omega are the planar model's.
 """
 
@@ -55,6 +56,7 @@ _DERIVED = {
     "omega_y": ("n", "body-frame rate about the B axis"),
     "omega_z": ("n", "body-frame rate about the C axis"),
     "energy_ratio": ("1", "L^2 / (2 T C): 1 about C, B/C at the separatrix"),
+    "spin_l": ("n", "|L| / C, the spin angular momentum in units of C n"),
 }
 
 
@@ -100,6 +102,7 @@ def derived(x, sigma: float, rho: float, turns=None) -> dict[str, np.ndarray]:
         "omega_y": w[..., 1],
         "omega_z": w[..., 2],
         "energy_ratio": Lnorm**2 / (two_t * c),
+        "spin_l": Lnorm / c,
     }
 
 
