@@ -319,7 +319,7 @@ def _to_mean_dev(E, th, w, e, sig, sqe):
         dn = -(Cw * z).imag + 0.5 * ab * (z * z).real
         d = abs(dn - dw)
         dw = dn
-        if d <= 1e-17 * max(1.0, abs(w)):
+        if d <= 1e-16 * abs(dn):
             break
     Cw, Ct, ew, et, ab, r = _jet(E, w + dw, e, sig, sqe)
     dw = -(Cw * z).imag + 0.5 * ab * (z * z).real
@@ -342,20 +342,43 @@ def _from_mean_dev(E, tb, wb, e, sig, sqe):
     return c, (Cw * z).imag - 0.5 * ab * (z * z).real
 
 
+_PI_HI = float(np.float32(math.pi))
+_PI_LO = math.pi - _PI_HI
+
+
+@njit(cache=True, inline="always")
+def _two_prod(a, b):
+    """a b = p + err exactly (Dekker / Veltkamp splitting; no fused multiply-add needed)."""
+    p = a * b
+    c = 134217729.0 * a
+    ah = c - (c - a)
+    al = a - ah
+    c = 134217729.0 * b
+    bh = c - (c - b)
+    bl = b - bh
+    return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
+
+
 @njit(cache=True)
 def far_dev(E0, E1, th, w, e, sig, sqe):
     """Far-field arc E0 -> E1 (through aphelion, E0 = -pi or E1 = pi) as deviations.
 
     theta(E1) = theta + omega (t(E1) - t(E0)) + dtheta, omega(E1) = omega + domega, with
     (dtheta, domega) formed from the small terms only (no rounding of the ~omega t part),
-    so that their finite differences give the arc's Jacobian to ~1e-12.  The secular
-    drift int q a b dE is over the arc that lies in [E_c, pi] by symmetry.
+    so that their finite differences give the arc's Jacobian to ~1e-11.  The phase
+    omega dt at which the end point is transformed is formed exactly (two-product) and
+    reduced modulo pi, so that its rounding (~1e-12 rad at 5000 n) does not enter the
+    differences either.  The secular drift int q a b dE is over the arc that lies in
+    [E_c, pi] by symmetry.
     """
     dtb, dwb = _to_mean_dev(E0, th, w, e, sig, sqe)
     wb = w + dwb
     dt = (E1 - e * math.sin(E1)) - (E0 - e * math.sin(E0))
     ec = -E1 if E0 == -math.pi else E0
     s = _secular(ec, wb, e, sig, sqe)
-    tb1 = th + dtb + wb * dt - s
+    p, perr = _two_prod(w, dt)
+    k = math.floor(p / math.pi + 0.5)
+    pr = ((p - k * _PI_HI) - k * _PI_LO) + perr
+    tb1 = th + dtb + pr + dwb * dt - s
     c, dw1 = _from_mean_dev(E1, tb1, wb, e, sig, sqe)
     return dtb + dwb * dt - s + c, dwb + dw1
