@@ -318,6 +318,7 @@ def _trapped_cycles(
 ):
     """Which starts (n, 2) stay within the band around x_0 under Phi^k for ``cycles``."""
     k = orbit.period
+    L = pm.angle_period
     x0 = np.asarray(orbit.points[0])
     X = np.asarray(starts, dtype=float).copy()
     alive = np.ones(X.shape[0], dtype=bool)
@@ -326,9 +327,11 @@ def _trapped_cycles(
         Y = X[alive]
         for _ in range(k):
             Y = np.asarray(pm.advance(Y), dtype=float)
-            Y[:, 0] = np.mod(Y[:, 0], math.pi)
+        # Lifted offset from x_0 after removing the orbit's own winding: stays within
+        # (-L/2, L/2) for a start that librates about x_0, drifts for one that circulates.
+        Y[:, 0] -= orbit.winding * L
         X[alive] = Y
-        dth = np.abs(np.mod(X[:, 0] - x0[0] + math.pi / 2, math.pi) - math.pi / 2)
+        dth = np.abs(X[:, 0] - x0[0])
         ok = (np.abs(X[:, 1] - x0[1]) < omega_band) & (dth < theta_band)
         alive &= ok
         hist.append(X.copy())
@@ -337,10 +340,10 @@ def _trapped_cycles(
     return alive, np.stack(hist, axis=1)
 
 
-def _polygon_area(pts, centre) -> float:
+def _polygon_area(pts, centre, L: float) -> float:
     """Area enclosed by points of an invariant curve around ``centre`` (sorted by angle)."""
     d = np.asarray(pts, dtype=float) - np.asarray(centre, dtype=float)
-    d[:, 0] = np.mod(d[:, 0] + math.pi / 2, math.pi) - math.pi / 2
+    d[:, 0] = np.mod(d[:, 0] + L / 2, L) - L / 2
     ang = np.arctan2(d[:, 1], d[:, 0])
     o = np.argsort(ang)
     x, y = d[o, 0], d[o, 1]
@@ -354,18 +357,26 @@ def island_area(
     cycles: int = 1000,
     bisections: int = 8,
     omega_band: float | None = None,
-    theta_band: float = 0.45 * math.pi,
+    theta_band: float | None = None,
     backend: str = "fast",
 ) -> tuple[float, float]:
     """Area of one island around an elliptic periodic point, and its half-width in omega.
 
     Method: starts (theta_0, omega_0 + d) on the line through the elliptic point x_0 are
     iterated under Phi^k for ``cycles`` cycles; a start is inside the island when every
-    cycle stays within ``omega_band`` (default 0.25 n / k) and ``theta_band`` of x_0.
+    cycle stays within ``omega_band`` (default 0.25 n / k: half the spacing of the period-1
+    resonances over k) in the action and ``theta_band`` (default L/2, on the lifted angle
+    with the orbit's winding removed: the start must not circulate) in the angle of x_0.
     d is bisected (``bisections`` times, up and down separately) for the last trapped
     start; the area is that of the polygon through that start's ``cycles`` points sorted
     by angle around x_0 (the last invariant curve found, assumed star-shaped about x_0),
     in rad n. The chain has k such islands (same area, by area preservation).
+
+    Parameters
+    ----------
+    model : SpinModel or ReversibleMap
+    orbit : PeriodicOrbit
+        An elliptic orbit.
 
     Returns
     -------
@@ -382,6 +393,7 @@ def island_area(
     pm = model if isinstance(model, ReversibleMap) else spin_map(model, backend)
     k = orbit.period
     band = 0.25 / k if omega_band is None else float(omega_band)
+    theta_band = 0.5 * pm.angle_period if theta_band is None else float(theta_band)
     x0 = np.asarray(orbit.points[0])
     lo = np.zeros(2)
     hi = np.full(2, band)
@@ -399,7 +411,7 @@ def island_area(
     i = int(np.argmin(lo))
     if best[i] is None or lo[i] == 0.0:
         return 0.0, 0.0
-    return _polygon_area(best[i], x0), float(lo[i])
+    return _polygon_area(best[i], x0, pm.angle_period), float(lo[i])
 
 
 def refine_spin_orbit(

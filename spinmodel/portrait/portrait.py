@@ -1,0 +1,389 @@
+"""The exact phase portrait of a spin band: islands, the barrier above the sea, sea fraction.
+
+`portrait` assembles, for one body (e, sigma) and a band of aphelion spin:
+
+* the symmetric periodic orbits of periods 1..K with a point on theta = 0 or pi/2
+  (`islands.symmetric_orbits`), each with its stability, residue and, for elliptic ones,
+  the area of its island (`islands.island_area`);
+* the barrier: the lowest half-integer band of spin above ``barrier_min`` in which a
+  noble rotational invariant circle passes Greene's residue test (`islands.band_circles`),
+  found by bisection over bands (assumes that circles, once they exist, exist in every
+  higher band: the update amplitude falls monotonically with spin);
+* the chaotic fraction of each spin line from P2's MEGNO chaos map
+  (`spinmodel.portrait.chaos.chaos_map`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+
+from ..errors import ParameterError, check_count, check_real
+from ..model import SpinModel
+from ..provenance import provenance
+from . import islands as I
+from .periodic import PeriodicOrbit
+
+__all__ = ["Barrier", "find_barrier", "island_table", "portrait"]
+
+
+@dataclass(frozen=True)
+class Barrier:
+    """The lower edge of the invariant circles bounding the sea from above.
+
+    Attributes
+    ----------
+    omega : float
+        Midpoint of [omega_low, omega_high], units of n.
+    err : float
+        Half-width of that interval, units of n.
+    omega_low : float
+        Highest aphelion spin reached by the orbits of the highest band whose noble
+        circles are all broken (or not decided), n.
+    omega_high : float
+        Lowest aphelion spin on the longest orbit approximating the lowest noble circle
+        that exists, n.
+    bands : tuple of islands.BandTest
+        Every band tested, in the order tested.
+    """
+
+    omega: float
+    err: float
+    omega_low: float
+    omega_high: float
+    bands: tuple
+
+
+def find_barrier(
+    model: SpinModel,
+    omega_min: float,
+    omega_max: float,
+    *,
+    qmax: int = 13,
+    progress: Callable[[str], None] | None = None,
+) -> Barrier:
+    """Bisect the half-integer bands in [omega_min, omega_max] for the lowest circle.
+
+    Parameters
+    ----------
+    model : SpinModel
+    omega_min, omega_max : float
+        Spin (n) where the sea is chaotic (no circle) and where circles exist; both ends
+        are tested and must disagree.
+    qmax : int
+        Largest period of the convergent orbits in Greene's test.
+    progress : callable, optional
+        Called with a one-line description of each band tested.
+
+    Raises
+    ------
+    ParameterError
+        The band at omega_min has a circle, or the band at omega_max has none.
+    """
+    lo = int(math.floor(2 * check_real("omega_min", omega_min)))
+    hi = int(math.floor(2 * check_real("omega_max", omega_max)))
+    if hi <= lo:
+        raise ParameterError(f"omega_max={omega_max} is not above omega_min={omega_min}")
+    pm = I.spin_map(model, jacobian="fd")
+    tested = {}
+
+    def test(m):
+        if m not in tested:
+            bt = I.band_circles(pm, m, qmax=qmax)
+            tested[m] = bt
+            if progress is not None:
+                progress(
+                    f"band {m / 2:g}-{(m + 1) / 2:g} n: "
+                    + "; ".join(
+                        f"nu={t.nu:.4f} {t.verdict} (R={', '.join(f'{r:+.3f}' for r in t.residue)})"
+                        for t in bt.tests
+                    )
+                )
+        return tested[m].exists
+
+    if test(lo):
+        raise ParameterError(
+            f"a noble circle exists already in the band at omega_min="
+            f"{omega_min} n; accepted: an omega_min inside the chaotic sea"
+        )
+    if not test(hi):
+        raise ParameterError(
+            f"no noble circle passes Greene's test in the band at omega_max="
+            f"{omega_max} n; accepted: an omega_max above the barrier"
+        )
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if test(mid):
+            hi = mid
+        else:
+            lo = mid
+    top = tested[hi]
+    lows = [top.omega_range(t)[0] for t in top.tests if t.verdict == "exists"]
+    w_high = float(min(lows))
+    below = tested[lo]
+    highs = [below.omega_range(t)[1] for t in below.tests]
+    highs = [h for h in highs if np.isfinite(h)]
+    w_low = float(max(highs)) if highs else lo / 2
+    return Barrier(
+        omega=0.5 * (w_low + w_high),
+        err=0.5 * (w_high - w_low),
+        omega_low=w_low,
+        omega_high=w_high,
+        bands=tuple(tested[m] for m in sorted(tested)),
+    )
+
+
+def island_table(
+    model: SpinModel,
+    omega_min: float,
+    omega_max: float,
+    max_period: int,
+    *,
+    area: bool = True,
+    area_cycles: int = 300,
+    area_bisections: int = 6,
+    progress: Callable[[int], None] | None = None,
+) -> list[tuple]:
+    """Symmetric periodic orbits of periods 1..max_period and the areas of their islands.
+
+    Returns
+    -------
+    list of (PeriodicOrbit, area)
+        ``area`` is the area of one island of an elliptic orbit (rad n; see
+        `islands.island_area`), NaN for hyperbolic orbits or with ``area=False``.
+    """
+    max_period = check_count("max_period", max_period, minimum=1)
+    pm = I.spin_map(model, jacobian="fd")
+    out: list[tuple[PeriodicOrbit, float]] = []
+    for k in range(1, max_period + 1):
+        for o in I.symmetric_orbits(pm, omega_min, omega_max, k):
+            a = math.nan
+            if area and o.stability.kind == "elliptic":
+                a = I.island_area(pm, o, cycles=area_cycles, bisections=area_bisections)[0]
+            out.append((o, a))
+            if progress is not None:
+                progress(1)
+    return out
+
+
+def _sea_fraction(model, omega_min, omega_max, n_omega, n_theta, orbits, executor, progress):
+    from .chaos import chaos_map
+
+    ds = chaos_map(
+        model.e,
+        model.sigma,
+        omega_min,
+        omega_max,
+        n_omega,
+        n_theta,
+        orbits,
+        executor=executor,
+        progress=progress,
+    )
+    return ds["sea_fraction"], ds.attrs.get("indicator", "MEGNO")
+
+
+def portrait(
+    e: float,
+    sigma: float,
+    omega_min: float = 960.0,
+    omega_max: float = 970.0,
+    max_period: int = 2,
+    *,
+    barrier_min: float | None = None,
+    barrier_max: float | None = None,
+    barrier_qmax: int = 13,
+    area: bool = True,
+    area_cycles: int = 300,
+    sea_omega: int = 21,
+    sea_theta: int = 12,
+    sea_orbits: int = 300,
+    executor=None,
+    body: str | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> xr.Dataset:
+    """The exact phase portrait of one spin band as a Dataset.
+
+    Parameters
+    ----------
+    e, sigma : float
+        Eccentricity and triaxiality.
+    omega_min, omega_max : float
+        Band of the island table and of the sea fraction, units of n.
+    max_period : int
+        Periods 1..max_period of the island table.
+    barrier_min, barrier_max : float, optional
+        Spin bracket (n) for the barrier search (see `find_barrier`); without both the
+        barrier is not searched and ``omega_barrier`` is NaN.
+    barrier_qmax : int
+        Largest convergent period in Greene's test.
+    area, area_cycles : bool, int
+        Island areas, and the cycles each trial start must stay trapped.
+    sea_omega, sea_theta, sea_orbits : int
+        Chaos-map grid lines in omega, cells per line in theta and MEGNO horizon (orbits).
+    executor : spinmodel.executor.Executor, optional
+        For the chaos map.
+    progress : callable, optional
+        Called with one-line descriptions of the stages.
+
+    Returns
+    -------
+    xarray.Dataset
+        Scalars ``omega_barrier`` and ``omega_barrier_err`` (n); over ``island``:
+        ``period``, ``theta``, ``omega``, ``stability``, ``residue``, ``trace``,
+        ``half_turns``, ``rotation_number`` and ``area``; ``sea_fraction`` over the
+        coordinate ``omega_line`` (n; not ``omega``, which names the islands' spins).
+    """
+    model = SpinModel(e, sigma)
+    omega_min = check_real("omega_min", omega_min)
+    omega_max = check_real("omega_max", omega_max)
+    if omega_max <= omega_min:
+        raise ParameterError(
+            f"omega_max={omega_max} is not above omega_min={omega_min}; "
+            "accepted: omega_min < omega_max"
+        )
+    max_period = check_count("max_period", max_period, minimum=1)
+    if max_period > 12:
+        raise ParameterError(f"max_period={max_period} is out of range; accepted: 1..12")
+    say = progress or (lambda s: None)
+    say(f"periodic orbits of periods 1..{max_period} in {omega_min:g}..{omega_max:g} n")
+    table = island_table(
+        model, omega_min, omega_max, max_period, area=area, area_cycles=area_cycles
+    )
+    if barrier_min is not None and barrier_max is not None:
+        say(f"barrier: Greene's test of noble circles in {barrier_min:g}..{barrier_max:g} n")
+        bar = find_barrier(model, barrier_min, barrier_max, qmax=barrier_qmax, progress=say)
+        wb, wb_err, tested = bar.omega, bar.err, len(bar.bands)
+    else:
+        wb, wb_err, tested = math.nan, math.nan, 0
+    say(f"sea fraction: MEGNO chaos map {sea_omega} x {sea_theta}, {sea_orbits} orbits")
+    sea, indicator = _sea_fraction(
+        model, omega_min, omega_max, sea_omega, sea_theta, sea_orbits, executor, None
+    )
+    n = len(table)
+
+    def col(fn, dtype=float):
+        return np.array([fn(o, a) for o, a in table], dtype=dtype).reshape(n)
+
+    ds = xr.Dataset(
+        {
+            "omega_barrier": (
+                (),
+                wb,
+                {
+                    "units": "n",
+                    "long_name": "lower edge of the invariant circles bounding the "
+                    "chaotic sea from above (Greene's residue test)",
+                },
+            ),
+            "omega_barrier_err": (
+                (),
+                wb_err,
+                {
+                    "units": "n",
+                    "long_name": "uncertainty of omega_barrier (half the gap "
+                    "between the highest broken and the lowest "
+                    "existing circle tested)",
+                },
+            ),
+            "period": (
+                "island",
+                col(lambda o, a: o.period, np.int64),
+                {"units": "orbit", "long_name": "period k of the orbit"},
+            ),
+            "half_turns": (
+                "island",
+                col(lambda o, a: o.winding, np.int64),
+                {"units": "1", "long_name": "half-turns m per period"},
+            ),
+            "theta": (
+                "island",
+                col(lambda o, a: o.points[0][0]),
+                {
+                    "units": "rad",
+                    "long_name": "aphelion angle of the point on a symmetry line (mod pi)",
+                },
+            ),
+            "omega": (
+                "island",
+                col(lambda o, a: o.points[0][1]),
+                {"units": "n", "long_name": "aphelion spin of that point"},
+            ),
+            "stability": (
+                "island",
+                np.array(
+                    [
+                        ("elliptic" if o.stability.kind == "elliptic" else "hyperbolic")
+                        for o, _ in table
+                    ],
+                    dtype=object,
+                ).reshape(n),
+                {
+                    "long_name": "linear stability (elliptic / hyperbolic; "
+                    "reflection hyperbolic counts as hyperbolic)"
+                },
+            ),
+            "residue": (
+                "island",
+                col(lambda o, a: o.residue),
+                {"units": "1", "long_name": "Greene residue (2 - trace M)/4"},
+            ),
+            "trace": (
+                "island",
+                col(lambda o, a: o.stability.trace),
+                {"units": "1", "long_name": "trace of the monodromy matrix"},
+            ),
+            "rotation_number": (
+                "island",
+                col(lambda o, a: o.rotation_number),
+                {
+                    "units": "1",
+                    "long_name": "m/k: half-turns per orbit, lim (theta_k - theta_0)/(k pi)",
+                },
+            ),
+            "area": (
+                "island",
+                col(lambda o, a: a),
+                {
+                    "units": "rad n",
+                    "long_name": "area of one island of the chain "
+                    "(last invariant curve found; NaN for hyperbolic orbits)",
+                },
+            ),
+            "sea_fraction": (
+                "omega_line",
+                np.asarray(sea.values, dtype=float),
+                {"units": "1", "long_name": f"chaotic fraction of the theta line ({indicator})"},
+            ),
+        },
+        coords={
+            "island": ("island", np.arange(n), {"long_name": "periodic orbit index"}),
+            "omega_line": (
+                "omega_line",
+                np.asarray(sea["omega"].values, dtype=float),
+                {"units": "n", "long_name": "aphelion spin of the chaos-map line"},
+            ),
+        },
+        attrs=provenance(
+            kind="portrait",
+            body=body,
+            e=model.e,
+            sigma=model.sigma,
+            omega_min=omega_min,
+            omega_max=omega_max,
+            max_period=max_period,
+            barrier_min=math.nan if barrier_min is None else barrier_min,
+            barrier_max=math.nan if barrier_max is None else barrier_max,
+            barrier_qmax=barrier_qmax,
+            bands_tested=tested,
+            area_cycles=area_cycles,
+            sea_grid=f"{sea_omega}x{sea_theta}",
+            sea_orbits=sea_orbits,
+            integrator="fast tol=1e-12",
+        ),
+    )
+    return ds
