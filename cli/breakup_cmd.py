@@ -132,7 +132,7 @@ def breakup_cmd(sigmas, e_count, walks, max_orbits, workers, output, overwrite, 
         v = breakup.verdict(body, s)
         click.echo(v.summary())
         t_yr = lo_yr = hi_yr = math.nan
-        if v.possible and -v.barrier.omega_lower < v.omega_fission:
+        if v.possible:
             dt = breakup.diffusion_time(body.e, s, v.omega_fission, barrier=v.barrier)
             t_yr = body.years(dt.mean)
             sd = body.years(dt.std)

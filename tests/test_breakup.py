@@ -99,6 +99,13 @@ def test_diffusion_first_passage_closed_form_and_eigenmodes():
     assert math.sqrt(second - s2.mean**2) == pytest.approx(t2.std, rel=5e-3)
     assert s2.survival(0.0)[0] == pytest.approx(1.0, abs=1e-6)
     assert 0 < s2.quantile(0.5) < s2.mean
+    # fission counts |omega|: both ends absorbing, Brownian motion from the centre of (-L, L)
+    wb = np.linspace(-40, 40, 81)
+    tb = diffusion_time_from_stats(
+        wb, np.full(81, 4.0), 0 * wb, 0.0, 40.0, -40.0, lower_absorbing=True
+    )
+    assert tb.mean == pytest.approx(40**2 / 4.0, rel=1e-6)
+    assert tb.std == pytest.approx(math.sqrt(2 / 3) * 40**2 / 4.0, rel=1e-4)
 
 
 def test_walk_times_count_retrograde_fission():

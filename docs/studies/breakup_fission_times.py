@@ -1,6 +1,7 @@
 """Time to fission from exact walks against the Fokker-Planck diffusion, two orbits.
 
-Run: python docs/studies/breakup_fission_times.py [OUT_DIR]   (default /work/runs/breakup)
+Run: python docs/studies/breakup_fission_times.py [OUT_DIR [CASE ...]]
+(default /work/runs/breakup, all cases)
 Each case writes OUT_DIR/fission_<name>.json (skipped when present: resumable) and prints:
 the barrier, the Fokker-Planck mean (Hamiltonian form and measured drift), its quantiles,
 and the walk mean (bootstrap 95 % CI) and quartiles (order-statistic 95 % CIs).
@@ -19,8 +20,8 @@ from spinmodel.breakup.fission import diffusion_survival, diffusion_time_from_st
 
 CASES = {
     # name: (e, sigma, omega_f as a fraction of the barrier, chains, orbit cap)
-    "e0.9_s0.4": (0.9, 0.4, 0.4, 128, 400_000),
-    "e0.95_s0.2": (0.95, 0.2, 0.5, 128, 400_000),
+    "e0.9_s0.4": (0.9, 0.4, 0.4, 96, 5_000),
+    "e0.95_s0.2": (0.95, 0.2, 0.5, 96, 5_000),
 }
 
 
@@ -51,9 +52,20 @@ def run_case(name, e, sigma, frac, chains, cap, out: Path) -> dict:
         "walk_censored": wt.censored,
         "walk_cap": cap,
     }
+    # survival P(T > t): walks (Wilson 95 % interval) against the diffusion
+    res["survival"] = []
+    for tt in (30.0, 100.0, 300.0, 1000.0, float(cap)):
+        k = int(np.sum(t > tt))
+        n = t.size
+        ph = k / n
+        z = 1.96
+        den = 1 + z * z / n
+        mid = (ph + z * z / (2 * n)) / den
+        half = z * np.sqrt(ph * (1 - ph) / n + z * z / (4 * n * n)) / den
+        res["survival"].append([tt, ph, mid - half, mid + half, float(surv.survival(tt)[0])])
     if not wt.censored:
         res["walk_mean_ci"] = list(wt.mean_ci())
-        res["walk_median_ci"] = list(wt.median_ci())
+    if np.mean(np.isfinite(t)) > 0.75:
         srt = np.sort(t)
         res["walk_quartiles"] = [float(np.quantile(srt, q)) for q in (0.25, 0.5, 0.75)]
         # distribution-free 95 % intervals of the quartiles from binomial order statistics
@@ -73,7 +85,10 @@ def run_case(name, e, sigma, frac, chains, cap, out: Path) -> dict:
 def main() -> None:
     out = Path(sys.argv[1] if len(sys.argv) > 1 else "/work/runs/breakup")
     out.mkdir(parents=True, exist_ok=True)
+    only = sys.argv[2:] or list(CASES)
     for name, (e, s, frac, chains, cap) in CASES.items():
+        if name not in only:
+            continue
         r = run_case(name, e, s, frac, chains, cap, out)
         print(
             f"{name}: barrier {r['omega_upper']:.2f} n (lower {r['omega_lower']:.2f}), "
@@ -84,12 +99,18 @@ def main() -> None:
             f"{r['fp_mean_measured_drift']:.4g}), sd {r['fp_std']:.4g}, quartiles "
             + ", ".join(f"{v:.4g}" for v in r["fp_quartiles"])
         )
-        if r["walk_censored"]:
-            print(f"  walks: {r['walk_censored']} censored at {r['walk_cap']}")
-        else:
+        print(
+            f"  walks: {r['walk_censored']} of {len(r['walk_times'])} censored at "
+            f"{r['walk_cap']} orbits"
+        )
+        for tt, ph, lo, hi, pf in r["survival"]:
+            print(f"  P(T > {tt:g}): walks {ph:.3f} [{lo:.3f}, {hi:.3f}], diffusion {pf:.3f}")
+        if "walk_mean_ci" in r:
             m, lo, hi = r["walk_mean_ci"]
+            print(f"  walk mean {m:.4g} [{lo:.4g}, {hi:.4g}]")
+        if "walk_quartiles" in r:
             print(
-                f"  walks ({len(r['walk_times'])}): mean {m:.4g} [{lo:.4g}, {hi:.4g}], "
+                f"  walks ({len(r['walk_times'])}): "
                 "quartiles "
                 + ", ".join(
                     f"{v:.4g} [{a:.4g}, {b:.4g}]"

@@ -66,17 +66,18 @@ def fission_time_years(
     r = chunk_result
     if wf > max(r["omega_upper"], -r["omega_lower"]) or wf <= omega0:
         return math.nan, math.nan
-    if -r["omega_lower"] >= wf:
-        return math.nan, math.nan  # both edges absorbing: not tabulated here
+    both = -r["omega_lower"] >= wf  # fission counts |omega|: both ends absorb
+    lower = -wf if both else r["omega_lower"]
     dt = diffusion_time_from_stats(
         r["omega"],
         r["msq"],
         r["mean"],
         omega0,
         wf,
-        r["omega_lower"],
+        lower,
         k_eff=r["k_eff"],
         n_fine=2001,
+        lower_absorbing=both,
     )
     period_yr = 2 * math.pi / n / (86400.0 * 365.25)
     return dt.mean * period_yr, dt.k_eff_min

@@ -73,11 +73,14 @@ def diffusion_time_from_stats(
     lower: float,
     k_eff=None,
     n_fine: int = 4001,
+    lower_absorbing: bool = False,
 ) -> DiffusionTime:
     """First-passage moments from tabulated kick statistics (see the module notes).
 
     ``omega`` must cover [lower, omega_fission]; log D and mu are interpolated linearly
-    onto ``n_fine`` points.
+    onto ``n_fine`` points. With ``lower_absorbing`` the lower end absorbs too (fission
+    counts |omega|: used when the retrograde barrier lies beyond -omega_fission, with
+    ``lower = -omega_fission``); the measured-drift variant is then not computed (NaN).
     """
     w = np.asarray(omega, dtype=float)
     if not (w[0] <= lower + 1e-9 * abs(lower) and w[-1] >= omega_fission * (1 - 1e-12)):
@@ -93,6 +96,31 @@ def diffusion_time_from_stats(
     y = np.linspace(lower, omega_fission, n_fine)
     d = np.exp(np.interp(y, w, np.log(np.maximum(msq, 1e-300))))
     mu = np.interp(y, w, mean_kick)
+    if lower_absorbing:
+        inv = 1.0 / d
+        c_int = _cumtrapz(inv, y)
+        z_int = _cumtrapz(y * inv, y)
+        c = z_int[-1] / c_int[-1]
+        t1 = 2.0 * (c * c_int - z_int)  # T1(y) = int_a^y 2 (c - z) / D dz
+        cc = _cumtrapz(t1, y)
+        k2 = _cumtrapz(cc * inv, y)[-1] / c_int[-1]
+        t2 = 4.0 * (k2 * c_int - _cumtrapz(cc * inv, y))
+        m1 = float(np.interp(omega0, y, t1))
+        m2 = float(np.interp(omega0, y, t2))
+        kmin = math.nan
+        if k_eff is not None:
+            sel = (w >= lower) & (w <= omega_fission)
+            kmin = float(np.min(np.asarray(k_eff)[sel])) if sel.any() else math.nan
+        return DiffusionTime(
+            mean=m1,
+            std=math.sqrt(max(m2 - m1 * m1, 0.0)),
+            mean_drift=math.nan,
+            omega0=float(omega0),
+            omega_fission=float(omega_fission),
+            lower=float(lower),
+            k_eff_min=kmin,
+            grid_points=int(w.size),
+        )
     # T1(y) = int_y^b 2 (z - a) / D dz
     g1 = 2.0 * (y - lower) / d
     c1 = _cumtrapz(g1, y)
@@ -161,16 +189,21 @@ def diffusion_time(
             f"omega_fission={omega_fission:.6g} n lies above the sea's barrier "
             f"{br.omega_upper:.6g} n: the sea never reaches it"
         )
-    lower = br.omega_lower
-    if -lower >= omega_fission:
-        raise ParameterError(
-            "the retrograde barrier lies beyond the fission spin; accepted: "
-            "a lower wall above -omega_fission"
-        )
+    # fission counts |omega|: where the retrograde barrier lies beyond -omega_fission, the
+    # lower end absorbs too
+    both = -br.omega_lower >= omega_fission
+    lower = -omega_fission if both else br.omega_lower
     grid = np.linspace(lower, omega_fission, n_grid)
     ks = kick_statistics(e, sigma, grid, n_theta=n_theta, tol=tol)
     return diffusion_time_from_stats(
-        grid, ks.msq, ks.mean, omega0, omega_fission, lower, k_eff=ks.k_eff
+        grid,
+        ks.msq,
+        ks.mean,
+        omega0,
+        omega_fission,
+        lower,
+        k_eff=ks.k_eff,
+        lower_absorbing=both,
     )
 
 
