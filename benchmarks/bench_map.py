@@ -461,21 +461,38 @@ def bench_jacobian(args):
 
 
 def bench_walk(args):
+    """`spinmodel walk --method exact`: a short warm-up run (compiles or loads the kernels),
+    then the timed run; plus fast.iterate on one chain at 20, 200 and 1000 n."""
     n = args.walk_orbits
-    cmd = ["spinmodel", "walk", "--method", "exact", "--chains", "2", "--orbits", str(n)]
-    cmd += ["--workers", "1"]
+    base = ["spinmodel", "walk", "--method", "exact", "--chains", "2", "--workers", "1"]
     with tempfile.TemporaryDirectory() as tmp:
-        out = os.path.join(tmp, "walk.nc")
+        subprocess.run(
+            [*base, "--orbits", "200", "--output", os.path.join(tmp, "w0.nc")],
+            capture_output=True,
+            text=True,
+            cwd=tmp,
+        )
         t0 = time.perf_counter()
-        res = subprocess.run([*cmd, "--output", out], capture_output=True, text=True, cwd=tmp)
+        res = subprocess.run(
+            [*base, "--orbits", str(n), "--output", os.path.join(tmp, "w.nc")],
+            capture_output=True,
+            text=True,
+            cwd=tmp,
+        )
         dt = time.perf_counter() - t0
-    print(f"\n`spinmodel walk --method exact --chains 2 --orbits {n} --workers 1`: {dt:.1f} s")
+    print(f"\n`{' '.join(base)} --orbits {n}` (after a 200-orbit warm-up run): {dt:.1f} s")
     if res.returncode != 0:
         print("  failed:", res.stderr.strip()[-400:])
-        return
-    print(f"  {2 * n / dt:.0f} orbits/s (upper bound of the orbits done: chains may stop early;")
-    print("  includes start-up and compilation of the walk kernels)")
-    print("  " + "\n  ".join(res.stdout.strip().splitlines()[-6:]))
+    else:
+        print(f"  {2 * n / dt:.0f} orbits/s (2 x {n} orbits if no chain stops early; includes")
+        print("  process start-up)")
+    fast.iterate(0.7, 200.0, E, SIGMA, 2)
+    for omega in (20.0, 200.0, 1000.0):
+        k = 2000
+        t0 = time.perf_counter()
+        fast.iterate(0.7, omega, E, SIGMA, k)
+        dt = time.perf_counter() - t0
+        print(f"  fast.iterate, one chain from {omega:.0f} n, {k} orbits: {k / dt:.0f} orbits/s")
 
 
 def main(argv=None):
