@@ -13,6 +13,7 @@ nav:
   - Method: method.md
   - Architecture: architecture.md
   - Resonances: resonance.md
+  - Break-up: breakup.md
   - Phase portrait: portrait.md
   - Validation: validation.md
   - CLI reference: cli.md

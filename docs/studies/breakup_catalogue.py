@@ -1,6 +1,6 @@
 """Verdict and time scale for every catalogue body at sigma 0.2 and 0.4 (issue 14).
 
-Run: python docs/studies/breakup_catalogue.py > catalogue.txt
+Run: python docs/studies/breakup_catalogue.py [NAME ...] > catalogue.txt
 For each body: the sea's barrier omega_b+ (exact map, K_eff = 0.9716), the fission spin
 (3 h), the verdict, q_max at the body's e, and where break-up is possible the
 Fokker-Planck mean time to fission from omega = 0 (orbits and years, with 1 sd).
@@ -11,8 +11,8 @@ from __future__ import annotations
 from spinmodel import bodies, breakup
 
 
-def main() -> None:
-    for name in bodies.names():
+def main(only: list[str] | None = None) -> None:
+    for name in only or bodies.names():
         body = bodies.get(name)
         for sigma in (0.2, 0.4):
             v = breakup.verdict(body, sigma)
@@ -37,4 +37,6 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    import sys
+
+    main(sys.argv[1:] or None)
