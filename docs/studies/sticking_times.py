@@ -9,8 +9,9 @@ symplectic store is given, the symplectic surrogate; the capture detector is off
 authors' detector is then replayed on each history (band 2 n around a tracker that follows
 omega by 1e-4 rad/day per orbit): every quiet stretch is a sticking episode. Writes
 OUT_DIR/walk_METHOD.nc (the histories), OUT_DIR/episodes.nc and prints, per map, the number
-of episodes longer than 1e3, 1e4 and 1e5 orbits and the longest; a stretch still running at
-the end of the run is marked as censored.
+of episodes longer than 1e3, 3e3, 1e4 and 1e5 orbits, the longest episode that ended, and
+the chains held for the whole run (a stretch from orbit 0 still running at the end); a
+stretch still running at the end of the run is marked as censored.
 """
 
 import sys
@@ -115,12 +116,17 @@ if __name__ == "__main__":
         attrs={"width": WIDTH, "delta": DELTA, "chains": chains, "orbits": orbits, "seed": 5,
                "starts": "uniform 955..1000 n"})
     ep.to_netcdf(out / "episodes.nc")
-    print(f"{'map':<12}{'> 1e3':>8}{'> 1e4':>8}{'> 1e5':>8}{'longest':>10}  censored (spin)")
+    print(f"{'map':<12}{'> 1e3':>8}{'> 3e3':>8}{'> 1e4':>8}{'> 1e5':>8}{'longest ended':>15}"
+          f"{'held':>6}  censored (spin)")
     for method in maps:
         sel = ep.method.values == method
         L = ep.length.values[sel]
-        cens = ep.censored.values[sel] & (L > 1000)
+        cens_all = ep.censored.values[sel]
+        ended = L[~cens_all]
+        # held for the whole run: a censored stretch that began at orbit 0
+        held = int((cens_all & (ep.start.values[sel] == 0)).sum())
+        cens = cens_all & (L > 1000)
         cs = ", ".join(f"{w:.1f} n ({int(n)})" for w, n in
                        zip(ep.omega_mean.values[sel][cens], L[cens], strict=True))
-        print(f"{method:<12}{(L > 1e3).sum():8d}{(L > 1e4).sum():8d}{(L > 1e5).sum():8d}"
-              f"{L.max():10d}  {cs}")
+        print(f"{method:<12}{(L > 1e3).sum():8d}{(L > 3e3).sum():8d}{(L > 1e4).sum():8d}"
+              f"{(L > 1e5).sum():8d}{(ended.max() if ended.size else 0):15d}{held:6d}  {cs}")
