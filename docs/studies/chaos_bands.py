@@ -1,0 +1,72 @@
+"""Sea fraction by spin band, sea edges and the uniform-measure prediction from a chaos map.
+
+    python docs/studies/chaos_bands.py CHAOS.nc BARRIER BARRIER_ERR [LOWER LOWER_ERR]
+
+CHAOS.nc from docs/studies/chaos_map_run.py; BARRIER and BARRIER_ERR the upper edge of the
+sea (n).  Prints, per band, the mean sea fraction of its lines at MEGNO thresholds 3, 5 and
+10 and the regular (non-chaotic) area (1 - fraction) pi domega in rad n; the lines where
+the sea fraction first reaches 0 below and above 500 n; then the predicted stationary
+quantiles for the sea between LOWER (default: the lower zero line) and BARRIER, and for its
+prograde part between 0 n and BARRIER.
+"""
+
+import sys
+
+import numpy as np
+import xarray as xr
+
+from spinmodel.portrait.chaos import sea_fraction
+from spinmodel.portrait.measure import predict, sea_edges
+
+BANDS = (
+    -500,
+    -400,
+    -300,
+    -200,
+    -100,
+    0,
+    100,
+    300,
+    500,
+    700,
+    900,
+    1000,
+    1050,
+    1100,
+    1150,
+    1200,
+    1300,
+)
+
+if __name__ == "__main__":
+    ds = xr.open_dataset(sys.argv[1])
+    barrier, berr = float(sys.argv[2]), float(sys.argv[3])
+    w = ds.omega.values
+    dw = float(np.diff(w).mean())
+    print(
+        f"{sys.argv[1]}: {w.size} lines {w[0]:g}..{w[-1]:g} n (step {dw:.3f} n), "
+        f"{ds.sizes['theta']} theta cells, {ds.attrs['orbits']} orbits, "
+        f"threshold {ds.attrs['megno_threshold']}, sigma {ds.attrs['sigma']}"
+    )
+    fr = {t: sea_fraction(ds.megno.values, t) for t in (3.0, 5.0, 10.0)}
+    print(
+        f"{'band (n)':>14} {'lines':>5} {'f(3)':>6} {'f(5)':>6} {'f(10)':>6} "
+        f"{'regular area (rad n)':>21}"
+    )
+    for a, b in zip(BANDS[:-1], BANDS[1:], strict=True):
+        sel = (w >= a) & (w < b)
+        if not sel.any():
+            continue
+        f = {t: float(np.nanmean(v[sel])) for t, v in fr.items()}
+        area = (1 - f[5.0]) * np.pi * (b - a)
+        print(
+            f"{a:6d}..{b:6d} {sel.sum():5d} {f[3.0]:6.3f} {f[5.0]:6.3f} {f[10.0]:6.3f} {area:21.1f}"
+        )
+    lo_edge, hi_edge = sea_edges(ds, 500.0)
+    print(f"first line with no chaotic cell below 500 n: {lo_edge:.2f} n; above: {hi_edge:.2f} n")
+    lower = float(sys.argv[4]) if len(sys.argv) > 4 else lo_edge
+    lerr = float(sys.argv[5]) if len(sys.argv) > 5 else dw
+    for name, lo, le in (("whole sea", lower, lerr), ("prograde part", 0.0, 0.0)):
+        p = predict(ds, lo, barrier, omega_low_err=le, omega_high_err=berr)
+        print(f"\nuniform measure on the {name}, {lo:g} (+-{le:g}) .. {barrier:g} (+-{berr:g}) n:")
+        print(p.table())
