@@ -5,7 +5,9 @@
 
 CHAOS.nc is a chaos map (docs/studies/chaos_map_run.py); OMEGA_LOW and OMEGA_HIGH the
 sea's lower edge and upper barrier (n); BURN_IN the orbits dropped at the start of every
-chain.  Each WALK.nc is a `spinmodel walk` output with records (``--record-every``).
+chain, or BURN_IN:UNTIL to use only the records from BURN_IN to UNTIL orbits (to compare
+ensembles of different lengths over the same horizon).  Each WALK.nc is a `spinmodel
+walk` output with records (``--record-every``).
 
 Prints, per walk: chains, orbits used after burn-in, pooled 5/25/50/75/95 % quantiles of
 the recorded aphelion spin with 95 % intervals from resampling whole chains and from a
@@ -43,10 +45,12 @@ def autocorrelation_time(x: np.ndarray, max_lag: int) -> float:
     return float(tau)
 
 
-def analyse(path: str, burn_in: int) -> dict:
+def analyse(path: str, burn_in: int, until: int | None = None) -> dict:
     ds = xr.open_dataset(path)
     every = int(ds.attrs["record_every"])
     rec = ds.omega.values
+    if until is not None:
+        rec = rec[:, : until // every + 1]
     k0 = burn_in // every + 1
     # thin to at most ~2000 records per chain (every >= 1 orbit): the spin's correlation
     # time is far longer than the thinned spacing, so no information is lost
@@ -56,7 +60,7 @@ def analyse(path: str, burn_in: int) -> dict:
     keep = np.isfinite(x).sum(axis=1) > 0
     x = x[keep]
     block = max(1, BLOCK_ORBITS // every)
-    st = sample_statistics(x, PROBS, block=block, n_boot=400)
+    st = sample_statistics(x, PROBS, block=block, n_boot=200)
     tau = autocorrelation_time(x, x.shape[1] // 2)
     stopped = int((ds.stop_reason.values != 0).sum())
     return {
@@ -73,13 +77,16 @@ def analyse(path: str, burn_in: int) -> dict:
 
 def main(argv):
     chaos = xr.open_dataset(argv[0])
-    lo, hi, burn = float(argv[1]), float(argv[2]), int(float(argv[3]))
+    lo, hi = float(argv[1]), float(argv[2])
+    burn_s, _, until_s = argv[3].partition(":")
+    burn = int(float(burn_s))
+    until = int(float(until_s)) if until_s else None
     print(
-        f"burn-in {burn} orbits; quantiles {PROBS}; 95 % CI: chains | blocks "
-        f"of {BLOCK_ORBITS} orbits"
+        f"burn-in {burn} orbits, records up to {until or 'the end'}; quantiles {PROBS}; "
+        f"95 % CI: chains | blocks of {BLOCK_ORBITS} orbits"
     )
     for path in argv[4:]:
-        r = analyse(path, burn)
+        r = analyse(path, burn, until)
         st = r["st"]
         print(
             f"\n{path}: {r['name']}, {r['chains']} chains, {r['orbits']:.3g} orbits after "
