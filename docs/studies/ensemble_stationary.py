@@ -59,7 +59,7 @@ def analyse(path: str, burn_in: int, until: int | None = None) -> dict:
     every *= thin
     keep = np.isfinite(x).sum(axis=1) > 0
     x = x[keep]
-    block = max(1, BLOCK_ORBITS // every)
+    block = max(1, min(BLOCK_ORBITS // every, x.shape[1] // 4))
     st = sample_statistics(x, PROBS, block=block, n_boot=200)
     tau = autocorrelation_time(x, x.shape[1] // 2)
     stopped = int((ds.stop_reason.values != 0).sum())
