@@ -84,72 +84,8 @@ class FixedPointError(SpinModelError, ArithmeticError):
 
 
 # ---------------------------------------------------------------- stability
-@dataclass(frozen=True)
-class Stability:
-    """Linear stability of a periodic point from its monodromy matrix.
-
-    Attributes
-    ----------
-    trace, determinant : float
-        Of the monodromy matrix M (det M = 1 for an area-preserving map).
-    eigenvalues : tuple of complex
-        The two eigenvalues of M, the one of larger modulus (or positive imaginary part) first.
-    residue : float
-        Greene's residue R = (2 - tr M)/4.
-    kind : {"elliptic", "hyperbolic", "parabolic"}
-    rotation_number : float
-        arccos(tr/2)/(2 pi) per period for an elliptic point (in (0, 1/2)), NaN otherwise.
-    """
-
-    trace: float
-    determinant: float
-    eigenvalues: tuple[complex, complex]
-    residue: float
-    kind: str
-    rotation_number: float
-
-    @property
-    def multiplier(self) -> float:
-        """Largest |eigenvalue|: the growth factor per period of the unstable direction."""
-        return float(max(abs(v) for v in self.eigenvalues))
-
-
-def classify(monodromy, parabolic_tol: float = PARABOLIC_TOL) -> Stability:
-    """Classify a periodic point of a 2-D area-preserving map from its monodromy matrix.
-
-    Parameters
-    ----------
-    monodromy : array_like, shape (2, 2)
-        d Phi^k / dx at the point.
-    parabolic_tol : float
-        |tr M| - 2 within this counts as parabolic.
-
-    Returns
-    -------
-    Stability
-
-    Notes
-    -----
-    R = (2 - tr M)/4; elliptic for 0 < R < 1, hyperbolic for R < 0 (tr > 2, positive
-    multipliers) or R > 1 (tr < -2, reflection hyperbolic), parabolic at |tr| = 2.
-    """
-    M = np.asarray(monodromy, dtype=float)
-    if M.shape != (2, 2) or not np.all(np.isfinite(M)):
-        raise ParameterError(f"monodromy of shape {M.shape} with non-finite entries or not 2x2; "
-                             "accepted: a finite 2x2 matrix")
-    tr = float(np.trace(M))
-    det = float(np.linalg.det(M))
-    ev = np.linalg.eigvals(M).astype(complex)
-    ev = tuple(sorted(ev, key=lambda z: (-abs(z), -z.imag)))
-    if abs(abs(tr) - 2.0) <= parabolic_tol:
-        kind = "parabolic"
-    elif abs(tr) < 2.0:
-        kind = "elliptic"
-    else:
-        kind = "hyperbolic"
-    nu = math.acos(tr / 2.0) / (2 * math.pi) if kind == "elliptic" else math.nan
-    return Stability(trace=tr, determinant=det, eigenvalues=(complex(ev[0]), complex(ev[1])),
-                     residue=(2.0 - tr) / 4.0, kind=kind, rotation_number=nu)
+# Generic (any 2-D area-preserving map): defined in spinmodel.portrait.periodic.
+from .portrait.periodic import Stability, classify  # noqa: E402
 
 
 # ---------------------------------------------------------------- generic Newton solve
@@ -287,27 +223,32 @@ def solve_periodic_point(step: ca.Function, x0: Sequence[float], *, period: int 
 # ---------------------------------------------------------------- the spin model
 @functools.cache
 def exact_step(settings: IntegratorSettings | None = None) -> ca.Function:
-    """The exact aphelion map as a CasADi Function ``step(x, p) -> x'`` (CVODES).
+    """The exact aphelion map as a CasADi Function ``step(x, p) -> x'`` (CVODES or IDAS).
 
     Parameters
     ----------
     settings : IntegratorSettings, optional
-        CVODES settings (default `default_settings("cvodes")`).
+        CVODES or IDAS settings (default `default_settings("cvodes")`).
 
     Returns
     -------
     casadi.Function
-        x = [theta (rad), omega (n)], p = [e, sigma]; its Jacobian uses CVODES forward
-        sensitivities.
+        x = [theta (rad), omega (n)], p = [e, sigma]; its Jacobian uses the integrator's
+        forward sensitivities.
     """
     settings = settings or default_settings("cvodes")
-    if settings.method != "cvodes":
-        raise ParameterError(f"settings.method={settings.method!r}; accepted: 'cvodes' "
-                             "(the resonance finder differentiates the E-domain ODE)")
+    if settings.method not in ("cvodes", "idas"):
+        raise ParameterError(f"settings.method={settings.method!r}; accepted: 'cvodes' or "
+                             "'idas' (the finder differentiates through their sensitivities)")
     F = integrator(settings)
     x = ca.MX.sym("x", 2)
     p = ca.MX.sym("p", 2)
-    return ca.Function("aphelion_step", [x, p], [F(x0=x, p=p)["xf"]], ["x", "p"], ["xf"])
+    # IDAS integrates the time DAE with the eccentric anomaly as algebraic state z,
+    # started at aphelion (E = -pi), as in spinmodel.model.sensitivity_functions.
+    args = {"x0": x, "p": p, **({"z0": -math.pi} if settings.method == "idas" else {})}
+    xf = F(**args)["xf"]
+    return ca.Function("aphelion_step", [x, p], [xf[:, -1] if xf.size2() > 1 else xf],
+                       ["x", "p"], ["xf"])
 
 
 def _fast():

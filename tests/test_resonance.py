@@ -255,3 +255,25 @@ def test_model_is_spinmodel():
     with pytest.raises(ParameterError, match="SpinModel"):
         res.find_fixed_point("HY51")
     assert isinstance(SpinModel(0.9684, 0.2), SpinModel)
+
+
+def test_find_on_idas_matches_cvodes_and_fast_at_the_12_9n_island(hy51):
+    # The low-spin island of the theta-star captures: the same elliptic point from the
+    # CVODES and the IDAS sensitivities (Newton + monodromy) and from the fast engine scan.
+    from spinmodel.portrait.islands import symmetric_orbits
+    from spinmodel.settings import default_settings
+
+    pts = {m: res.find_fixed_point(hy51, 1.5708, 12.92, settings=default_settings(m),
+                                   amplitude=False, island=False) for m in ("cvodes", "idas")}
+    (fast,) = [o for o in symmetric_orbits(hy51, 12.8, 13.0, 1, lines=(math.pi / 2,),
+                                           jacobian="variational")
+               if o.stability.kind == "elliptic"]
+    for fp in pts.values():
+        assert fp.kind == "elliptic"
+        assert fp.theta == pytest.approx(math.pi / 2, abs=1e-7)
+        assert fp.omega == pytest.approx(fast.x[1], abs=1e-7)
+        assert fp.stability.trace == pytest.approx(fast.stability.trace, abs=1e-5)
+    assert pts["idas"].omega == pytest.approx(pts["cvodes"].omega, abs=1e-9)
+    # The paper's criterion says unstable here: Omega is far above n/pi (low-spin failure
+    # of the standard-map reduction; docs/resonance.md).
+    assert res.update_amplitude(hy51, math.pi / 2, fast.x[1]) > 1.0
