@@ -28,6 +28,17 @@ def _on_sigterm(signum, frame):
     raise Terminated
 
 
+def _interrupt_in(exc: BaseException | None) -> KeyboardInterrupt | None:
+    """The KeyboardInterrupt (or Terminated) that ``exc`` is or was raised from, if any."""
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return exc
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return None
+
+
 class OneLineErrors(click.Group):
     """A group whose usage errors are one line ("Error: ...", exit code 2), like ours.
 
@@ -56,9 +67,11 @@ class OneLineErrors(click.Group):
         except click.ClickException as exc:
             exc.show()
             sys.exit(exc.exit_code)
-        except (click.exceptions.Abort, KeyboardInterrupt) as exc:
-            cause = exc if isinstance(exc, KeyboardInterrupt) else (
-                exc.__cause__ or exc.__context__)
+        except (click.exceptions.Abort, KeyboardInterrupt, SystemError) as exc:
+            # Ctrl-C inside a compiled kernel surfaces as a SystemError set on the interrupt
+            cause = _interrupt_in(exc)
+            if isinstance(exc, SystemError) and cause is None:
+                raise
             click.echo(interrupted_line(), err=True)
             sys.exit(143 if isinstance(cause, Terminated) else 130)
         finally:
