@@ -3,10 +3,13 @@
 An ensemble of starts in the chaotic sea (omega0 uniform in 300-700 n, theta0 uniform in
 [0, 2 pi), fixed seed) is iterated for N orbits with the exact 3D map (fast engine) at
 several initial obliquities (tilt axis at a random node, no wobble), and with the exact
-planar map (obliquity 0, where the 3D map equals the planar one). The diffusion rate is
-D = <(omega_N - omega_0)^2> / N for the spin about C (omega_z) and for the planar rate,
-with a bootstrap 95 % interval over the starts. Also recorded: the largest nutation
-(angle between L and C) and the smallest L^2/(2 T C) (below B/C = tumbling).
+planar map (obliquity 0, where the 3D map equals the planar one). The rate of spreading is
+D(lag) = <(x[t + lag] - x[t])^2> / lag over overlapping windows (lags 1, 10, 100 orbits),
+for x = |L|/C (spin_l), omega_z and the planar omega, with bootstrap 95 % intervals over
+the chains. The figure's dashed line is the planar rate times cos^8(obliquity/2), the
+square of the obliquity factor cos^4(obliquity/2) of the cos 2(phi - f) term of the tidal
+potential of a tilted spin: a hypothesis to compare with, not a fit. Also recorded: the
+nutation (angle between L and C) and L^2/(2 T C) (below B/C: tumbling).
 
     python docs/studies/spin3d_diffusion.py run --out /work/runs/spin3d/diffusion
     python docs/studies/spin3d_diffusion.py summary --out /work/runs/spin3d/diffusion
@@ -63,7 +66,7 @@ def run(out: Path, n_starts, orbits, tol, planar_starts):
 
 
 LAGS = (1, 10, 100)
-LAG_FIG = 10
+LAG_FIG = 1
 
 
 def msd(series, lag):
@@ -151,13 +154,23 @@ def figure(out: Path, path: Path, orbits, planar_starts):
     for r in res[1:]:
         obl, rho = r["obliquity_deg_start"], r["rho"]
         col = "C0" if rho == 0.6 else "C1"
-        for dx, var, mk in ((0.0, "omega_z", "o"), (1.5, "spin_l", "s")):
+        # omega_z is left out: its lag-1 changes are dominated by the nutation (body-frame
+        # wz oscillates in a wobbling body); |L|/C changes only through the torque
+        for dx, var, mk in ((1.5, "spin_l", "s"),):
             m, lo, hi = r[var][key]
             lab = f"3D {var}, rho={rho:g}" if obl == 30 else None
             ax[0].errorbar([obl + dx], [m], yerr=[[m - lo], [hi - m]], fmt=mk, color=col, label=lab)
         m, lo, hi = r["planar_same_starts"][key]
         lab = "planar, same starts" if obl == 30 and rho == 0.6 else None
         ax[0].errorbar([obl - 1.5], [m], yerr=[[m - lo], [hi - m]], fmt="x", color="0.4", label=lab)
+    eps = np.linspace(0, 65, 100)
+    ax[0].plot(
+        eps,
+        pl[0] * np.cos(np.radians(eps) / 2) ** 8,
+        "k--",
+        lw=0.8,
+        label="planar x cos^8(obliquity/2)",
+    )
     ax[0].set_xlabel("initial obliquity (deg)")
     ax[0].set_ylabel(f"<(x[t+{LAG_FIG}] - x[t])^2>/{LAG_FIG} (n^2 per orbit)")
     ax[0].legend(fontsize=7)
