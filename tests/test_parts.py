@@ -242,6 +242,7 @@ def _can_create(folder) -> bool:
 @pytest.mark.parametrize(("args", "text"), [
     (["walk", "--scheduler", "garbage!"], "scheduler='garbage!' is not a scheduler address"),
     (["walk", "--scheduler", ""], "scheduler='' is not a scheduler address"),
+    (["walk", "--scheduler", "garbage"], "scheduler='garbage': cannot connect"),
     (["walk", "--threshold", "nan"], "threshold=nan is not finite"),
     (["walk", "--record-every", "0"], "record_every=0 is out of range"),
     (["walk", "--seed", "99999999999999999999999"], "seed=99999999999999999999999 is out of"),
