@@ -22,19 +22,29 @@ CASES = {
     # name: (e, sigma, omega_f as a fraction of the barrier, chains, orbit cap)
     "e0.9_s0.4": (0.9, 0.4, 0.4, 96, 5_000),
     "e0.95_s0.2": (0.95, 0.2, 0.5, 96, 5_000),
+    # omega_f = 60 n below |omega_b-|: both ends absorb (|omega| counts), K_eff > 10 on the way
+    "e0.9684_s0.2_wf60": (0.9684, 0.2, -60.0, 48, 30_000),
+    # starts in the prograde sea above the slow layer at omega ~ 0 (K_eff ~ 1-10 there, a
+    # partial barrier); the diffusion then gets a reflecting wall at the layer, omega = 0
+    "e0.9_s0.4_up": (0.9, 0.4, 0.4, 200, 20_000, 20.0, 0.0),
+    "e0.95_s0.2_up": (0.95, 0.2, 0.6, 100, 20_000, 150.0, 0.0),
 }
 
 
-def run_case(name, e, sigma, frac, chains, cap, out: Path) -> dict:
+def run_case(name, e, sigma, frac, chains, cap, out: Path, omega0=0.0, wall=None) -> dict:
     path = out / f"fission_{name}.json"
     if path.exists():
         return json.loads(path.read_text())
     br = breakup.barrier(e, sigma, n_scan=64, n_retro=24, n_theta=32)
     p = br.profile
-    wf = frac * br.omega_upper
-    dt = diffusion_time_from_stats(p.omega, p.msq, p.mean, 0.0, wf, br.omega_lower, k_eff=p.k_eff)
-    surv = diffusion_survival(p.omega, p.msq, 0.0, wf, br.omega_lower)
-    wt = breakup.walk_times(e, sigma, wf, omega0=0.0, n_chains=chains, n_max=cap, seed=1)
+    wf = frac * br.omega_upper if frac > 0 else -frac
+    both = -br.omega_lower >= wf and wall is None
+    lower = -wf if both else (br.omega_lower if wall is None else wall)
+    dt = diffusion_time_from_stats(
+        p.omega, p.msq, p.mean, omega0, wf, lower, k_eff=p.k_eff, lower_absorbing=both
+    )
+    surv = diffusion_survival(p.omega, p.msq, omega0, wf, lower, lower_absorbing=both)
+    wt = breakup.walk_times(e, sigma, wf, omega0=omega0, n_chains=chains, n_max=cap, seed=1)
     t = wt.times
     res = {
         "e": e,
@@ -42,6 +52,9 @@ def run_case(name, e, sigma, frac, chains, cap, out: Path) -> dict:
         "omega_upper": br.omega_upper,
         "omega_lower": br.omega_lower,
         "omega_fission": wf,
+        "omega0": omega0,
+        "lower_wall": lower,
+        "walk_min_omega_note": "walks are not confined by the wall; they see the exact map",
         "k_eff_min": dt.k_eff_min,
         "fp_mean": dt.mean,
         "fp_std": dt.std,
@@ -54,7 +67,7 @@ def run_case(name, e, sigma, frac, chains, cap, out: Path) -> dict:
     }
     # survival P(T > t): walks (Wilson 95 % interval) against the diffusion
     res["survival"] = []
-    for tt in (30.0, 100.0, 300.0, 1000.0, float(cap)):
+    for tt in (10.0, 30.0, 100.0, 300.0, 1000.0, float(cap)):
         k = int(np.sum(t > tt))
         n = t.size
         ph = k / n
@@ -86,13 +99,14 @@ def main() -> None:
     out = Path(sys.argv[1] if len(sys.argv) > 1 else "/work/runs/breakup")
     out.mkdir(parents=True, exist_ok=True)
     only = sys.argv[2:] or list(CASES)
-    for name, (e, s, frac, chains, cap) in CASES.items():
+    for name, (e, s, frac, chains, cap, *start) in CASES.items():
         if name not in only:
             continue
-        r = run_case(name, e, s, frac, chains, cap, out)
+        r = run_case(name, e, s, frac, chains, cap, out, *start)
         print(
             f"{name}: barrier {r['omega_upper']:.2f} n (lower {r['omega_lower']:.2f}), "
-            f"omega_f {r['omega_fission']:.2f} n, K_eff_min {r['k_eff_min']:.3g}"
+            f"omega_f {r['omega_fission']:.2f} n, start {r.get('omega0', 0.0):g} n, wall "
+            f"{r.get('lower_wall', r['omega_lower']):.2f} n, K_eff_min {r['k_eff_min']:.3g}"
         )
         print(
             f"  FP mean {r['fp_mean']:.4g} (eigen {r['fp_eigen_mean']:.4g}, measured drift "
