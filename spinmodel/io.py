@@ -88,8 +88,9 @@ def write_netcdf_atomic(ds: xr.Dataset, path, *, compress: bool = True) -> Path:
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
     os.close(fd)
     try:
-        ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4",
-                     encoding=encoding_for(ds) if compress else None)
+        ds.to_netcdf(
+            tmp, engine="netcdf4", format="NETCDF4", encoding=encoding_for(ds) if compress else None
+        )
         os.chmod(tmp, 0o666 & ~_umask())
         replace_durably(tmp, path)
     except BaseException:
@@ -107,8 +108,9 @@ def open_checked(path, *, required: tuple[str, ...] = ()) -> xr.Dataset:
         with xr.open_dataset(path, engine="netcdf4") as ds:
             ds = ds.load()
     except Exception as exc:  # netCDF4 raises OSError, RuntimeError or ValueError
-        raise StoreError(f"{str(path)!r} is not a readable netCDF file "
-                         f"(truncated or corrupted?): {exc}") from None
+        raise StoreError(
+            f"{str(path)!r} is not a readable netCDF file (truncated or corrupted?): {exc}"
+        ) from None
     missing = [v for v in required if v not in ds.variables]
     if missing:
         raise StoreError(f"{str(path)!r} lacks variable(s) {', '.join(missing)}")
@@ -152,13 +154,17 @@ def check_output(path, *, inputs=(), option: str = "--output") -> Path:
         raise StoreError(f"{option} {str(path)!r} is a folder; accepted: a file path")
     for name, src in inputs:
         if src is not None and _same_file(path, Path(src)):
-            raise ParameterError(f"{option} {str(path)!r} is also the input {name}; a run "
-                                 "never writes over its input; accepted: another output path")
+            raise ParameterError(
+                f"{option} {str(path)!r} is also the input {name}; a run "
+                "never writes over its input; accepted: another output path"
+            )
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".probe", dir=folder)
     except OSError as exc:
-        raise StoreError(f"{option} {str(path)!r}: cannot write in folder {str(folder)!r} "
-                         f"({exc.strerror or exc})") from None
+        raise StoreError(
+            f"{option} {str(path)!r}: cannot write in folder {str(folder)!r} "
+            f"({exc.strerror or exc})"
+        ) from None
     os.close(fd)
     os.unlink(tmp)
     return path
@@ -168,8 +174,10 @@ def refuse_existing(path, overwrite: bool, option: str = "--output") -> None:
     """Refuse an existing output unless ``overwrite``."""
     path = Path(path)
     if path.exists() and not overwrite:
-        raise StoreError(f"{option} {str(path)!r} already exists; accepted: --overwrite to "
-                         "replace it, or another output path")
+        raise StoreError(
+            f"{option} {str(path)!r} already exists; accepted: --overwrite to "
+            "replace it, or another output path"
+        )
 
 
 class OutputLock:
@@ -205,9 +213,11 @@ class OutputLock:
                     raise
                 holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "?"
                 os.close(fd)
-                raise StoreError(f"{self.option} {str(self.path)!r} is being written by another "
-                                 f"spinmodel run (process {holder}); wait for it to finish or "
-                                 "choose another output path") from None
+                raise StoreError(
+                    f"{self.option} {str(self.path)!r} is being written by another "
+                    f"spinmodel run (process {holder}); wait for it to finish or "
+                    "choose another output path"
+                ) from None
             try:
                 same = os.fstat(fd).st_ino == os.stat(self.lock_path).st_ino
             except FileNotFoundError:

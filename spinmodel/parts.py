@@ -85,8 +85,9 @@ class PartStore:
         try:
             return json.loads(self.spec_file.read_text())
         except ValueError:
-            raise StoreError(f"{str(self.spec_file)!r} is corrupted; remove "
-                             f"{str(self.folder)!r} to start afresh") from None
+            raise StoreError(
+                f"{str(self.spec_file)!r} is corrupted; remove {str(self.folder)!r} to start afresh"
+            ) from None
 
     def check(self, what: str = "run") -> str:
         """'new' or 'resume'; refuse a partial ``what`` with other settings, naming them."""
@@ -94,10 +95,12 @@ class PartStore:
         if old is None:
             return "new"
         if old != normalise(self.spec):
-            raise StoreError(f"{str(self.folder)!r} holds a partial {what} with other settings "
-                             f"({spec_diff(old, self.spec)}); a resume would not reproduce "
-                             "the uninterrupted result: rerun that command to finish it, "
-                             "or remove the folder (or pass --overwrite)")
+            raise StoreError(
+                f"{str(self.folder)!r} holds a partial {what} with other settings "
+                f"({spec_diff(old, self.spec)}); a resume would not reproduce "
+                "the uninterrupted result: rerun that command to finish it, "
+                "or remove the folder (or pass --overwrite)"
+            )
         return "resume"
 
     def resume(self, what: str = "run", *, discard_other: bool = False) -> str:
@@ -114,8 +117,9 @@ class PartStore:
             detail = spec_diff(self.existing_spec() or {}, self.spec)
             self.remove()
             if self.notice is not None:
-                self.notice(f"--overwrite: discarded the partial {what} in {str(self.folder)!r} "
-                            f"({detail})")
+                self.notice(
+                    f"--overwrite: discarded the partial {what} in {str(self.folder)!r} ({detail})"
+                )
             state = "new"
         self.open()
         return state
@@ -141,8 +145,10 @@ class PartStore:
         try:
             return json.loads((self.folder / "meta.json").read_text())
         except ValueError:
-            raise StoreError(f"{str(self.folder / 'meta.json')!r} is corrupted; remove "
-                             f"{str(self.folder)!r} to start afresh") from None
+            raise StoreError(
+                f"{str(self.folder / 'meta.json')!r} is corrupted; remove "
+                f"{str(self.folder)!r} to start afresh"
+            ) from None
 
     def _path(self, key: int) -> Path:
         return self.folder / f"part_{int(key):06d}.npz"
@@ -178,12 +184,15 @@ class PartStore:
             with open(self._path(key), "rb") as fh, np.load(fh) as z:
                 return {k: z[k] for k in z.files}
         except Exception as exc:  # noqa: BLE001 - zipfile, OSError, ValueError, EOFError...
-            raise StoreError(f"checkpoint {str(self._path(key))!r} is unreadable "
-                             f"({exc.__class__.__name__}); delete it to recompute that "
-                             "piece") from None
+            raise StoreError(
+                f"checkpoint {str(self._path(key))!r} is unreadable "
+                f"({exc.__class__.__name__}); delete it to recompute that "
+                "piece"
+            ) from None
 
-    def load_valid(self, keys, validate: Callable[[int, dict], bool] | None = None
-                   ) -> dict[int, dict[str, np.ndarray]]:
+    def load_valid(
+        self, keys, validate: Callable[[int, dict], bool] | None = None
+    ) -> dict[int, dict[str, np.ndarray]]:
         """Every readable, valid piece among ``keys``; damaged ones are removed.
 
         A piece that cannot be read, or that ``validate(key, arrays)`` rejects, is deleted
@@ -201,8 +210,9 @@ class PartStore:
             else:
                 self._path(k).unlink(missing_ok=True)
                 if self.notice is not None:
-                    self.notice(f"checkpoint piece {str(self._path(k))!r} is damaged; "
-                                "recomputing it")
+                    self.notice(
+                        f"checkpoint piece {str(self._path(k))!r} is damaged; recomputing it"
+                    )
         return out
 
     def remove(self) -> None:

@@ -86,7 +86,7 @@ def provenance(**extra) -> dict:
         "command": command,
         "history": history_line(created, command),
         "spinmodel_conventions": "spinmodel-1: time in 1/n, spin in n, angles in rad from "
-                                 "pericentre",
+        "pericentre",
         "units_note": UNITS_NOTE,
     }
     body = extra.get("body")

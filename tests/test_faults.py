@@ -29,8 +29,21 @@ SPIN = [sys.executable, "-m", "spinmodel.cli"]
 RNG = np.random.default_rng(20261216)
 KILLS = {"grid": 0, "walk": 0, "trace": 0}
 
-GRID = ["grid", "--integrator", "cvodes", "--block-rows", "1", "--omega-min", "100",
-        "--omega-max", "500", "--omega-step", "20", "--theta-points", "5"]
+GRID = [
+    "grid",
+    "--integrator",
+    "cvodes",
+    "--block-rows",
+    "1",
+    "--omega-min",
+    "100",
+    "--omega-max",
+    "500",
+    "--omega-step",
+    "20",
+    "--theta-points",
+    "5",
+]
 WALK = ["walk", "--chains", "12", "--orbits", "1000000", "--seed", "7"]
 TRACE = ["trace", "--integrator", "fast", "--orbits", "60000", "--checkpoint-every", "3000"]
 
@@ -47,8 +60,14 @@ def pieces(parts: Path) -> int:
 
 
 def start(args, cwd, **kw):
-    return subprocess.Popen(SPIN + [str(a) for a in args], cwd=cwd, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, **kw)
+    return subprocess.Popen(
+        SPIN + [str(a) for a in args],
+        cwd=cwd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        **kw,
+    )
 
 
 def kill_after(args, cwd, parts: Path, after: int, delay: float, timeout: float = 300) -> bool:
@@ -71,8 +90,9 @@ def same_result(ref: Path, got: Path) -> None:
         for v in a.variables:
             assert np.array_equal(a[v].values, b[v].values, equal_nan=a[v].dtype.kind == "f"), v
         skip = ("created", "command", "history")
-        assert {k: v for k, v in a.attrs.items() if k not in skip} == \
-               {k: v for k, v in b.attrs.items() if k not in skip}
+        assert {k: v for k, v in a.attrs.items() if k not in skip} == {
+            k: v for k, v in b.attrs.items() if k not in skip
+        }
 
 
 def kill_chain(what, args, tmp_path, total_pieces, n_kills, alt_args=None):
@@ -85,15 +105,21 @@ def kill_chain(what, args, tmp_path, total_pieces, n_kills, alt_args=None):
     out, parts = work / "out.nc", work / "out.nc.parts"
     targets = np.sort(RNG.integers(0, max(1, total_pieces - 1), n_kills))
     for k, after in enumerate(targets):
-        run_args = (alt_args if alt_args is not None and k % 2 else args)
-        landed = kill_after(list(run_args) + ["-o", "out.nc"], work, parts, int(after),
-                            float(RNG.uniform(0.0, 0.4)))
+        run_args = alt_args if alt_args is not None and k % 2 else args
+        landed = kill_after(
+            list(run_args) + ["-o", "out.nc"], work, parts, int(after), float(RNG.uniform(0.0, 0.4))
+        )
         KILLS[what] += int(landed)
         if not landed:
             break  # it finished first: nothing left to interrupt
     if not out.exists():
-        proc = subprocess.run(SPIN + list(args) + ["-o", "out.nc"], cwd=work,
-                              capture_output=True, text=True, timeout=600)
+        proc = subprocess.run(
+            SPIN + list(args) + ["-o", "out.nc"],
+            cwd=work,
+            capture_output=True,
+            text=True,
+            timeout=600,
+        )
         assert proc.returncode == 0, proc.stderr
     assert not parts.exists()
     assert not list(work.glob(".*.lock")) and not list(work.glob(".*.tmp"))
@@ -109,8 +135,14 @@ def test_grid_kill_9_at_random_points_resumes_bit_identical(tmp_path):
 
 def test_walk_kill_9_at_random_points_resumes_bit_identical_with_other_workers(tmp_path):
     # alternate 1 and 2 workers: the chunking differs, the chains and the file do not
-    kill_chain("walk", WALK + ["--workers", "1"], tmp_path, total_pieces=4, n_kills=3,
-               alt_args=WALK + ["--workers", "2"])
+    kill_chain(
+        "walk",
+        WALK + ["--workers", "1"],
+        tmp_path,
+        total_pieces=4,
+        n_kills=3,
+        alt_args=WALK + ["--workers", "2"],
+    )
 
 
 def test_trace_kill_9_at_random_points_resumes_bit_identical(tmp_path):
@@ -120,8 +152,7 @@ def test_trace_kill_9_at_random_points_resumes_bit_identical(tmp_path):
 def test_zz_report_kill_points(capsys):
     total = sum(KILLS.values())
     with capsys.disabled():
-        print(f"\nfault injection: {total} kill points landed ({KILLS}), "
-              "0 lost or wrong results")
+        print(f"\nfault injection: {total} kill points landed ({KILLS}), 0 lost or wrong results")
     assert total >= 3, KILLS
 
 
@@ -131,8 +162,9 @@ def test_second_concurrent_run_is_refused_in_one_line(tmp_path):
     deadline = time.time() + 120
     while pieces(tmp_path / "g.nc.parts") < 1 and first.poll() is None and time.time() < deadline:
         time.sleep(0.02)
-    second = subprocess.run(SPIN + GRID + ["-o", "g.nc"], cwd=tmp_path, capture_output=True,
-                            text=True, timeout=300)
+    second = subprocess.run(
+        SPIN + GRID + ["-o", "g.nc"], cwd=tmp_path, capture_output=True, text=True, timeout=300
+    )
     out, err = first.communicate(timeout=600)
     assert first.returncode == 0, err
     if pieces(tmp_path / "g.nc.parts") == 0 and second.returncode == 0:
@@ -154,8 +186,9 @@ def test_truncated_piece_is_recomputed_with_a_notice(tmp_path):
     assert landed and pieces(parts) >= 4
     victim = sorted(parts.glob("part_*.npz"))[1]
     os.truncate(victim, 100)
-    proc = subprocess.run(SPIN + GRID + ["-o", "out.nc"], cwd=work, capture_output=True,
-                          text=True, timeout=600)
+    proc = subprocess.run(
+        SPIN + GRID + ["-o", "out.nc"], cwd=work, capture_output=True, text=True, timeout=600
+    )
     assert proc.returncode == 0, proc.stderr
     notes = [ln for ln in proc.stderr.splitlines() if "damaged" in ln]
     assert len(notes) == 1 and victim.name in notes[0] and "recomputing it" in notes[0]
@@ -189,13 +222,17 @@ def _alive(pid: int) -> bool:
 @pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs /proc")
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM])
 def test_workers_exit_when_the_parent_dies(tmp_path, sig):
-    proc = start(["walk", "--chains", "4", "--orbits", "200000000", "--workers", "2",
-                  "-o", "w.nc"], tmp_path)
+    proc = start(
+        ["walk", "--chains", "4", "--orbits", "200000000", "--workers", "2", "-o", "w.nc"], tmp_path
+    )
     deadline = time.time() + 240
     workers = []
     while time.time() < deadline and proc.poll() is None:
-        kids = [c for c in _children(proc.pid)
-                if "spawn_main" in Path(f"/proc/{c}/cmdline").read_text(errors="replace")]
+        kids = [
+            c
+            for c in _children(proc.pid)
+            if "spawn_main" in Path(f"/proc/{c}/cmdline").read_text(errors="replace")
+        ]
         if len(kids) >= 2 and (tmp_path / "w.nc.parts").exists():
             workers = kids
             break

@@ -32,8 +32,18 @@ def one_line_exit_2(res, text):
 
 
 def small_spec(**kw):
-    base = dict(kind="random-theta", e=0.9684, sigma=0.2, omega_min=20.0, omega_max=100.0,
-                omega_step=20.0, theta_points=5, integrator="fast", tol=1e-10, body="2006 HY51")
+    base = dict(
+        kind="random-theta",
+        e=0.9684,
+        sigma=0.2,
+        omega_min=20.0,
+        omega_max=100.0,
+        omega_step=20.0,
+        theta_points=5,
+        integrator="fast",
+        tol=1e-10,
+        body="2006 HY51",
+    )
     base.update(kw)
     return GridSpec(**base)
 
@@ -62,9 +72,24 @@ def test_cli_resume_with_other_block_rows_is_one_line(tmp_path):
     out = tmp_path / "s.nc"
     build = GridBuild(small_spec(), out, block_rows=1)
     build.store.open()
-    one_line_exit_2(run("grid", "--omega-min", 20, "--omega-max", 100, "--omega-step", 20,
-                        "--theta-points", 5, "--workers", 1, "-o", out),
-                    "block_rows: 1 there vs 8 asked")
+    one_line_exit_2(
+        run(
+            "grid",
+            "--omega-min",
+            20,
+            "--omega-max",
+            100,
+            "--omega-step",
+            20,
+            "--theta-points",
+            5,
+            "--workers",
+            1,
+            "-o",
+            out,
+        ),
+        "block_rows: 1 there vs 8 asked",
+    )
 
 
 def test_a_piece_with_the_wrong_rows_is_never_assembled(tmp_path):
@@ -94,8 +119,17 @@ def test_walk_pieces_do_not_depend_on_the_chunking(tmp_path):
     from .test_walk import closed_form_store, triangle
 
     sur = Surrogate(closed_form_store(lambda T, W: triangle(T, 20.0) - 0.001 * (W - 1000)))
-    s = WalkSpec(method="fast", e=0.9, sigma=0.1, chains=7, orbits=2000, omega0_min=100.0,
-                 omega0_max=900.0, hist_min=0.0, hist_max=2000.0)
+    s = WalkSpec(
+        method="fast",
+        e=0.9,
+        sigma=0.1,
+        chains=7,
+        orbits=2000,
+        omega0_min=100.0,
+        omega0_max=900.0,
+        hist_min=0.0,
+        hist_max=2000.0,
+    )
     full = run_ensemble(s, sur, output=tmp_path / "full.nc", chunk_chains=7)
 
     def stop(n):
@@ -105,8 +139,13 @@ def test_walk_pieces_do_not_depend_on_the_chunking(tmp_path):
         run_ensemble(s, sur, output=tmp_path / "w.nc", chunk_chains=3, progress=stop)
     # damage nothing, resume with another chunking (as another worker count would give)
     seen = []
-    again = run_ensemble(s, sur, output=tmp_path / "w.nc", chunk_chains=2,
-                         on_start=lambda total, done: seen.append(done))
+    again = run_ensemble(
+        s,
+        sur,
+        output=tmp_path / "w.nc",
+        chunk_chains=2,
+        on_start=lambda total, done: seen.append(done),
+    )
     assert seen == [3]
     for v in full.data_vars:
         assert np.array_equal(full[v].values, again[v].values, equal_nan=True), v
@@ -137,8 +176,10 @@ def test_damaged_trace_segment_is_recomputed(tmp_path):
 
 
 def test_spec_diff_names_every_differing_setting():
-    assert spec_diff({"a": 1, "b": 2}, {"a": 1, "b": 3, "c": 4}) == \
-        "b: 2 there vs 3 asked, c: '(not recorded)' there vs 4 asked"
+    assert (
+        spec_diff({"a": 1, "b": 2}, {"a": 1, "b": 3, "c": 4})
+        == "b: 2 there vs 3 asked, c: '(not recorded)' there vs 4 asked"
+    )
 
 
 def test_history_records_every_contributing_run(tmp_path):
@@ -153,15 +194,19 @@ def test_history_records_every_contributing_run(tmp_path):
 def test_lock_refuses_a_second_holder_and_leaves_no_file(tmp_path):
     out = tmp_path / "o.nc"
     with OutputLock(out):
-        with pytest.raises(StoreError, match=f"being written by another spinmodel run "
-                                             f"\\(process {os.getpid()}\\)"):
+        with pytest.raises(
+            StoreError, match=f"being written by another spinmodel run \\(process {os.getpid()}\\)"
+        ):
             OutputLock(out).acquire()
         # another process is refused too (flock is per open file, across processes)
-        code = ("import sys; from spinmodel.io import OutputLock\n"
-                "try:\n OutputLock(sys.argv[1]).acquire()\nexcept Exception as e:\n"
-                " print(e); sys.exit(3)\n")
-        res = subprocess.run([sys.executable, "-c", code, str(out)], capture_output=True,
-                             text=True, timeout=120)
+        code = (
+            "import sys; from spinmodel.io import OutputLock\n"
+            "try:\n OutputLock(sys.argv[1]).acquire()\nexcept Exception as e:\n"
+            " print(e); sys.exit(3)\n"
+        )
+        res = subprocess.run(
+            [sys.executable, "-c", code, str(out)], capture_output=True, text=True, timeout=120
+        )
         assert res.returncode == 3 and "being written" in res.stdout
     assert not list(tmp_path.iterdir())
     with OutputLock(out):  # free again
@@ -172,16 +217,20 @@ def test_existing_outputs_are_refused_unless_overwrite(tmp_path):
     out = tmp_path / "t.nc"
     assert run("trace", "--orbits", 1, "--integrator", "fast", "-o", out).exit_code == 0
     before = out.read_bytes()
-    one_line_exit_2(run("trace", "--orbits", 2, "--integrator", "fast", "-o", out),
-                    "already exists; accepted: --overwrite")
+    one_line_exit_2(
+        run("trace", "--orbits", 2, "--integrator", "fast", "-o", out),
+        "already exists; accepted: --overwrite",
+    )
     assert out.read_bytes() == before
     res = run("trace", "--orbits", 2, "--integrator", "fast", "-o", out, "--overwrite")
     assert res.exit_code == 0, res.output
     with xr.open_dataset(out) as ds:
         assert ds.sizes["orbit"] == 3
-    for args in (["area", "--omega-points", 3, "--theta-points", 2],
-                 ["resonance", "verify", "--orbits", 1, "--integrator", "fast"],
-                 ["plot", "fig1", "--quick"]):
+    for args in (
+        ["area", "--omega-points", 3, "--theta-points", 2],
+        ["resonance", "verify", "--orbits", 1, "--integrator", "fast"],
+        ["plot", "fig1", "--quick"],
+    ):
         target = tmp_path / ("x.png" if args[0] == "plot" else "x.nc")
         target.write_bytes(b"keep me")
         one_line_exit_2(run(*args, "-o", target), "already exists")
@@ -191,15 +240,17 @@ def test_existing_outputs_are_refused_unless_overwrite(tmp_path):
 def test_input_equal_to_output_is_refused(tmp_path):
     store = tmp_path / "s.nc"
     GridBuild(small_spec(omega_min=-1000.0, omega_max=2000.0, omega_step=100.0), store).run(
-        SerialExecutor())
+        SerialExecutor()
+    )
     before = store.read_bytes()
     same = str(tmp_path / "." / "s.nc")
-    cases = [["walk", "--surrogate", store, "--chains", 1, "--orbits", 10, "-o", same],
-             ["walk", "--surrogate", store, "--chains", 1, "--orbits", 10, "-o", store,
-              "--overwrite"],
-             ["grid", "--kind", "symplectic", "--from", store, "-o", store, "--overwrite"],
-             ["area", "--surrogate", store, "-o", store],
-             ["resonance", "find", "--from-walk", store, "-o", store]]
+    cases = [
+        ["walk", "--surrogate", store, "--chains", 1, "--orbits", 10, "-o", same],
+        ["walk", "--surrogate", store, "--chains", 1, "--orbits", 10, "-o", store, "--overwrite"],
+        ["grid", "--kind", "symplectic", "--from", store, "-o", store, "--overwrite"],
+        ["area", "--surrogate", store, "-o", store],
+        ["resonance", "find", "--from-walk", store, "-o", store],
+    ]
     for args in cases:
         one_line_exit_2(run(*args), "is also the input")
         assert store.read_bytes() == before
@@ -208,8 +259,15 @@ def test_input_equal_to_output_is_refused(tmp_path):
 def test_unwritable_output_locations_fail_before_any_work(tmp_path):
     afile = tmp_path / "plain"
     afile.write_text("x")
-    for cmd in (["trace"], ["walk"], ["grid"], ["area"], ["resonance", "verify"],
-                ["resonance", "scan"], ["plot", "fig1"]):
+    for cmd in (
+        ["trace"],
+        ["walk"],
+        ["grid"],
+        ["area"],
+        ["resonance", "verify"],
+        ["resonance", "scan"],
+        ["plot", "fig1"],
+    ):
         name = "o.png" if cmd[0] == "plot" else "o.nc"
         one_line_exit_2(run(*cmd, "-o", afile / name), "is not a folder")
     # a folder no one may create files in: /sys as root, or a chmod-ed folder otherwise
@@ -239,24 +297,31 @@ def _can_create(folder) -> bool:
 
 
 # ----------------------------------------------------------------------------- rows 9, 11, 12
-@pytest.mark.parametrize(("args", "text"), [
-    (["walk", "--scheduler", "garbage!"], "scheduler='garbage!' is not a scheduler address"),
-    (["walk", "--scheduler", ""], "scheduler='' is not a scheduler address"),
-    (["walk", "--scheduler", "garbage"], "scheduler='garbage': cannot connect"),
-    (["walk", "--threshold", "nan"], "threshold=nan is not finite"),
-    (["walk", "--record-every", "0"], "record_every=0 is out of range"),
-    (["walk", "--seed", "99999999999999999999999"], "seed=99999999999999999999999 is out of"),
-    (["walk", "--body", "2006 HY51", "--e", "0.9"], "--body '2006 HY51' with --e=0.9"),
-    (["trace", "--checkpoint-every", "0"], "checkpoint_every=0 is out of range"),
-    (["resonance", "scan", "--island-orbits", "0"], "island_orbits=0"),
-    (["resonance", "find", "--max-iter", "0"], "max_iter=0"),
-    (["grid", "--omega-min", "900", "--omega-max", "920", "--omega-step", "1e-7"],
-     "grid nodes = 2.2e+09 is more than this toolkit accepts"),
-    (["grid", "--kind", "theta-star", "--omega-min", "900", "--omega-max", "1100"],
-     "e.g. omega_max=1100.2 n"),
-    (["trace", "--orbits", "1000000000", "--integrator", "fast"], "trace orbits = 1e+09"),
-    (["walk", "--chains", "100000000"], "is more than this toolkit accepts"),
-])
+@pytest.mark.parametrize(
+    ("args", "text"),
+    [
+        (["walk", "--scheduler", "garbage!"], "scheduler='garbage!' is not a scheduler address"),
+        (["walk", "--scheduler", ""], "scheduler='' is not a scheduler address"),
+        (["walk", "--scheduler", "garbage"], "scheduler='garbage': cannot connect"),
+        (["walk", "--threshold", "nan"], "threshold=nan is not finite"),
+        (["walk", "--record-every", "0"], "record_every=0 is out of range"),
+        (["walk", "--seed", "99999999999999999999999"], "seed=99999999999999999999999 is out of"),
+        (["walk", "--body", "2006 HY51", "--e", "0.9"], "--body '2006 HY51' with --e=0.9"),
+        (["trace", "--checkpoint-every", "0"], "checkpoint_every=0 is out of range"),
+        (["resonance", "scan", "--island-orbits", "0"], "island_orbits=0"),
+        (["resonance", "find", "--max-iter", "0"], "max_iter=0"),
+        (
+            ["grid", "--omega-min", "900", "--omega-max", "920", "--omega-step", "1e-7"],
+            "grid nodes = 2.2e+09 is more than this toolkit accepts",
+        ),
+        (
+            ["grid", "--kind", "theta-star", "--omega-min", "900", "--omega-max", "1100"],
+            "e.g. omega_max=1100.2 n",
+        ),
+        (["trace", "--orbits", "1000000000", "--integrator", "fast"], "trace orbits = 1e+09"),
+        (["walk", "--chains", "100000000"], "is more than this toolkit accepts"),
+    ],
+)
 def test_user_errors_are_one_line_exit_2_and_leave_nothing(tmp_path, args, text):
     out = tmp_path / "o.nc"
     one_line_exit_2(run(*args, "-o", out), text)
@@ -277,8 +342,10 @@ def test_os_errors_are_one_line(tmp_path, monkeypatch):
         raise OSError(28, "No space left on device", str(tmp_path / "t.nc"))
 
     monkeypatch.setattr(io, "replace_durably", full_disk)
-    one_line_exit_2(run("trace", "--orbits", 1, "--integrator", "fast", "-o", tmp_path / "t.nc"),
-                    "No space left on device")
+    one_line_exit_2(
+        run("trace", "--orbits", 1, "--integrator", "fast", "-o", tmp_path / "t.nc"),
+        "No space left on device",
+    )
 
 
 # ----------------------------------------------------------------------------- conventions

@@ -34,8 +34,16 @@ CHEAP = {
     "area": ["--omega-points", "11", "--theta-points", "8"],
     "grid --kind symplectic": ["--omega-min", "960", "--omega-max", "980"],
     "grid --check sym.nc": ["--samples", "10"],
-    "walk --method symplectic --surrogate sym.nc": ["--omega0-min", "965", "--omega0-max",
-                                                    "975", "--chains", "2", "--orbits", "300"],
+    "walk --method symplectic --surrogate sym.nc": [
+        "--omega0-min",
+        "965",
+        "--omega0-max",
+        "975",
+        "--chains",
+        "2",
+        "--orbits",
+        "300",
+    ],
     "walk --method symplectic --chains 64": ["--chains", "2", "--orbits", "300"],
     "plot fig2": ["--quick"],
 }
@@ -53,8 +61,9 @@ def tour_lines() -> list[list[str]]:
 
 def key_of(args: list[str]) -> str:
     joined = " ".join(args)
-    best = max((k for k in CHEAP if joined == k or joined.startswith(k + " ")), key=len,
-               default=None)
+    best = max(
+        (k for k in CHEAP if joined == k or joined.startswith(k + " ")), key=len, default=None
+    )
     assert best is not None, f"tour line without a test entry: spinmodel {joined}"
     return best
 
@@ -70,17 +79,24 @@ def test_every_tour_line_has_an_entry_and_the_readme_values_are_valid():
         if args[:3] == ["grid", "--kind", "theta-star"]:
             opt = dict(zip(args[3::2], args[4::2], strict=False))
             d = DEFAULTS["theta-star"]
-            spec = GridSpec(kind="theta-star", e=0.9684, sigma=0.2,
-                            omega_min=float(opt["--omega-min"]),
-                            omega_max=float(opt["--omega-max"]), omega_step=d["omega_step"],
-                            theta_points=d["theta_points"])
+            spec = GridSpec(
+                kind="theta-star",
+                e=0.9684,
+                sigma=0.2,
+                omega_min=float(opt["--omega-min"]),
+                omega_max=float(opt["--omega-max"]),
+                omega_step=d["omega_step"],
+                theta_points=d["theta_points"],
+            )
             assert spec.n_omega == 771
     # ... and the symplectic walk's start range lies inside the band its sym.nc is fitted to
     sym = next(a for a in lines if a[:3] == ["grid", "--kind", "symplectic"])
     walk = next(a for a in lines if "--surrogate" in a and "sym.nc" in a)
     band = (float(sym[sym.index("--omega-min") + 1]), float(sym[sym.index("--omega-max") + 1]))
-    start = (float(walk[walk.index("--omega0-min") + 1]),
-             float(walk[walk.index("--omega0-max") + 1]))
+    start = (
+        float(walk[walk.index("--omega0-min") + 1]),
+        float(walk[walk.index("--omega0-max") + 1]),
+    )
     assert band[0] < start[0] < start[1] < band[1]
 
 
