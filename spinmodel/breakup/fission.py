@@ -366,7 +366,13 @@ class DiffusionSurvival:
 
 
 def diffusion_survival(
-    omega, msq, omega0: float, omega_fission: float, lower: float, n_cells: int = 1200
+    omega,
+    msq,
+    omega0: float,
+    omega_fission: float,
+    lower: float,
+    n_cells: int = 1200,
+    lower_absorbing: bool = False,
 ) -> DiffusionSurvival:
     """Distribution of the first-passage time of the diffusion (see the module notes).
 
@@ -374,6 +380,7 @@ def diffusion_survival(
     at ``lower``, absorbing at ``omega_fission``); the generator is a symmetric tridiagonal
     matrix (the uniform density is stationary), diagonalised exactly, so
     P(T > t) = sum_k (1^T v_k) v_k[i0] exp(lambda_k t).
+    With ``lower_absorbing`` the lower end absorbs too (fission at -omega_fission).
     """
     from scipy.linalg import eigh_tridiagonal
 
@@ -388,6 +395,9 @@ def diffusion_survival(
     diag[:-1] -= c[:-1]
     diag[1:] -= c[:-1]
     diag[-1] -= 2.0 * c[-1]  # P = 0 at the absorbing face, half a cell away
+    if lower_absorbing:
+        d_lo = math.exp(float(np.interp(lower, w, np.log(np.maximum(msq, 1e-300)))))
+        diag[0] -= 2.0 * 0.5 * d_lo / (h * h)
     off = c[:-1]
     lam, vec = eigh_tridiagonal(diag, off)
     i0 = int(np.clip(np.searchsorted(centres, omega0), 0, n_cells - 1))
