@@ -151,6 +151,42 @@ def test_walk_pieces_do_not_depend_on_the_chunking(tmp_path):
         assert np.array_equal(full[v].values, again[v].values, equal_nan=True), v
 
 
+def test_a_serial_walk_resumes_on_dask(tmp_path):
+    """Row 7: a local run's pieces are finished on a dask cluster, bit-identically."""
+    distributed = pytest.importorskip("distributed")
+    from spinmodel.executor import DaskExecutor
+    from spinmodel.surrogate import Surrogate
+    from spinmodel.walk import WalkSpec, run_ensemble
+
+    from .test_walk import closed_form_store, triangle
+
+    sur = Surrogate(closed_form_store(lambda T, W: triangle(T, 20.0) - 0.001 * (W - 1000)))
+    s = WalkSpec(
+        method="fast",
+        e=0.9,
+        sigma=0.1,
+        chains=5,
+        orbits=1000,
+        omega0_min=100.0,
+        omega0_max=900.0,
+        hist_min=0.0,
+        hist_max=2000.0,
+    )
+    full = run_ensemble(s, sur)
+
+    def stop(n):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_ensemble(s, sur, output=tmp_path / "w.nc", chunk_chains=2, progress=stop)
+    with distributed.Client(
+        processes=False, n_workers=1, threads_per_worker=1, dashboard_address=None
+    ) as client:
+        again = run_ensemble(s, sur, DaskExecutor(client=client), output=tmp_path / "w.nc")
+    for v in full.data_vars:
+        assert np.array_equal(full[v].values, again[v].values, equal_nan=True), v
+
+
 def test_damaged_trace_segment_is_recomputed(tmp_path):
     from spinmodel import AphelionMap, SpinModel
     from spinmodel.aphelion import run_trace
