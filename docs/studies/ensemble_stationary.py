@@ -12,9 +12,10 @@ walk` output with records (``--record-every``).
 Prints, per walk: chains, orbits used after burn-in, pooled 5/25/50/75/95 % quantiles of
 the recorded aphelion spin with 95 % intervals from resampling whole chains and from a
 moving-block bootstrap (blocks of 2e4 orbits, longer than the integrated autocorrelation
-time printed beside it), the fraction of retrograde records, the highest recorded spin,
-and chains that stopped early (captured or left the surrogate); then the prediction of
-the uniform measure on the sea with its threshold / resolution / edge uncertainties.
+time printed beside it), the fraction of retrograde records and of records above
+OMEGA_HIGH, the highest spin, and chains that stopped early (captured or left the
+surrogate); then the prediction of the uniform measure on the sea with its threshold /
+resolution / edge uncertainties.
 """
 
 import sys
@@ -45,7 +46,7 @@ def autocorrelation_time(x: np.ndarray, max_lag: int) -> float:
     return float(tau)
 
 
-def analyse(path: str, burn_in: int, until: int | None = None) -> dict:
+def analyse(path: str, burn_in: int, until: int | None = None, hi: float = np.inf) -> dict:
     ds = xr.open_dataset(path)
     every = int(ds.attrs["record_every"])
     rec = ds.omega.values
@@ -70,6 +71,7 @@ def analyse(path: str, burn_in: int, until: int | None = None) -> dict:
         "st": st,
         "tau_orbits": tau * every,
         "retro": float(np.nanmean(x < 0)),
+        "above": float(np.nanmean(x > hi)),
         "max": float(np.nanmax(rec)),
         "stopped": stopped,
     }
@@ -86,12 +88,12 @@ def main(argv):
         f"95 % CI: chains | blocks of {BLOCK_ORBITS} orbits"
     )
     for path in argv[4:]:
-        r = analyse(path, burn, until)
+        r = analyse(path, burn, until, hi)
         st = r["st"]
         print(
             f"\n{path}: {r['name']}, {r['chains']} chains, {r['orbits']:.3g} orbits after "
             f"burn-in, tau_int ~ {r['tau_orbits']:.3g} orbits, retrograde {r['retro']:.3f}, "
-            f"max {r['max']:.1f} n, stopped early {r['stopped']}"
+            f"above {hi:g} n {r['above']:.4f}, max {r['max']:.1f} n, stopped early {r['stopped']}"
         )
         for i, p in enumerate(PROBS):
             c, b = st["ci_chain"][i], st["ci_block"][i]
