@@ -252,3 +252,46 @@ def test_trace_dataset_has_the_planar_variables():
     amap = AphelionMap3D(model, "fast")
     full, info = amap.iterate(ds.state.values[0], 5)
     np.testing.assert_allclose(full[-1], ds.state.values[-1], rtol=0, atol=1e-12)
+
+
+# ------------------------------------------------------------------ command line
+def test_cli_trace_model_3d(tmp_path):
+    import xarray as xr
+    from click.testing import CliRunner
+    from spinmodel.cli.main import cli
+
+    out = tmp_path / "t3.nc"
+    args = [
+        "trace",
+        "--model",
+        "3d",
+        "--obliquity",
+        "10",
+        "--orbits",
+        "2",
+        "--omega0",
+        "50",
+        "--integrator",
+        "fast",
+        "-o",
+        str(out),
+    ]
+    res = CliRunner().invoke(cli, args)
+    assert res.exit_code == 0, res.output
+    with xr.open_dataset(out) as ds:
+        assert ds.sizes["orbit"] == 3
+        for name in ("theta", "omega", "obliquity", "nutation", "state"):
+            assert name in ds
+        assert ds.attrs["model"] == "3d" and ds.attrs["rho"] == 0.6
+        assert abs(math.degrees(float(ds.obliquity[0])) - 10.0) < 1e-9
+    bad = tmp_path / "bad.nc"
+    for extra, text in ((["--rho", "0.1"], "rho=0.1"), (["--obliquity", "200"], "obliquity=200")):
+        res = CliRunner().invoke(
+            cli, ["trace", "--model", "3d", *extra, "--orbits", "1", "-o", str(bad)]
+        )
+        assert res.exit_code == 2, res.output
+        lines = [ln for ln in res.output.splitlines() if ln.strip()]
+        assert len(lines) == 1 and text in lines[0], res.output
+        assert not bad.exists()
+    res = CliRunner().invoke(cli, ["trace", "--obliquity", "10", "--orbits", "1", "-o", str(bad)])
+    assert res.exit_code == 2 and "--model 3d" in res.output, res.output
