@@ -82,6 +82,7 @@ def assemble(
     for c in range(chains):
         z = np.load(out_dir / f"chain_{c:04d}.npz")
         r = z["rec"]
+        r = r[:n_rec]  # a chain may have run ahead of the round (an earlier, longer round)
         rec[c, : r.size] = r
         status[c] = int(z["status"])
     ds = xr.Dataset(
