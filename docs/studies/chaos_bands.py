@@ -70,3 +70,8 @@ if __name__ == "__main__":
         p = predict(ds, lo, barrier, omega_low_err=le, omega_high_err=berr)
         print(f"\nuniform measure on the {name}, {lo:g} (+-{le:g}) .. {barrier:g} (+-{berr:g}) n:")
         print(p.table())
+        sel = (w >= lo) & (w <= barrier)
+        f5 = fr[5.0]
+        neg = np.trapezoid(f5[sel & (w <= 0)], w[sel & (w <= 0)])
+        share = neg / np.trapezoid(f5[sel], w[sel])
+        print(f"predicted fraction of orbits at retrograde spin: {share:.3f}")
