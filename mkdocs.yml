@@ -13,6 +13,7 @@ nav:
   - Method: method.md
   - Architecture: architecture.md
   - Resonances: resonance.md
+  - 3D model: spin3d.md
   - Break-up: breakup.md
   - Phase portrait: portrait.md
   - Validation: validation.md

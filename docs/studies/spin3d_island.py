@@ -42,6 +42,7 @@ CASES = [  # (name, obliquity deg, wobble deg, rho)
     ("obl20", 20.0, 0.0, 0.6),
     ("obl15", 15.0, 0.0, 0.6),
     ("obl25", 25.0, 0.0, 0.6),
+    ("obl22.5", 22.5, 0.0, 0.6),
 ]
 
 
@@ -146,12 +147,12 @@ def figure(out: Path, path: Path):
             continue
         lab = f"{obl:g} deg" + (f", wobble {wob:g}" if wob else "") + f", rho={rho:g}"
         axes[0].plot(d["orbit"], d["omega_z"] - OMEGA_FP, lw=0.6, label=lab)
-        axes[1].plot(d["orbit"], np.degrees(d["obliquity"]), lw=0.6, label=lab)
+        axes[1].plot(d["orbit"], d["obliquity"] / d["obliquity"][0], lw=0.6, label=lab)
     axes[0].set_ylabel("omega_z - 966.4998 (n)")
     axes[0].set_yscale("symlog", linthresh=0.2)
     axes[0].axhspan(-0.168, 0.168, color="0.85", label="planar island half-width")
-    axes[1].set_ylabel("obliquity of L (deg)")
-    axes[1].set_yscale("log")
+    axes[1].set_ylabel("obliquity of L / its start value")
+    axes[1].set_ylim(0.95, 1.6)
     axes[1].set_xlabel("orbit")
     axes[0].legend(fontsize=6, ncol=2)
     fig.suptitle("3D map from the planar 966.5 n elliptic point, tilted (e=0.9684, sigma=0.2)")
@@ -159,9 +160,26 @@ def figure(out: Path, path: Path):
     fig.savefig(path, dpi=120)
 
 
+def tolcheck(obl=10.0, orbits=300):
+    """The 10 deg start at tol 1e-9 (the study's) and 1e-10: largest differences."""
+    m = SpinModel3D(E, SIGMA, 0.6)
+    x0 = m.state(THETA0, OMEGA0, obliquity=math.radians(obl))
+    res = {}
+    for tol in (1e-9, 1e-10):
+        hist, info = f3.iterate(x0, *m.p, n_orbits=orbits, tol=tol)
+        res[tol] = derived(hist, SIGMA, 0.6, info["turns"])
+    a, b = res[1e-9], res[1e-10]
+    dw = np.abs(a["omega_z"] - b["omega_z"])
+    print(
+        f"max |d omega_z| = {dw.max():.2e} n, at orbits 100/200/300: "
+        f"{dw[100]:.2e} {dw[200]:.2e} {dw[300]:.2e}; max |d obliquity| = "
+        f"{np.degrees(np.abs(a['obliquity'] - b['obliquity']).max()):.2e} deg"
+    )
+
+
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("what", choices=["run", "summary", "figure"])
+    ap.add_argument("what", choices=["run", "summary", "figure", "tolcheck"])
     ap.add_argument("--out", type=Path, default=Path("/work/runs/spin3d/island"))
     ap.add_argument("--orbits", type=int, default=10_000)
     ap.add_argument("--chunk", type=int, default=250)
@@ -180,6 +198,8 @@ def main():
     elif a.what == "summary":
         for r in summary(a.out):
             print(json.dumps(r))
+    elif a.what == "tolcheck":
+        tolcheck()
     else:
         figure(a.out, a.figure)
 
