@@ -14,7 +14,7 @@ nutation (angle between L and C) and L^2/(2 T C) (below B/C: tumbling).
     python docs/studies/spin3d_diffusion.py run --out /work/runs/spin3d/diffusion
     python docs/studies/spin3d_diffusion.py summary --out /work/runs/spin3d/diffusion
     python docs/studies/spin3d_diffusion.py figure --out /work/runs/spin3d/diffusion \
-        --figure docs/figures/spin3d_diffusion.png
+        --figure docs/studies/spin3d_diffusion.png
 """
 
 from __future__ import annotations
@@ -195,7 +195,7 @@ def main():
     ap.add_argument("--planar-starts", type=int, default=400)
     ap.add_argument("--orbits", type=int, default=100)
     ap.add_argument("--tol", type=float, default=1e-9)
-    ap.add_argument("--figure", type=Path, default=Path("docs/figures/spin3d_diffusion.png"))
+    ap.add_argument("--figure", type=Path, default=Path("docs/studies/spin3d_diffusion.png"))
     a = ap.parse_args()
     if a.what == "run":
         run(a.out, a.starts, a.orbits, a.tol, a.planar_starts)

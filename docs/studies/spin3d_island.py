@@ -9,7 +9,7 @@ continued for AFTER more orbits and then stopped.
 
     python docs/studies/spin3d_island.py run --out /work/runs/spin3d/island
     python docs/studies/spin3d_island.py figure --out /work/runs/spin3d/island \
-        --figure docs/figures/spin3d_island.png
+        --figure docs/studies/spin3d_island.png
 """
 
 from __future__ import annotations
@@ -186,7 +186,7 @@ def main():
     ap.add_argument("--after", type=int, default=1000)
     ap.add_argument("--tol", type=float, default=1e-9)
     ap.add_argument("--cases", default="")
-    ap.add_argument("--figure", type=Path, default=Path("docs/figures/spin3d_island.png"))
+    ap.add_argument("--figure", type=Path, default=Path("docs/studies/spin3d_island.png"))
     a = ap.parse_args()
     if a.what == "run":
         # every case to 2000 orbits first, then on towards ORBITS (the run is resumable)
