@@ -100,6 +100,9 @@ def walk_cmd(body, e, sigma, method, surrogate, resolution, interpolation, chain
     else:
         delta_n = check_real("capture_delta", capture_delta, lo=0.0) / b.n_rad_per_day
     if fission_hours is not None:
+        if b is None:
+            raise UserError(f"--fission-hours={fission_hours!r} needs a body (its mean motion "
+                            "sets the fission spin in n); accepted: --fission-hours with --body")
         b = b.with_fission_period(fission_hours)
     sur = None
     path = None
@@ -163,6 +166,9 @@ def format_summary(ds, body) -> str:
              row("fraction captured", "stat_fraction_captured", "", "{:10.3f}"),
              row("25 % captured by orbit", "stat_capture_q25", "orb", "{:10.3g}"),
              row("50 % captured by orbit", "stat_capture_q50", "orb", "{:10.3g}"),
-             row("fission probability", "stat_fission_probability", "", "{:10.3g}"),
+             row("fission probability", "stat_fission_probability", "", "{:10.3g}")
+             if body is not None else
+             f"  {'fission probability':<34} {'n/a':>10}        (explicit model: no fission "
+             "spin; give --body)",
              f"  chains stopped: {stops}"]
     return "\n".join(lines)

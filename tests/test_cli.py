@@ -89,6 +89,12 @@ def test_walk_explicit_model_uses_the_matching_bundled_store(tmp_path):
     with xr.open_dataset(out) as ds:
         assert ds.attrs["e"] == 0.9684 and not ds.attrs.get("body")
         assert "theta-star_0.26n" in ds.attrs["surrogate"]
+    # no body, so no fission spin: the summary says so instead of printing a probability
+    assert "fission probability" in res.output and "no fission spin" in res.output
+    res = run("walk", "--e", "0.9684", "--sigma", "0.2", "--fission-hours", "3", "-o",
+              str(tmp_path / "f.nc"))
+    assert res.exit_code == 2 and "--fission-hours=3.0 needs a body" in res.output
+    assert len(res.output.strip().splitlines()) == 1 and not (tmp_path / "f.nc").exists()
 
 
 def test_grid_and_walk_bad_inputs(tmp_path):
