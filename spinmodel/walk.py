@@ -17,7 +17,7 @@ range, theta_0 uniform in [0, pi).
 
 The observer (shared by all methods) keeps per-chain minimum, maximum, a 1-n histogram
 (for medians and the stationary distribution), decimated history, first passage above a
-threshold, fission (first passage above the body's fission spin) and the authors'
+threshold, fission (first passage of |omega| above the body's fission spin) and the authors'
 "stuck in resonance" detector. A chain stops when captured, at fission, or when it leaves
 the surrogate's range (recorded, never clamped).
 """
@@ -163,7 +163,7 @@ def _obs(omega, orbit, wmin, wmax, track, count, reset, above, hist, pf, n_stuck
     if above < 0 and omega > pf[3]:
         above = orbit
     code = RUNNING
-    if omega > pf[2]:
+    if abs(omega) > pf[2]:  # a retrograde spin breaks the body up as well
         code = FISSION
     elif abs(omega - track) > pf[0]:
         track += pf[1] if omega > track else -pf[1]
@@ -677,7 +677,7 @@ def _assemble(spec: WalkSpec, parts: list[dict], surrogate, meta=None) -> xr.Dat
         captured=var("chain", captured, "", "captured in resonance (authors' detector)"),
         capture_orbit=var("chain", i[:, _I_CAPT_ORBIT], "",
                           "orbit where the captured stretch began (-1: not captured)"),
-        fission_orbit=var("chain", i[:, _I_FISSION], "", "first orbit above fission spin (-1: none)"),
+        fission_orbit=var("chain", i[:, _I_FISSION], "", "first orbit with |omega| above the fission spin (-1: none)"),
         stop_reason=var("chain", i[:, _I_STOP].astype(np.int8), "", "why the chain stopped"),
         omega=var(("chain", "step"), rec, "n", "aphelion spin, every record_every-th orbit"),
         omega_hist=var("omega_bin", hist.sum(axis=0), "", "aphelion states per bin, all chains"),

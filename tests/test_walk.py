@@ -130,6 +130,16 @@ def test_fission_is_a_first_passage():
     assert float(ds.stat_fission_probability) == 1.0
 
 
+def test_retrograde_fission_counts_too():
+    sur = Surrogate(closed_form_store(lambda T, W: -5.0 + 0 * W, omega_min=-1000.0))
+    ds = run_ensemble(spec(chains=1, orbits=10_000, omega0_min=-200, omega0_max=-200,
+                           fission_omega=500.0), sur)
+    # -200 - 5 k passes -500 first at k = 61
+    assert int(ds.fission_orbit[0]) == 61
+    assert STOP_REASONS[int(ds.stop_reason[0])] == "fission"
+    assert float(ds.omega_final[0]) == -505.0
+
+
 def test_no_fission_gives_the_clopper_pearson_bound():
     sur = Surrogate(closed_form_store(lambda T, W: triangle(T, 5.0) - 0.01 * (W - 1000)))
     ds = run_ensemble(spec(chains=10, orbits=100), sur)
