@@ -134,10 +134,13 @@ def scan_cmd(body, e, sigma, omega_min, omega_max, step, refine, island, island_
         name, model = _model(body, e, sigma)
         check_count("island_orbits", island_orbits, minimum=1)
         t0 = time.perf_counter()
-        click.echo(f"scanning {omega_min:g}..{omega_max:g} n for period-1 points (step "
-                   f"{step:g} n, refine {refine}) ...", err=True)
+        def on_start():
+            click.echo(f"scanning {omega_min:g}..{omega_max:g} n for period-1 points (step "
+                       f"{step:g} n, refine {refine}) ...", err=True)
+
         pts = res.scan_fixed_points(model, omega_min, omega_max, step=step, refine=refine,
-                                    island=island, island_orbits=island_orbits)
+                                    island=island, island_orbits=island_orbits,
+                                    on_start=on_start)
         ds = res.fixed_points_dataset(pts, model, body=name, integrator=refine,
                                       omega_min=omega_min, omega_max=omega_max, step=step)
         write_netcdf_atomic(ds, output)

@@ -96,9 +96,12 @@ class AphelionMap:
             args["z0"] = -math.pi
         return args
 
-    def _one(self, F, theta: float, omega: float, key: str = "xf"):
+    def _one(self, F, theta: float, omega: float, key: str = "xf", z0: bool = True):
+        args = self._casadi_args(theta, omega)
+        if not z0:  # the sensitivity Function sets IDAS's z0 itself (model.sensitivity_functions)
+            args.pop("z0", None)
         try:
-            out = F(**self._casadi_args(theta, omega))
+            out = F(**args)
         except RuntimeError as exc:
             raise IntegrationError(
                 f"{self.backend} failed on the orbit from theta={theta!r}, omega={omega!r} "
@@ -169,7 +172,7 @@ class AphelionMap:
         backend, self.backend = self.backend, settings.method
         try:
             for idx in np.ndindex(theta.shape):
-                out[idx] = self._one(S, float(theta[idx]), float(omega[idx]), key)
+                out[idx] = self._one(S, float(theta[idx]), float(omega[idx]), key, z0=False)
         finally:
             self.backend = backend
         return out

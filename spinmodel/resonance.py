@@ -628,7 +628,7 @@ def scan_fixed_points(model: SpinModel, omega_min: float, omega_max: float, *,
                       refine: str = "casadi", settings: IntegratorSettings | None = None,
                       abstol: float = DEFAULT_ABSTOL, island: bool = True,
                       island_orbits: int = 100, period_tol: float = 1e-6,
-                      progress=None) -> list[FixedPoint]:
+                      progress=None, on_start=None) -> list[FixedPoint]:
     """All symmetric period-1 resonances with omega in [omega_min, omega_max].
 
     Parameters
@@ -651,6 +651,8 @@ def scan_fixed_points(model: SpinModel, omega_min: float, omega_max: float, *,
         |omega' - omega| (n) below which a root on a line is period 1 (not period 2).
     progress : callable, optional
         Called with 1 after each point is refined.
+    on_start : callable, optional
+        Called with no argument once the parameters are checked, before any work.
 
     Returns
     -------
@@ -665,6 +667,8 @@ def scan_fixed_points(model: SpinModel, omega_min: float, omega_max: float, *,
     step = check_real("step", step, lo=0.0, hi=0.25)
     if refine not in ("casadi", "fast"):
         raise ParameterError(f"refine={refine!r} is unknown; accepted: 'casadi', 'fast'")
+    if on_start is not None:
+        on_start()
     grid = np.arange(omega_min, omega_max + step / 2, step)
     points: list[FixedPoint] = []
     for s in lines:

@@ -58,6 +58,13 @@ def test_jacobian_matches_finite_differences(hy51):
         np.testing.assert_allclose(J[:, j], (plus - minus) / (2 * h), rtol=1e-5)
 
 
+def test_idas_jacobian_matches_cvodes_and_preserves_area(hy51):
+    J_c = AphelionMap(hy51, "cvodes").jacobian(0.7, 50.0)
+    J_i = AphelionMap(hy51, "idas").jacobian(0.7, 50.0)
+    np.testing.assert_allclose(J_i, J_c, rtol=1e-6, atol=1e-8)
+    assert abs(np.linalg.det(J_i) - 1.0) < 1e-8
+
+
 def test_parameter_jacobian_matches_finite_differences():
     theta, omega = 0.7, 50.0
     Jp = AphelionMap(SpinModel(HY51_E, HY51_SIGMA)).parameter_jacobian(theta, omega)
