@@ -122,6 +122,8 @@ def summary(out: Path):
                 "escaped_at": d["escaped_at"],
                 "omega_z_min": float(d["omega_z"][sel].min()),
                 "omega_z_max": float(d["omega_z"][sel].max()),
+                "obl_ratio_min": float(d["obliquity"][sel].min() / d["obliquity"][0]),
+                "obl_ratio_max": float(d["obliquity"][sel].max() / d["obliquity"][0]),
                 "obliquity_deg_min": math.degrees(float(d["obliquity"][sel].min())),
                 "obliquity_deg_max": math.degrees(float(d["obliquity"][sel].max())),
                 "obliquity_deg_min_all": math.degrees(float(d["obliquity"].min())),
@@ -160,6 +162,33 @@ def figure(out: Path, path: Path):
     fig.savefig(path, dpi=120)
 
 
+def precession(out: Path):
+    """Obliquity oscillation period (Fourier peak) and precession of L, confined cases."""
+    from spinmodel.spin3d.aphelion import angular_momentum
+    from spinmodel.spin3d.model import moments
+
+    for name, obl, _wob, rho in CASES:
+        d = load(out, name, rho)
+        if d is None or d["escaped_at"] >= 0 or obl == 0:
+            continue
+        files = sorted((out / name).glob("chunk_*.npz"))
+        st = np.concatenate([np.load(f)["states"] for f in files])
+        tu = np.concatenate([np.load(f)["turns"] for f in files])
+        L = angular_momentum(st, SIGMA, rho, tu)
+        az = np.unwrap(np.arctan2(L[:, 1], L[:, 0]))
+        rate = np.degrees(az[-1] - az[0]) / (len(az) - 1)
+        x = d["obliquity"] - d["obliquity"].mean()
+        k = int(np.argmax(np.abs(np.fft.rfft(x))[1:])) + 1
+        a, b, c = moments(SIGMA, rho)
+        J = 1 - (a + b) / (2 * c)
+        classical = 1.5 * J * (1 - E * E) ** -1.5 * math.cos(math.radians(obl)) / OMEGA_FP
+        print(
+            f"{name}: {len(x)} orbits; obliquity period {len(x) / k:.1f} orbits; L azimuth "
+            f"{rate:+.2f} deg/orbit (period {360 / abs(rate):.1f} orbits); classical secular "
+            f"precession period {1 / classical:.1f} orbits"
+        )
+
+
 def tolcheck(obl=10.0, orbits=300):
     """The 10 deg start at tol 1e-9 (the study's) and 1e-10: largest differences."""
     m = SpinModel3D(E, SIGMA, 0.6)
@@ -179,13 +208,14 @@ def tolcheck(obl=10.0, orbits=300):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("what", choices=["run", "summary", "figure", "tolcheck"])
+    ap.add_argument("what", choices=["run", "summary", "figure", "tolcheck", "precession"])
     ap.add_argument("--out", type=Path, default=Path("/work/runs/spin3d/island"))
     ap.add_argument("--orbits", type=int, default=10_000)
     ap.add_argument("--chunk", type=int, default=250)
     ap.add_argument("--after", type=int, default=1000)
     ap.add_argument("--tol", type=float, default=1e-9)
     ap.add_argument("--cases", default="")
+    ap.add_argument("--markdown", action="store_true")
     ap.add_argument("--figure", type=Path, default=Path("docs/studies/spin3d_island.png"))
     a = ap.parse_args()
     if a.what == "run":
@@ -196,10 +226,31 @@ def main():
                 if want is None or name in want:
                     run_case(a.out, name, obl, wob, rho, target, a.chunk, a.after, a.tol)
     elif a.what == "summary":
-        for r in summary(a.out):
-            print(json.dumps(r))
+        rows = summary(a.out)
+        if a.markdown:
+            print(
+                "| start | rho | orbits run | escaped at | omega_z range (n) | "
+                "obliquity / start | max nutation, whole run (deg) |"
+            )
+            print("| --- | --- | --- | --- | --- | --- | --- |")
+            for r in sorted(rows, key=lambda r: (r["wobble_deg"], r["obliquity0_deg"])):
+                start = f"{r['obliquity0_deg']:g} deg" + (
+                    f", wobble {r['wobble_deg']:g} deg" if r["wobble_deg"] else ""
+                )
+                esc = r["escaped_at"] if r["escaped_at"] >= 0 else "no"
+                print(
+                    f"| {start} | {r['rho']:g} | {r['orbits']} | {esc} | "
+                    f"{r['omega_z_min']:.4f} - {r['omega_z_max']:.4f} | "
+                    f"{r['obl_ratio_min']:.4f} - {r['obl_ratio_max']:.4f} | "
+                    f"{r['nutation_deg_max']:.4f} |"
+                )
+        else:
+            for r in rows:
+                print(json.dumps(r))
     elif a.what == "tolcheck":
         tolcheck()
+    elif a.what == "precession":
+        precession(a.out)
     else:
         figure(a.out, a.figure)
 
