@@ -239,6 +239,9 @@ def test_jacobian_matches_finite_differences():
         d[j] = h
         fd = (amap(x0 + d) - amap(x0 - d)) / (2 * h)
         np.testing.assert_allclose(J[:, j], fd, rtol=1e-5, atol=1e-5 * np.abs(J).max())
+    # IDAS sensitivities (the time DAE with Kepler's equation) give the same Jacobian
+    J_idas = AphelionMap3D(model, "idas").jacobian(x0)
+    np.testing.assert_allclose(J_idas, J, rtol=0, atol=1e-7 * np.abs(J).max())
 
 
 def test_trace_dataset_has_the_planar_variables():

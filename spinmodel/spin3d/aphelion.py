@@ -163,7 +163,7 @@ class AphelionMap3D:
 
     def _casadi(self, F, x, key="xf", method=None):
         args = {"x0": x, "p": self.model.p}
-        if (method or self.backend) == "idas":
+        if (method or self.backend) == "idas" and "z0" in F.name_in():
             args["z0"] = -math.pi
         try:
             out = F(**args)
