@@ -16,12 +16,13 @@ from .errors import IntegrationError, ParameterError, SpinModelError, StoreError
 from .model import SpinModel
 from .provenance import package_version
 from .settings import IntegratorSettings
+from .spin3d import AphelionMap3D, SpinModel3D
 from .surrogate import Surrogate, open_store
 
 __version__ = package_version()
 
 __all__ = [
-    "AphelionMap", "Body", "IntegrationError", "IntegratorSettings", "ParameterError",
-    "SpinModel", "SpinModelError", "StoreError", "Surrogate", "open_store", "UnknownBodyError", "bodies", "orbit",
+    "AphelionMap", "AphelionMap3D", "Body", "IntegrationError", "IntegratorSettings", "ParameterError",
+    "SpinModel", "SpinModel3D", "SpinModelError", "StoreError", "Surrogate", "open_store", "UnknownBodyError", "bodies", "orbit",
     "theta_star", "__version__",
 ]

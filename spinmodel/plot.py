@@ -385,7 +385,7 @@ def plot_walk(ds: xr.Dataset, ax=None, *, chain: int = 0, start: int = 0,
     if not 0 <= chain < ds.sizes["chain"]:
         raise ParameterError(f"chain={chain} is out of range; accepted: 0..{ds.sizes['chain'] - 1}")
     ax = _axes(ax, (8, 4))
-    step = ds.step.values
+    step = ds.orbit.values
     sel = (step >= start) & (step <= start + orbits)
     om = ds.omega.isel(chain=chain).values[sel]
     kw = {"lw": 0.4, "color": "k"} | kwargs

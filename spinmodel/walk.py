@@ -651,11 +651,11 @@ def _assemble(spec: WalkSpec, parts: list[dict], surrogate, meta=None) -> xr.Dat
     f, i, rec, hist, starts, chain = (a[order] for a in (f, i, rec, hist, starts, chain))
     med = _hist_median(hist, spec.hist_min, spec.hist_bin)
     captured = i[:, _I_CAPT].astype(bool)
-    step = np.arange(spec.n_records) * spec.record_every
+    orbit = np.arange(spec.n_records) * spec.record_every
     n_ = xr.Dataset(coords={
         "chain": ("chain", chain, {"units": "1", "long_name": "chain index (its random stream)"}),
-        "step": ("step", step, {"units": "1", "long_name": "orbit number of the recorded "
-                                "aphelion (one record every record_every orbits)"}),
+        "orbit": ("orbit", orbit, {"units": "1", "long_name": "orbit number of the recorded "
+                                   "aphelion (one record every record_every orbits)"}),
         "omega_bin": ("omega_bin", spec.hist_min + spec.hist_bin * (np.arange(spec.n_bins) + 0.5),
                       {"units": "n", "long_name": "centre of omega histogram bin"}),
     })
@@ -679,7 +679,7 @@ def _assemble(spec: WalkSpec, parts: list[dict], surrogate, meta=None) -> xr.Dat
                           "orbit where the captured stretch began (-1: not captured)"),
         fission_orbit=var("chain", i[:, _I_FISSION], "", "first orbit with |omega| above the fission spin (-1: none)"),
         stop_reason=var("chain", i[:, _I_STOP].astype(np.int8), "", "why the chain stopped"),
-        omega=var(("chain", "step"), rec, "n", "aphelion spin, every record_every-th orbit"),
+        omega=var(("chain", "orbit"), rec, "n", "aphelion spin, every record_every-th orbit"),
         omega_hist=var("omega_bin", hist.sum(axis=0), "", "aphelion states per bin, all chains"),
     )
     ds["stop_reason"].attrs["units"] = "1"

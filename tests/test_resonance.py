@@ -238,8 +238,8 @@ def test_cli_find_from_walk(tmp_path):
         assert ds.stability.values[0] == "elliptic"
     walk["captured"][:] = False
     walk.to_netcdf(tmp_path / "none.nc")
-    _one_line_error(run("find", "--from-walk", str(tmp_path / "none.nc"), "-o", str(out)),
-                    "no captured")
+    _one_line_error(run("find", "--from-walk", str(tmp_path / "none.nc"), "-o",
+                        str(tmp_path / "f2.nc")), "no captured")
 
 
 def test_cli_verify_default_is_paper_fig6(tmp_path):

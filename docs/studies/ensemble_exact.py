@@ -88,7 +88,7 @@ def assemble(
     ds = xr.Dataset(
         {
             "omega": (
-                ("chain", "step"),
+                ("chain", "orbit"),
                 rec,
                 {"units": "n", "long_name": "aphelion spin, every record_every-th orbit"},
             ),
@@ -111,8 +111,8 @@ def assemble(
         },
         coords={
             "chain": np.arange(chains),
-            "step": (
-                "step",
+            "orbit": (
+                "orbit",
                 np.arange(n_rec) * every,
                 {"long_name": "orbit of the recorded aphelion"},
             ),
