@@ -133,12 +133,15 @@ def diffusion_time_from_stats(
     lpsi = _cumtrapz(2.0 * mu / d, y)
     lpsi -= lpsi.max()
     inner = _cumtrapz(2.0 * np.exp(lpsi) / d, y)
-    gd = inner * np.exp(-lpsi)
-    cd = _cumtrapz(gd, y)
-    td = cd[-1] - cd
+    # where the drift potential spans more than the float range, exp(-lpsi) overflows: the
+    # drift-inclusive time is then not representable and is reported as NaN, not as inf * 0
+    with np.errstate(over="ignore", invalid="ignore"):
+        gd = inner * np.exp(-lpsi)
+        cd = _cumtrapz(gd, y)
+        td = cd[-1] - cd
     m1 = float(np.interp(omega0, y, t1))
     m2 = float(np.interp(omega0, y, t2))
-    md = float(np.interp(omega0, y, td))
+    md = float(np.interp(omega0, y, td)) if np.all(np.isfinite(td)) else math.nan
     kmin = math.nan
     if k_eff is not None:
         sel = (w >= omega0) & (w <= omega_fission)
