@@ -232,6 +232,13 @@ class DaskExecutor(Executor):
         if client is None:
             scheduler = check_scheduler_address(scheduler)
             try:
+                # a malformed address (no port) is refused before a Client exists: a Client
+                # that fails to start leaves background work that raises in later runs
+                from distributed.comm.addressing import parse_address, parse_host_port
+
+                proto, loc = parse_address(scheduler)
+                if proto in ("tcp", "tls"):
+                    parse_host_port(loc)
                 client = Client(scheduler, timeout="10s")
             except Exception as exc:  # noqa: BLE001 - OSError, TimeoutError, ValueError, ...
                 first = (str(exc).strip().splitlines() or [exc.__class__.__name__])[0]
