@@ -101,14 +101,24 @@ def integrator(settings: IntegratorSettings, grid: tuple[float, ...] | None = No
         Called as ``F(x0=[theta, omega], p=[e, sigma])`` (IDAS also takes ``z0=E0``);
         returns ``xf`` (2 x len(grid)).
     """
-    s = symbols()
+    return one_orbit_integrator("aphelion_map", symbols(), settings, grid)
+
+
+def one_orbit_integrator(name: str, s, settings: IntegratorSettings,
+                         grid: tuple[float, ...] | None = None) -> ca.Function:
+    """CVODES on ``s.ode_E`` in E, or IDAS on ``s.ode_t`` with ``s.kepler``, from -pi to pi.
+
+    ``s`` holds the symbols (``E``, ``t``, ``x``, ``p``, ``ode_E``, ``ode_t``, ``kepler``) of
+    a model (this planar one, or the 3D one in `spinmodel.spin3d.model`); the Function is
+    named ``{name}_{method}``.
+    """
     tf = [math.pi] if grid is None else list(grid)
     opts = _integrator_options(settings)
     if settings.method == "cvodes":
         dae = {"t": s.E, "x": s.x, "p": s.p, "ode": s.ode_E}
-        return ca.integrator("aphelion_map_cvodes", "cvodes", dae, -math.pi, tf, opts)
+        return ca.integrator(f"{name}_cvodes", "cvodes", dae, -math.pi, tf, opts)
     dae = {"t": s.t, "x": s.x, "z": s.E, "p": s.p, "ode": s.ode_t, "alg": s.kepler}
-    return ca.integrator("aphelion_map_idas", "idas", dae, -math.pi, tf, opts)
+    return ca.integrator(f"{name}_idas", "idas", dae, -math.pi, tf, opts)
 
 
 @functools.cache
@@ -118,15 +128,22 @@ def sensitivity_functions(settings: IntegratorSettings) -> ca.Function:
     The Jacobians come from the integrator's forward sensitivities (CasADi differentiates
     through CVODES/IDAS), not from finite differences.
     """
-    F = integrator(settings)
-    x0 = ca.MX.sym("x0", 2)
-    p = ca.MX.sym("p", 2)
+    return sensitivities("aphelion_map_sens", integrator(settings), settings, 2, 2)
+
+
+def sensitivities(name: str, F: ca.Function, settings: IntegratorSettings, nx: int,
+                  n_p: int) -> ca.Function:
+    """(x0, p) -> (xf, J, Jp) of the one-orbit integrator ``F`` (nx states, n_p parameters).
+
+    IDAS's z0 (E at aphelion, -pi) is set here, so callers pass only x0 and p.
+    """
+    x0 = ca.MX.sym("x0", nx)
+    p = ca.MX.sym("p", n_p)
     args = {"x0": x0, "p": p}
     if settings.method == "idas":
         args["z0"] = -math.pi
     xf = F(**args)["xf"]
-    return ca.Function("aphelion_map_sens", [x0, p],
-                       [xf, ca.jacobian(xf, x0), ca.jacobian(xf, p)],
+    return ca.Function(name, [x0, p], [xf, ca.jacobian(xf, x0), ca.jacobian(xf, p)],
                        ["x0", "p"], ["xf", "J", "Jp"])
 
 

@@ -61,6 +61,7 @@ import casadi as ca
 import numpy as np
 
 from ..errors import ParameterError, check_real
+from ..model import one_orbit_integrator, sensitivities
 from ..orbit import check_eccentricity, cos_sin_true_anomaly
 from ..settings import IntegratorSettings, default_settings
 
@@ -222,13 +223,6 @@ def symbols() -> _Symbols3D:
     return _Symbols3D()
 
 
-def _integrator_options(settings: IntegratorSettings) -> dict:
-    opts = settings.casadi_options()
-    if settings.method == "idas":
-        opts.pop("linear_multistep_method", None)
-    return opts
-
-
 @functools.cache
 def integrator(settings: IntegratorSettings, grid: tuple[float, ...] | None = None) -> ca.Function:
     """The CasADi integrator of the 3D model over one orbit, aphelion to aphelion.
@@ -245,14 +239,7 @@ def integrator(settings: IntegratorSettings, grid: tuple[float, ...] | None = No
     casadi.Function
         ``F(x0=state(8), p=[e, sigma, rho, kappa])`` (IDAS also ``z0=-pi``) -> ``xf``.
     """
-    s = symbols()
-    tf = [math.pi] if grid is None else list(grid)
-    opts = _integrator_options(settings)
-    if settings.method == "cvodes":
-        dae = {"t": s.E, "x": s.x, "p": s.p, "ode": s.ode_E}
-        return ca.integrator("spin3d_cvodes", "cvodes", dae, -math.pi, tf, opts)
-    dae = {"t": s.t, "x": s.x, "z": s.E, "p": s.p, "ode": s.ode_t, "alg": s.kepler}
-    return ca.integrator("spin3d_idas", "idas", dae, -math.pi, tf, opts)
+    return one_orbit_integrator("spin3d", symbols(), settings, grid)
 
 
 @functools.cache
@@ -261,20 +248,7 @@ def sensitivity_functions(settings: IntegratorSettings) -> ca.Function:
 
     From the integrator's forward sensitivities (CasADi differentiates through SUNDIALS).
     """
-    F = integrator(settings)
-    x0 = ca.MX.sym("x0", NX)
-    p = ca.MX.sym("p", len(PARAMETERS))
-    args = {"x0": x0, "p": p}
-    if settings.method == "idas":
-        args["z0"] = -math.pi
-    xf = F(**args)["xf"]
-    return ca.Function(
-        "spin3d_sens",
-        [x0, p],
-        [xf, ca.jacobian(xf, x0), ca.jacobian(xf, p)],
-        ["x0", "p"],
-        ["xf", "J", "Jp"],
-    )
+    return sensitivities("spin3d_sens", integrator(settings), settings, NX, len(PARAMETERS))
 
 
 def _axis_rotation(axis, angle: float) -> np.ndarray:
