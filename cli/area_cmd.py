@@ -14,23 +14,64 @@ from .common import claim_output, model_options, output_option, user_errors
 
 @click.command("area")
 @model_options
-@click.option("--surrogate", type=click.Path(dir_okay=False, path_type=Path), default=None,
-              help="theta-star store to diagnose (default: the bundled one).")
+@click.option(
+    "--surrogate",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="theta-star store to diagnose (default: the bundled one).",
+)
 @click.option("--exact", is_flag=True, help="Diagnose the exact map instead (fast engine).")
-@click.option("--interpolation", type=click.Choice(["bicubic", "linear"]), default="bicubic",
-              show_default=True, help="Interpolation of the surrogate store.")
-@click.option("--omega-min", type=float, default=955.0, show_default=True,
-              help="Lowest aphelion spin of the grid, units of n.")
-@click.option("--omega-max", type=float, default=975.0, show_default=True,
-              help="Highest aphelion spin of the grid, units of n.")
-@click.option("--omega-points", type=int, default=201, show_default=True,
-              help="Spin points of the grid, both ends included (>= 2).")
-@click.option("--theta-points", type=int, default=32, show_default=True,
-              help="Angle points over [0, pi), spacing pi/N (>= 1).")
+@click.option(
+    "--interpolation",
+    type=click.Choice(["bicubic", "linear"]),
+    default="bicubic",
+    show_default=True,
+    help="Interpolation of the surrogate store.",
+)
+@click.option(
+    "--omega-min",
+    type=float,
+    default=955.0,
+    show_default=True,
+    help="Lowest aphelion spin of the grid, units of n.",
+)
+@click.option(
+    "--omega-max",
+    type=float,
+    default=975.0,
+    show_default=True,
+    help="Highest aphelion spin of the grid, units of n.",
+)
+@click.option(
+    "--omega-points",
+    type=int,
+    default=201,
+    show_default=True,
+    help="Spin points of the grid, both ends included (>= 2).",
+)
+@click.option(
+    "--theta-points",
+    type=int,
+    default=32,
+    show_default=True,
+    help="Angle points over [0, pi), spacing pi/N (>= 1).",
+)
 @output_option("area.nc")
 @user_errors
-def area_cmd(body, e, sigma, surrogate, exact, interpolation, omega_min, omega_max,
-             omega_points, theta_points, output, overwrite):
+def area_cmd(
+    body,
+    e,
+    sigma,
+    surrogate,
+    exact,
+    interpolation,
+    omega_min,
+    omega_max,
+    omega_points,
+    theta_points,
+    output,
+    overwrite,
+):
     """Map det J - 1 over (omega, theta): 0 for an area-preserving map.
 
     A negative departure near an elliptic fixed point makes the surrogate map an attractor
@@ -41,20 +82,28 @@ def area_cmd(body, e, sigma, surrogate, exact, interpolation, omega_min, omega_m
     from spinmodel.surrogate import Surrogate, open_store
 
     b, e, sigma = bodies.resolve(body, e, sigma)
-    common = dict(omega_min=omega_min, omega_max=omega_max, omega_points=omega_points,
-                  theta_points=theta_points)
-    path = None if exact else (surrogate or bundled_path(b.name if b else None, sigma,
-                                                         "theta-star"))
+    common = dict(
+        omega_min=omega_min,
+        omega_max=omega_max,
+        omega_points=omega_points,
+        theta_points=theta_points,
+    )
+    path = (
+        None if exact else (surrogate or bundled_path(b.name if b else None, sigma, "theta-star"))
+    )
     with claim_output(output, inputs=[("--surrogate", path)], overwrite=overwrite):
         if exact:
             ds = det_map("exact", model=SpinModel(e, sigma), **common)
         else:
-            sur = Surrogate(open_store(path, e=e, sigma=sigma, kind="theta-star"),
-                            method=interpolation)
+            sur = Surrogate(
+                open_store(path, e=e, sigma=sigma, kind="theta-star"), method=interpolation
+            )
             ds = det_map("surrogate", sur=sur, **common)
         write_netcdf_atomic(ds, output)
     a = ds.attrs
-    click.echo(f"{a['map']}: max |det J - 1| = {a['max_abs_departure']:.3e} "
-               f"({'expanding' if a['departure_sign'] > 0 else 'contracting'}) at omega = "
-               f"{a['worst_omega']:.3f} n, theta = {a['worst_theta']:.3f} rad; mean log det = "
-               f"{a['mean_log_det']:.3e} over {omega_min:g}..{omega_max:g} n; wrote {output}")
+    click.echo(
+        f"{a['map']}: max |det J - 1| = {a['max_abs_departure']:.3e} "
+        f"({'expanding' if a['departure_sign'] > 0 else 'contracting'}) at omega = "
+        f"{a['worst_omega']:.3f} n, theta = {a['worst_theta']:.3f} rad; mean log det = "
+        f"{a['mean_log_det']:.3e} over {omega_min:g}..{omega_max:g} n; wrote {output}"
+    )

@@ -10,11 +10,15 @@ from spinmodel import bodies
 @click.command("bodies")
 def bodies_cmd() -> None:
     """List the catalogue bodies with their orbits and fission thresholds."""
-    head = (f"{'name':<22} {'e':>8} {'a/au':>7} {'q/au':>6} {'P/yr':>7} {'n rad/d':>10} "
-            f"{'sigma':>5} {'fission':>9}  source")
+    head = (
+        f"{'name':<22} {'e':>8} {'a/au':>7} {'q/au':>6} {'P/yr':>7} {'n rad/d':>10} "
+        f"{'sigma':>5} {'fission':>9}  source"
+    )
     click.echo(head)
     for b in bodies.CATALOGUE.values():
         sigma = f"{b.sigma:.2f}" if b.sigma is not None else "-"
         q = f"{b.q_au:.3f}" if b.q_au is not None else "-"
-        click.echo(f"{b.name:<22} {b.e:>8.5f} {b.a_au:>7.3f} {q:>6} {b.period_yr:>7.2f} "
-                   f"{b.n_rad_per_day:>10.7f} {sigma:>5} {b.fission_omega:>8.0f}n  {b.source}")
+        click.echo(
+            f"{b.name:<22} {b.e:>8.5f} {b.a_au:>7.3f} {q:>6} {b.period_yr:>7.2f} "
+            f"{b.n_rad_per_day:>10.7f} {sigma:>5} {b.fission_omega:>8.0f}n  {b.source}"
+        )

@@ -37,9 +37,11 @@ def _check_model_choice(func):
     @functools.wraps(func)
     def wrapper(*args, **kwargs):
         if kwargs.get("body") is not None and kwargs.get("e") is not None:
-            raise UserError(f"--body {kwargs['body']!r} with --e={kwargs['e']!r}: a catalogue "
-                            "body has its own eccentricity; accepted: --body NAME, or --e with "
-                            "--sigma for an explicit model")
+            raise UserError(
+                f"--body {kwargs['body']!r} with --e={kwargs['e']!r}: a catalogue "
+                "body has its own eccentricity; accepted: --body NAME, or --e with "
+                "--sigma for an explicit model"
+            )
         return func(*args, **kwargs)
 
     return wrapper
@@ -48,26 +50,46 @@ def _check_model_choice(func):
 def model_options(func):
     """--body, --e, --sigma (--body and --e exclude each other)."""
     func = _check_model_choice(func)
-    func = click.option("--sigma", type=float, default=None,
-                        help="Triaxiality (B-A)/C in (0, 1); overrides the body's assumed value.")(func)
-    func = click.option("--e", "e", type=float, default=None,
-                        help="Eccentricity in (0, 1) of an explicit model, instead of a "
-                             "catalogue body (not with --body).")(func)
-    func = click.option("--body", default=None, metavar="NAME",
-                        help='Catalogue body (default "2006 HY51"; see `spinmodel bodies`).')(func)
+    func = click.option(
+        "--sigma",
+        type=float,
+        default=None,
+        help="Triaxiality (B-A)/C in (0, 1); overrides the body's assumed value.",
+    )(func)
+    func = click.option(
+        "--e",
+        "e",
+        type=float,
+        default=None,
+        help="Eccentricity in (0, 1) of an explicit model, instead of a "
+        "catalogue body (not with --body).",
+    )(func)
+    func = click.option(
+        "--body",
+        default=None,
+        metavar="NAME",
+        help='Catalogue body (default "2006 HY51"; see `spinmodel bodies`).',
+    )(func)
     return func
 
 
 def integrator_option(default: str = "cvodes"):
-    return click.option("--integrator", type=click.Choice(["cvodes", "idas", "fast"]),
-                        default=default, show_default=True,
-                        help="Exact-map backend: CasADi CVODES, CasADi IDAS or the compiled engine.")
+    return click.option(
+        "--integrator",
+        type=click.Choice(["cvodes", "idas", "fast"]),
+        default=default,
+        show_default=True,
+        help="Exact-map backend: CasADi CVODES, CasADi IDAS or the compiled engine.",
+    )
 
 
 def overwrite_option(func):
-    return click.option("--overwrite", is_flag=True,
-                        help="Replace an existing output (written atomically at the end); "
-                             "without it an existing output is refused.")(func)
+    return click.option(
+        "--overwrite",
+        is_flag=True,
+        help="Replace an existing output (written atomically at the end); "
+        "without it an existing output is refused.",
+    )(func)
 
 
 def output_option(default: str | None):
@@ -75,9 +97,14 @@ def output_option(default: str | None):
 
     def deco(func):
         func = overwrite_option(func)
-        return click.option("--output", "-o", type=click.Path(dir_okay=False, path_type=Path),
-                            default=default, show_default=True,
-                            help="netCDF file to write.")(func)
+        return click.option(
+            "--output",
+            "-o",
+            type=click.Path(dir_okay=False, path_type=Path),
+            default=default,
+            show_default=True,
+            help="netCDF file to write.",
+        )(func)
 
     return deco
 
@@ -99,8 +126,14 @@ RUN_STATE: dict = {}
 
 
 @contextlib.contextmanager
-def claim_output(path: Path, *, inputs=(), overwrite: bool = False, existing: str = "refuse",
-                 checkpointed: bool = False):
+def claim_output(
+    path: Path,
+    *,
+    inputs=(),
+    overwrite: bool = False,
+    existing: str = "refuse",
+    checkpointed: bool = False,
+):
     """The output policy, around a command's whole work.
 
     Checks the output path (folder writable, not an input), refuses an existing output
@@ -144,14 +177,24 @@ def interrupted_line() -> str:
     done = ""
     if bar is not None and bar.total:
         done = f" ({bar.done} of {bar.total} {bar.unit}s)"
-    return (f"interrupted; kept {pieces} finished piece(s){done} in {parts}/; rerun the same "
-            "command to resume")
+    return (
+        f"interrupted; kept {pieces} finished piece(s){done} in {parts}/; rerun the same "
+        "command to resume"
+    )
 
 
 def executor_options(func):
     """--workers, --scheduler."""
-    func = click.option("--scheduler", default=None, metavar="ADDRESS",
-                        help="dask.distributed scheduler, e.g. tcp://host:8786 (overrides --workers).")(func)
-    func = click.option("--workers", type=int, default=None,
-                        help="Local worker processes (default: all cores; 1 = serial).")(func)
+    func = click.option(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="dask.distributed scheduler, e.g. tcp://host:8786 (overrides --workers).",
+    )(func)
+    func = click.option(
+        "--workers",
+        type=int,
+        default=None,
+        help="Local worker processes (default: all cores; 1 = serial).",
+    )(func)
     return func

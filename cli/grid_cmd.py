@@ -23,37 +23,87 @@ from .progress import ResumableProgress
 
 @click.command("grid")
 @model_options
-@click.option("--kind", type=click.Choice(["random-theta", "theta-star", "symplectic"]),
-              default="random-theta", show_default=True,
-              help="Surrogate kind: the paper's fast or high-fidelity method, or the "
-                   "area-preserving generating-function fit of a theta-star store (--from).")
-@click.option("--from", "from_store", type=click.Path(dir_okay=False, path_type=Path),
-              default=None, help="symplectic: the theta-star store to fit, or --check's "
-                   "source store for a symplectic file (default: bundled).")
-@click.option("--omega-min", type=float, default=None, help="Lowest spin node, n (default per kind).")
+@click.option(
+    "--kind",
+    type=click.Choice(["random-theta", "theta-star", "symplectic"]),
+    default="random-theta",
+    show_default=True,
+    help="Surrogate kind: the paper's fast or high-fidelity method, or the "
+    "area-preserving generating-function fit of a theta-star store (--from).",
+)
+@click.option(
+    "--from",
+    "from_store",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="symplectic: the theta-star store to fit, or --check's "
+    "source store for a symplectic file (default: bundled).",
+)
+@click.option(
+    "--omega-min", type=float, default=None, help="Lowest spin node, n (default per kind)."
+)
 @click.option("--omega-max", type=float, default=None, help="Highest spin node, n.")
 @click.option("--omega-step", type=float, default=None, help="Spin node spacing, n.")
-@click.option("--theta-points", type=int, default=None,
-              help="Angle nodes over [0, pi], both ends included.")
-@click.option("--tol", type=float, default=1e-10, show_default=True,
-              help="Tolerance of the fast engine.")
-@click.option("--block-rows", type=int, default=8, show_default=True,
-              help="omega rows per block (the unit saved as it finishes); a resume needs the "
-                   "same value.")
+@click.option(
+    "--theta-points", type=int, default=None, help="Angle nodes over [0, pi], both ends included."
+)
+@click.option(
+    "--tol", type=float, default=1e-10, show_default=True, help="Tolerance of the fast engine."
+)
+@click.option(
+    "--block-rows",
+    type=int,
+    default=8,
+    show_default=True,
+    help="omega rows per block (the unit saved as it finishes); a resume needs the same value.",
+)
 @integrator_option("fast")
 @executor_options
-@click.option("--output", "-o", type=click.Path(dir_okay=False, path_type=Path), default=None,
-              help="Store to write (default: KIND.nc).")
+@click.option(
+    "--output",
+    "-o",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Store to write (default: KIND.nc).",
+)
 @overwrite_option
-@click.option("--check", "check_path", type=click.Path(dir_okay=False, path_type=Path),
-              default=None, help="Instead of building: check STORE against the exact map.")
-@click.option("--samples", type=int, default=200, show_default=True,
-              help="Off-node points recomputed by --check.")
+@click.option(
+    "--check",
+    "check_path",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Instead of building: check STORE against the exact map.",
+)
+@click.option(
+    "--samples",
+    type=int,
+    default=200,
+    show_default=True,
+    help="Off-node points recomputed by --check.",
+)
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of --check's sample.")
 @user_errors
-def grid_cmd(body, e, sigma, kind, from_store, omega_min, omega_max, omega_step, theta_points, tol,
-             block_rows, integrator, workers, scheduler, output, overwrite, check_path, samples,
-             seed):
+def grid_cmd(
+    body,
+    e,
+    sigma,
+    kind,
+    from_store,
+    omega_min,
+    omega_max,
+    omega_step,
+    theta_points,
+    tol,
+    block_rows,
+    integrator,
+    workers,
+    scheduler,
+    output,
+    overwrite,
+    check_path,
+    samples,
+    seed,
+):
     """Build a gridded update function (surrogate store) from the exact map.
 
     Rerunning the same command after an interruption resumes: finished omega-blocks are kept
@@ -67,11 +117,13 @@ def grid_cmd(body, e, sigma, kind, from_store, omega_min, omega_max, omega_step,
         if is_symplectic_file(check_path):
             from spinmodel.symplectic import format_report
 
-            click.echo(format_report(check_symplectic(check_path, from_store, samples=samples,
-                                                      seed=seed)))
+            click.echo(
+                format_report(check_symplectic(check_path, from_store, samples=samples, seed=seed))
+            )
             return
-        report = check_store(check_path, samples=samples, seed=seed, integrator=integrator,
-                             tol=tol, progress=True)
+        report = check_store(
+            check_path, samples=samples, seed=seed, integrator=integrator, tol=tol, progress=True
+        )
         click.echo(format_check(report))
         return
     b, e, sigma = bodies.resolve(body, e, sigma)
@@ -80,12 +132,17 @@ def grid_cmd(body, e, sigma, kind, from_store, omega_min, omega_max, omega_step,
         return
     d = DEFAULTS[kind]
     spec = GridSpec(
-        kind=kind, e=e, sigma=sigma,
+        kind=kind,
+        e=e,
+        sigma=sigma,
         omega_min=d["omega_min"] if omega_min is None else omega_min,
         omega_max=d["omega_max"] if omega_max is None else omega_max,
         omega_step=d["omega_step"] if omega_step is None else omega_step,
         theta_points=d["theta_points"] if theta_points is None else theta_points,
-        integrator=integrator, tol=tol, body=b.name if b else "")
+        integrator=integrator,
+        tol=tol,
+        body=b.name if b else "",
+    )
     output = output or Path(f"{kind}.nc")
     build = GridBuild(spec, output, block_rows=block_rows, overwrite=overwrite, notice=notice)
     with claim_output(output, overwrite=overwrite, existing="check", checkpointed=True):
@@ -93,12 +150,16 @@ def grid_cmd(body, e, sigma, kind, from_store, omega_min, omega_max, omega_step,
         if state == "done":
             click.echo(f"{output} is complete for this grid; nothing to do")
             return
-        with make_executor(workers, scheduler) as ex, \
-                ResumableProgress("node", f"grid {kind}") as bar:
+        with (
+            make_executor(workers, scheduler) as ex,
+            ResumableProgress("node", f"grid {kind}") as bar,
+        ):
             ds = build.run(ex, progress=bar.update, on_start=bar.on_start)
-    click.echo(f"wrote {output}: {kind} {ds.sizes['omega']} x {spec.theta_points} nodes, "
-               f"omega {spec.omega_min:g}..{spec.omega_max:g} n step {spec.omega_step:g}, "
-               f"e={e}, sigma={sigma}, {ex.describe()}")
+    click.echo(
+        f"wrote {output}: {kind} {ds.sizes['omega']} x {spec.theta_points} nodes, "
+        f"omega {spec.omega_min:g}..{spec.omega_max:g} n step {spec.omega_step:g}, "
+        f"e={e}, sigma={sigma}, {ex.describe()}"
+    )
 
 
 def _symplectic(body, e, sigma, from_store, omega_min, omega_max, output, overwrite) -> None:
@@ -119,5 +180,7 @@ def _symplectic(body, e, sigma, from_store, omega_min, omega_max, output, overwr
         write_symplectic(ds, output)
     a = ds.attrs
     top = a["omega_prime_min"] + (a["omega_prime_points"] - 1) * a["omega_prime_step"]
-    click.echo(f"wrote {output}: symplectic surrogate over omega' {a['omega_prime_min']:g}.."
-               f"{top:g} n from {src} in {time.perf_counter() - t:.1f} s")
+    click.echo(
+        f"wrote {output}: symplectic surrogate over omega' {a['omega_prime_min']:g}.."
+        f"{top:g} n from {src} in {time.perf_counter() - t:.1f} s"
+    )

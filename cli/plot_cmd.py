@@ -10,8 +10,7 @@ import click
 from .common import claim_output, model_options, overwrite_option, user_errors
 from .progress import progress_bar
 
-FIGURE_NAMES = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "stationary", "capture",
-                "section")
+FIGURE_NAMES = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "stationary", "capture", "section")
 
 
 @contextlib.contextmanager
@@ -27,21 +26,36 @@ def _bar(total, unit, desc):
 @click.argument("figure", type=click.Choice(FIGURE_NAMES), metavar="FIGURE")
 @click.argument("datasets", nargs=-1, type=click.Path(dir_okay=False, path_type=Path))
 @model_options
-@click.option("--quick", is_flag=True,
-              help="Reduced sizes when computing (seconds; for tests and previews).")
-@click.option("--orbits", type=int, default=None,
-              help="Exact orbits (fig1, fig2, fig6) or walk orbits (fig5) when computing.")
-@click.option("--chain", type=int, default=0, show_default=True,
-              help="fig5: position of the chain to show.")
-@click.option("--omega", type=float, default=200.0, show_default=True,
-              help="fig3: aphelion spin of the curve, units of n.")
+@click.option(
+    "--quick", is_flag=True, help="Reduced sizes when computing (seconds; for tests and previews)."
+)
+@click.option(
+    "--orbits",
+    type=int,
+    default=None,
+    help="Exact orbits (fig1, fig2, fig6) or walk orbits (fig5) when computing.",
+)
+@click.option(
+    "--chain", type=int, default=0, show_default=True, help="fig5: position of the chain to show."
+)
+@click.option(
+    "--omega",
+    type=float,
+    default=200.0,
+    show_default=True,
+    help="fig3: aphelion spin of the curve, units of n.",
+)
 @click.option("--dpi", type=int, default=110, show_default=True, help="Resolution of a PNG.")
-@click.option("--output", "-o", type=click.Path(dir_okay=False, path_type=Path), default=None,
-              help="Image to write: .png, .pdf or .svg by extension (default FIGURE.png).")
+@click.option(
+    "--output",
+    "-o",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Image to write: .png, .pdf or .svg by extension (default FIGURE.png).",
+)
 @overwrite_option
 @user_errors
-def plot_cmd(figure, datasets, body, e, sigma, quick, orbits, chain, omega, dpi, output,
-             overwrite):
+def plot_cmd(figure, datasets, body, e, sigma, quick, orbits, chain, omega, dpi, output, overwrite):
     """Draw FIGURE from DATASETS (netCDF files the toolkit wrote), or compute what it needs.
 
     \b
@@ -63,8 +77,10 @@ def plot_cmd(figure, datasets, body, e, sigma, quick, orbits, chain, omega, dpi,
 
     output = output or Path(f"{figure}.png")
     if output.suffix.lower() not in (".png", ".pdf", ".svg"):
-        raise ParameterError(f"--output {str(output)!r}: extension {output.suffix!r} is not "
-                             "supported; accepted: .png, .pdf, .svg")
+        raise ParameterError(
+            f"--output {str(output)!r}: extension {output.suffix!r} is not "
+            "supported; accepted: .png, .pdf, .svg"
+        )
     with claim_output(output, inputs=[("DATASETS", p) for p in datasets], overwrite=overwrite):
         _plot(figure, datasets, body, e, sigma, quick, orbits, chain, omega, dpi, output)
 
@@ -84,20 +100,31 @@ def _plot(figure, datasets, body, e, sigma, quick, orbits, chain, omega, dpi, ou
         opts["chain"] = chain
     if figure == "fig3":
         opts["omega"] = omega
-    need_compute = not loaded or (figure == "section" and not plot._by_kind(
-        loaded, "section-traces", "trace", "resonance-verification"))
+    need_compute = not loaded or (
+        figure == "section"
+        and not plot._by_kind(loaded, "section-traces", "trace", "resonance-verification")
+    )
     if need_compute:
         size = None
         if orbits is not None and figure in ("fig1", "fig2", "fig5", "fig6"):
             size = orbits
-        data = plot.figure_data(figure, quick=quick, body=body, e=e, sigma=sigma, size=size,
-                                datasets=loaded, progress=_bar)
+        data = plot.figure_data(
+            figure,
+            quick=quick,
+            body=body,
+            e=e,
+            sigma=sigma,
+            size=size,
+            datasets=loaded,
+            progress=_bar,
+        )
         if figure == "fig3" and omega != plot.FIG3_OMEGA:
             from spinmodel import SpinModel, bodies
 
             b, e_, s_ = bodies.resolve(body, e, sigma)
-            data[0] = plot.exact_update_curve(SpinModel(e_, s_), omega, data[0].sizes["theta"],
-                                              body=b.name if b else None)
+            data[0] = plot.exact_update_curve(
+                SpinModel(e_, s_), omega, data[0].sizes["theta"], body=b.name if b else None
+            )
         loaded = [d for d in loaded if d.attrs.get("kind") != "resonances"] + data
     fig = plot.make_figure(figure, loaded, **opts)
     plot.save_figure(fig, output, dpi=dpi)

@@ -25,13 +25,18 @@ def _model(body, e, sigma):
 def _describe(fp: res.FixedPoint) -> str:
     st = fp.stability
     ev = ", ".join(f"{z.real:+.6f}{z.imag:+.6f}i" for z in st.eigenvalues)
-    extra = (f", rotation number {st.rotation_number:.4f}, island +-{fp.island:.4f} n"
-             if fp.kind == "elliptic" else f", multiplier {st.multiplier:.4f}")
-    return (f"theta={fp.theta:.8f} rad, omega={fp.omega:.6f} n, period {fp.period}, "
-            f"m={fp.half_turns}: {fp.kind} (trace {st.trace:+.6f}, eigenvalues {ev}, "
-            f"residue {st.residue:+.4f}{extra}); Omega={fp.Omega:.4f} n "
-            f"({'<' if fp.paper_criterion else '>='} 1/pi); residual {fp.residual:.2g}, "
-            f"{fp.iterations} Newton iteration(s)")
+    extra = (
+        f", rotation number {st.rotation_number:.4f}, island +-{fp.island:.4f} n"
+        if fp.kind == "elliptic"
+        else f", multiplier {st.multiplier:.4f}"
+    )
+    return (
+        f"theta={fp.theta:.8f} rad, omega={fp.omega:.6f} n, period {fp.period}, "
+        f"m={fp.half_turns}: {fp.kind} (trace {st.trace:+.6f}, eigenvalues {ev}, "
+        f"residue {st.residue:+.4f}{extra}); Omega={fp.Omega:.4f} n "
+        f"({'<' if fp.paper_criterion else '>='} 1/pi); residual {fp.residual:.2g}, "
+        f"{fp.iterations} Newton iteration(s)"
+    )
 
 
 @click.group("resonance")
@@ -45,26 +50,69 @@ def resonance_cmd() -> None:
 
 @resonance_cmd.command("find")
 @model_options
-@click.option("--theta0", type=float, default=res.PAPER_THETA0, show_default=True,
-              help="Guess of the aphelion angle from pericentre, rad.")
-@click.option("--omega0", type=float, default=res.PAPER_OMEGA0, show_default=True,
-              help="Guess of the aphelion spin rate, units of n.")
-@click.option("--half-turns", type=int, default=None,
-              help="Half-turns m per cycle (default: from k orbits of the guess).")
+@click.option(
+    "--theta0",
+    type=float,
+    default=res.PAPER_THETA0,
+    show_default=True,
+    help="Guess of the aphelion angle from pericentre, rad.",
+)
+@click.option(
+    "--omega0",
+    type=float,
+    default=res.PAPER_OMEGA0,
+    show_default=True,
+    help="Guess of the aphelion spin rate, units of n.",
+)
+@click.option(
+    "--half-turns",
+    type=int,
+    default=None,
+    help="Half-turns m per cycle (default: from k orbits of the guess).",
+)
 @click.option("--period", type=int, default=1, show_default=True, help="Orbits per cycle k.")
-@click.option("--from-walk", "from_walk", type=click.Path(dir_okay=False), default=None,
-              help="Walk output (theta_final, omega_final, captured): refine every "
-                   "captured endpoint instead of --theta0/--omega0.")
-@click.option("--abstol", type=float, default=res.DEFAULT_ABSTOL, show_default=True,
-              help="Newton tolerance on max|G| (keep above the ~1e-9 noise floor).")
-@click.option("--max-iter", type=int, default=20, show_default=True,
-              help="Most Newton iterations (>= 1).")
-@click.option("--island-orbits", type=int, default=res.PAPER_ORBITS, show_default=True,
-              help="Orbits a start must stay trapped in the island estimate.")
+@click.option(
+    "--from-walk",
+    "from_walk",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="Walk output (theta_final, omega_final, captured): refine every "
+    "captured endpoint instead of --theta0/--omega0.",
+)
+@click.option(
+    "--abstol",
+    type=float,
+    default=res.DEFAULT_ABSTOL,
+    show_default=True,
+    help="Newton tolerance on max|G| (keep above the ~1e-9 noise floor).",
+)
+@click.option(
+    "--max-iter", type=int, default=20, show_default=True, help="Most Newton iterations (>= 1)."
+)
+@click.option(
+    "--island-orbits",
+    type=int,
+    default=res.PAPER_ORBITS,
+    show_default=True,
+    help="Orbits a start must stay trapped in the island estimate.",
+)
 @output_option("resonance_find.nc")
 @user_errors
-def find_cmd(body, e, sigma, theta0, omega0, half_turns, period, from_walk, abstol, max_iter,
-             island_orbits, output, overwrite) -> None:
+def find_cmd(
+    body,
+    e,
+    sigma,
+    theta0,
+    omega0,
+    half_turns,
+    period,
+    from_walk,
+    abstol,
+    max_iter,
+    island_orbits,
+    output,
+    overwrite,
+) -> None:
     """Newton-refine a resonance (CasADi rootfinder, CVODES sensitivities) and classify it."""
     with claim_output(output, inputs=[("--from-walk", from_walk)], overwrite=overwrite):
         name, model = _model(body, e, sigma)
@@ -94,82 +142,166 @@ def find_cmd(body, e, sigma, theta0, omega0, half_turns, period, from_walk, abst
                         failures.append(f"chain {c}: {exc}")
                     bar.update(1)
             if not points:
-                raise res.FixedPointError(f"no captured endpoint of {from_walk!r} converged; "
-                                          f"first: {failures[0]}")
+                raise res.FixedPointError(
+                    f"no captured endpoint of {from_walk!r} converged; first: {failures[0]}"
+                )
             for msg in failures:
                 click.echo(f"warning: {msg}", err=True)
             ds = res.fixed_points_dataset(
-                points, model, body=name, integrator="cvodes", source=str(from_walk),
-                extra_coords={"chain": ("point", np.asarray(used),
-                                        {"units": "1", "long_name":
-                                         "walk chain the point was refined from"})})
+                points,
+                model,
+                body=name,
+                integrator="cvodes",
+                source=str(from_walk),
+                extra_coords={
+                    "chain": (
+                        "point",
+                        np.asarray(used),
+                        {"units": "1", "long_name": "walk chain the point was refined from"},
+                    )
+                },
+            )
             kinds = [p.kind for p in points]
-            click.echo(f"{len(points)} of {chains.size} captured endpoints refined "
-                       f"({kinds.count('elliptic')} elliptic, {kinds.count('hyperbolic')} "
-                       f"hyperbolic, {kinds.count('parabolic')} parabolic)")
+            click.echo(
+                f"{len(points)} of {chains.size} captured endpoints refined "
+                f"({kinds.count('elliptic')} elliptic, {kinds.count('hyperbolic')} "
+                f"hyperbolic, {kinds.count('parabolic')} parabolic)"
+            )
         write_netcdf_atomic(ds, output)
         click.echo(f"wrote {output} in {time.perf_counter() - t0:.1f} s")
 
 
 @resonance_cmd.command("scan")
 @model_options
-@click.option("--omega-min", type=float, default=955.0, show_default=True,
-              help="Lower end of the omega band, units of n.")
-@click.option("--omega-max", type=float, default=975.0, show_default=True,
-              help="Upper end of the omega band, units of n.")
-@click.option("--step", type=float, default=0.01, show_default=True,
-              help="Bracketing grid spacing in omega, units of n.")
-@click.option("--refine", type=click.Choice(["casadi", "fast"]), default="casadi",
-              show_default=True, help="Final Newton + monodromy: CasADi/CVODES or the fast engine.")
-@click.option("--island/--no-island", default=True, show_default=True,
-              help="Estimate island half-widths of elliptic points.")
-@click.option("--island-orbits", type=int, default=100, show_default=True,
-              help="Orbits a start must stay trapped in the island estimate (>= 1).")
+@click.option(
+    "--omega-min",
+    type=float,
+    default=955.0,
+    show_default=True,
+    help="Lower end of the omega band, units of n.",
+)
+@click.option(
+    "--omega-max",
+    type=float,
+    default=975.0,
+    show_default=True,
+    help="Upper end of the omega band, units of n.",
+)
+@click.option(
+    "--step",
+    type=float,
+    default=0.01,
+    show_default=True,
+    help="Bracketing grid spacing in omega, units of n.",
+)
+@click.option(
+    "--refine",
+    type=click.Choice(["casadi", "fast"]),
+    default="casadi",
+    show_default=True,
+    help="Final Newton + monodromy: CasADi/CVODES or the fast engine.",
+)
+@click.option(
+    "--island/--no-island",
+    default=True,
+    show_default=True,
+    help="Estimate island half-widths of elliptic points.",
+)
+@click.option(
+    "--island-orbits",
+    type=int,
+    default=100,
+    show_default=True,
+    help="Orbits a start must stay trapped in the island estimate (>= 1).",
+)
 @output_option("resonance_scan.nc")
 @user_errors
-def scan_cmd(body, e, sigma, omega_min, omega_max, step, refine, island, island_orbits,
-             output, overwrite) -> None:
+def scan_cmd(
+    body, e, sigma, omega_min, omega_max, step, refine, island, island_orbits, output, overwrite
+) -> None:
     """All symmetric period-1 resonances in an omega band (theta = 0 and pi/2 lines)."""
     with claim_output(output, inputs=(), overwrite=overwrite):
         name, model = _model(body, e, sigma)
         check_count("island_orbits", island_orbits, minimum=1)
         t0 = time.perf_counter()
-        def on_start():
-            click.echo(f"scanning {omega_min:g}..{omega_max:g} n for period-1 points (step "
-                       f"{step:g} n, refine {refine}) ...", err=True)
 
-        pts = res.scan_fixed_points(model, omega_min, omega_max, step=step, refine=refine,
-                                    island=island, island_orbits=island_orbits,
-                                    on_start=on_start)
-        ds = res.fixed_points_dataset(pts, model, body=name, integrator=refine,
-                                      omega_min=omega_min, omega_max=omega_max, step=step)
+        def on_start():
+            click.echo(
+                f"scanning {omega_min:g}..{omega_max:g} n for period-1 points (step "
+                f"{step:g} n, refine {refine}) ...",
+                err=True,
+            )
+
+        pts = res.scan_fixed_points(
+            model,
+            omega_min,
+            omega_max,
+            step=step,
+            refine=refine,
+            island=island,
+            island_orbits=island_orbits,
+            on_start=on_start,
+        )
+        ds = res.fixed_points_dataset(
+            pts,
+            model,
+            body=name,
+            integrator=refine,
+            omega_min=omega_min,
+            omega_max=omega_max,
+            step=step,
+        )
         write_netcdf_atomic(ds, output)
         wall = time.perf_counter() - t0
         ell = [p for p in pts if p.kind == "elliptic"]
         agree, rest = res.criterion_agreement(pts)
-        low = (f"lowest elliptic omega {min(p.omega for p in ell):.4f} n" if ell
-               else "no elliptic point")
-        click.echo(f"{len(pts)} period-1 points in [{omega_min}, {omega_max}] n: "
-                   f"{len(ell)} elliptic, "
-                   f"{low}; Jacobian class agrees with Omega < 1/pi at {agree}/{rest} restoring "
-                   f"roots (the other {len(pts) - rest} have trace > 2); "
-                   f"wrote {output} in {wall:.1f} s")
+        low = (
+            f"lowest elliptic omega {min(p.omega for p in ell):.4f} n"
+            if ell
+            else "no elliptic point"
+        )
+        click.echo(
+            f"{len(pts)} period-1 points in [{omega_min}, {omega_max}] n: "
+            f"{len(ell)} elliptic, "
+            f"{low}; Jacobian class agrees with Omega < 1/pi at {agree}/{rest} restoring "
+            f"roots (the other {len(pts) - rest} have trace > 2); "
+            f"wrote {output} in {wall:.1f} s"
+        )
 
 
 @resonance_cmd.command("verify")
 @model_options
-@click.option("--theta0", type=float, default=res.PAPER_THETA0, show_default=True,
-              help="Start aphelion angle, rad.")
-@click.option("--omega0", type=float, default=res.PAPER_OMEGA0, show_default=True,
-              help="Start aphelion spin rate, units of n.")
-@click.option("--orbits", type=int, default=res.PAPER_ORBITS, show_default=True,
-              help="Exact orbits integrated from the start (>= 1).")
-@click.option("--integrator", type=click.Choice(["cvodes", "idas", "fast"]), default="cvodes",
-              show_default=True, help="Backend of the verification orbits.")
+@click.option(
+    "--theta0",
+    type=float,
+    default=res.PAPER_THETA0,
+    show_default=True,
+    help="Start aphelion angle, rad.",
+)
+@click.option(
+    "--omega0",
+    type=float,
+    default=res.PAPER_OMEGA0,
+    show_default=True,
+    help="Start aphelion spin rate, units of n.",
+)
+@click.option(
+    "--orbits",
+    type=int,
+    default=res.PAPER_ORBITS,
+    show_default=True,
+    help="Exact orbits integrated from the start (>= 1).",
+)
+@click.option(
+    "--integrator",
+    type=click.Choice(["cvodes", "idas", "fast"]),
+    default="cvodes",
+    show_default=True,
+    help="Backend of the verification orbits.",
+)
 @output_option("resonance_verify.nc")
 @user_errors
-def verify_cmd(body, e, sigma, theta0, omega0, orbits, integrator, output,
-               overwrite) -> None:
+def verify_cmd(body, e, sigma, theta0, omega0, orbits, integrator, output, overwrite) -> None:
     """Integrate exact orbits from a start and measure its circulation around the resonance."""
     with claim_output(output, inputs=(), overwrite=overwrite):
         name, model = _model(body, e, sigma)
@@ -177,14 +309,17 @@ def verify_cmd(body, e, sigma, theta0, omega0, orbits, integrator, output,
         t0 = time.perf_counter()
         fp = res.find_fixed_point(model, theta0, omega0)
         click.echo("resonance: " + _describe(fp))
-        ds = res.verify_orbit(model, theta0, omega0, orbits, fixed_point=fp, backend=integrator,
-                              body=name)
+        ds = res.verify_orbit(
+            model, theta0, omega0, orbits, fixed_point=fp, backend=integrator, body=name
+        )
         write_netcdf_atomic(ds, output)
         a = ds.attrs
         circ = a.get("circulations", math.nan)
-        click.echo(f"{orbits} orbits with {integrator}: omega in [{a['omega_min']:.6f}, "
-                   f"{a['omega_max']:.6f}] n (band {a['omega_max'] - a['omega_min']:.4f} n), "
-                   f"{circ:.2f} circulations ({a['mean_rotation']:.4f} per orbit vs rotation "
-                   f"number {fp.stability.rotation_number:.4f}), "
-                   f"{'inside' if a['inside_island'] else 'NOT inside'} the island; "
-                   f"wrote {output} in {time.perf_counter() - t0:.1f} s")
+        click.echo(
+            f"{orbits} orbits with {integrator}: omega in [{a['omega_min']:.6f}, "
+            f"{a['omega_max']:.6f}] n (band {a['omega_max'] - a['omega_min']:.4f} n), "
+            f"{circ:.2f} circulations ({a['mean_rotation']:.4f} per orbit vs rotation "
+            f"number {fp.stability.rotation_number:.4f}), "
+            f"{'inside' if a['inside_island'] else 'NOT inside'} the island; "
+            f"wrote {output} in {time.perf_counter() - t0:.1f} s"
+        )

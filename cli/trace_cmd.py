@@ -21,30 +21,83 @@ from .progress import ResumableProgress
 
 @click.command("trace")
 @model_options
-@click.option("--theta0", type=float, default=0.0, show_default=True,
-              help="Aphelion angle of the long axis from pericentre, rad.")
-@click.option("--omega0", type=float, default=200.0, show_default=True,
-              help="Aphelion spin rate, units of n.")
+@click.option(
+    "--theta0",
+    type=float,
+    default=0.0,
+    show_default=True,
+    help="Aphelion angle of the long axis from pericentre, rad.",
+)
+@click.option(
+    "--omega0", type=float, default=200.0, show_default=True, help="Aphelion spin rate, units of n."
+)
 @click.option("--orbits", type=int, default=400, show_default=True, help="Number of orbits.")
-@click.option("--checkpoint-every", type=int, default=None,
-              help="Orbits per checkpoint piece, >= 1 (default 10000 fast, 50 CasADi).")
-@click.option("--tol", type=float, default=1e-10, show_default=True,
-              help="Tolerance of the fast engine.")
+@click.option(
+    "--checkpoint-every",
+    type=int,
+    default=None,
+    help="Orbits per checkpoint piece, >= 1 (default 10000 fast, 50 CasADi).",
+)
+@click.option(
+    "--tol", type=float, default=1e-10, show_default=True, help="Tolerance of the fast engine."
+)
 @integrator_option("cvodes")
-@click.option("--model", "model_kind", type=click.Choice(["planar", "3d"]), default="planar",
-              show_default=True, help="Planar model, or the 3D rigid body (spinmodel.spin3d).")
-@click.option("--obliquity", type=float, default=0.0, show_default=True,
-              help="3D: tilt of the C axis from the orbit normal, degrees.")
-@click.option("--rho", type=float, default=0.6, show_default=True,
-              help="3D: (C-A)/B in [sigma, 1] (0.6: homogeneous ellipsoid with c = a/2).")
-@click.option("--wobble", type=float, default=0.0, show_default=True,
-              help="3D: angle between the spin and the C axis, degrees.")
-@click.option("--node", type=float, default=0.0, show_default=True,
-              help="3D: azimuth from pericentre of the tilt axis, degrees.")
+@click.option(
+    "--model",
+    "model_kind",
+    type=click.Choice(["planar", "3d"]),
+    default="planar",
+    show_default=True,
+    help="Planar model, or the 3D rigid body (spinmodel.spin3d).",
+)
+@click.option(
+    "--obliquity",
+    type=float,
+    default=0.0,
+    show_default=True,
+    help="3D: tilt of the C axis from the orbit normal, degrees.",
+)
+@click.option(
+    "--rho",
+    type=float,
+    default=0.6,
+    show_default=True,
+    help="3D: (C-A)/B in [sigma, 1] (0.6: homogeneous ellipsoid with c = a/2).",
+)
+@click.option(
+    "--wobble",
+    type=float,
+    default=0.0,
+    show_default=True,
+    help="3D: angle between the spin and the C axis, degrees.",
+)
+@click.option(
+    "--node",
+    type=float,
+    default=0.0,
+    show_default=True,
+    help="3D: azimuth from pericentre of the tilt axis, degrees.",
+)
 @output_option("trace.nc")
 @user_errors
-def trace_cmd(body, e, sigma, theta0, omega0, orbits, checkpoint_every, tol, integrator,
-              model_kind, obliquity, rho, wobble, node, output, overwrite) -> None:
+def trace_cmd(
+    body,
+    e,
+    sigma,
+    theta0,
+    omega0,
+    orbits,
+    checkpoint_every,
+    tol,
+    integrator,
+    model_kind,
+    obliquity,
+    rho,
+    wobble,
+    node,
+    output,
+    overwrite,
+) -> None:
     """Integrate the exact equation of motion for ORBITS orbits, aphelion to aphelion.
 
     Defaults reproduce the setting of the paper's Fig. 1 (2006 HY51, sigma = 0.2, 400 orbits).
@@ -53,41 +106,101 @@ def trace_cmd(body, e, sigma, theta0, omega0, orbits, checkpoint_every, tol, int
     """
     b, e, sigma = bodies.resolve(body, e, sigma)
     if model_kind == "3d":
-        return _trace_3d(b, e, sigma, rho, theta0, omega0, orbits, obliquity, node, wobble,
-                         checkpoint_every, tol, integrator, output, overwrite)
+        return _trace_3d(
+            b,
+            e,
+            sigma,
+            rho,
+            theta0,
+            omega0,
+            orbits,
+            obliquity,
+            node,
+            wobble,
+            checkpoint_every,
+            tol,
+            integrator,
+            output,
+            overwrite,
+        )
     if (obliquity, wobble) != (0.0, 0.0):
-        raise ParameterError(f"--obliquity {obliquity:g} / --wobble {wobble:g} with the planar "
-                             "model; accepted: 0, or --model 3d")
+        raise ParameterError(
+            f"--obliquity {obliquity:g} / --wobble {wobble:g} with the planar "
+            "model; accepted: 0, or --model 3d"
+        )
     amap = AphelionMap(SpinModel(e, sigma), backend=integrator, tol=tol)
-    with claim_output(output, overwrite=overwrite, checkpointed=True), \
-            ResumableProgress("orbit", "trace") as bar:
-        ds = run_trace(amap, theta0, omega0, orbits, output=output,
-                       checkpoint_every=checkpoint_every, body=b.name if b else None,
-                       progress=bar.update, on_start=bar.on_start, notice=notice,
-                       overwrite=overwrite)
+    with (
+        claim_output(output, overwrite=overwrite, checkpointed=True),
+        ResumableProgress("orbit", "trace") as bar,
+    ):
+        ds = run_trace(
+            amap,
+            theta0,
+            omega0,
+            orbits,
+            output=output,
+            checkpoint_every=checkpoint_every,
+            body=b.name if b else None,
+            progress=bar.update,
+            on_start=bar.on_start,
+            notice=notice,
+            overwrite=overwrite,
+        )
     om = ds.omega.values
-    click.echo(f"{orbits} orbits of {b.name if b else 'e=' + str(e)} (e={e}, sigma={sigma}) "
-               f"with {amap.describe()}: omega from {om[0]:.3f} n to {om[-1]:.3f} n, "
-               f"range [{om.min():.3f}, {om.max():.3f}] n; wrote {output}")
+    click.echo(
+        f"{orbits} orbits of {b.name if b else 'e=' + str(e)} (e={e}, sigma={sigma}) "
+        f"with {amap.describe()}: omega from {om[0]:.3f} n to {om[-1]:.3f} n, "
+        f"range [{om.min():.3f}, {om.max():.3f}] n; wrote {output}"
+    )
 
 
-def _trace_3d(b, e, sigma, rho, theta0, omega0, orbits, obliquity, node, wobble,
-              checkpoint_every, tol, integrator, output, overwrite) -> None:
+def _trace_3d(
+    b,
+    e,
+    sigma,
+    rho,
+    theta0,
+    omega0,
+    orbits,
+    obliquity,
+    node,
+    wobble,
+    checkpoint_every,
+    tol,
+    integrator,
+    output,
+    overwrite,
+) -> None:
     """`trace --model 3d`: the 3D rigid body from a tilted start (spinmodel.spin3d)."""
     from spinmodel.spin3d import SpinModel3D, run_trace3d
 
     if checkpoint_every is not None:
-        raise ParameterError(f"--checkpoint-every {checkpoint_every} with --model 3d; "
-                             "accepted: no checkpoints (3D traces are written at the end)")
+        raise ParameterError(
+            f"--checkpoint-every {checkpoint_every} with --model 3d; "
+            "accepted: no checkpoints (3D traces are written at the end)"
+        )
     model = SpinModel3D(e, sigma, rho)
     with claim_output(output, overwrite=overwrite), ResumableProgress("orbit", "trace") as bar:
         bar.on_start(orbits, 0)
-        ds = run_trace3d(model, theta0, omega0, orbits, obliquity_deg=obliquity,
-                         node_deg=node, wobble_deg=wobble, backend=integrator, tol=tol,
-                         body=b.name if b else None, output=output, progress=bar.update)
+        ds = run_trace3d(
+            model,
+            theta0,
+            omega0,
+            orbits,
+            obliquity_deg=obliquity,
+            node_deg=node,
+            wobble_deg=wobble,
+            backend=integrator,
+            tol=tol,
+            body=b.name if b else None,
+            output=output,
+            progress=bar.update,
+        )
     wz = ds.omega_z.values
     obl = ds.obliquity.values * 57.29577951308232
-    click.echo(f"{orbits} orbits of {b.name if b else 'e=' + str(e)} in 3D (e={e}, "
-               f"sigma={sigma}, rho={rho}) with {ds.attrs['integrator']}: omega_z from "
-               f"{wz[0]:.3f} n to {wz[-1]:.3f} n, obliquity from {obl[0]:.3f} to {obl[-1]:.3f} "
-               f"deg; wrote {output}")
+    click.echo(
+        f"{orbits} orbits of {b.name if b else 'e=' + str(e)} in 3D (e={e}, "
+        f"sigma={sigma}, rho={rho}) with {ds.attrs['integrator']}: omega_z from "
+        f"{wz[0]:.3f} n to {wz[-1]:.3f} n, obliquity from {obl[0]:.3f} to {obl[-1]:.3f} "
+        f"deg; wrote {output}"
+    )

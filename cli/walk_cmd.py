@@ -25,51 +25,138 @@ KIND_OF = {"fast": "random-theta", "theta-star": "theta-star"}
 
 @click.command("walk")
 @model_options
-@click.option("--method", type=click.Choice(["fast", "theta-star", "symplectic", "exact"]),
-              default="fast", show_default=True,
-              help="fast = random-theta surrogate; theta-star = high-fidelity map; symplectic = "
-                   "area-preserving surrogate (bundled, or from `grid --kind symplectic`); "
-                   "exact = compiled exact map.")
-@click.option("--surrogate", type=click.Path(dir_okay=False, path_type=Path), default=None,
-              help="Surrogate store (default: the bundled one for body and sigma).")
-@click.option("--resolution", type=click.Choice(["fine", "paper"]), default="fine",
-              show_default=True, help="Which bundled random-theta store to use.")
-@click.option("--interpolation", type=click.Choice(["bicubic", "linear"]), default=None,
-              help="Surrogate interpolation (default: linear for fast, which the convergence "
-                   "study shows robust at low spin; bicubic for theta-star, as the authors).")
-@click.option("--chains", type=int, default=100, show_default=True,
-              help="Number of chains (independent spin histories), >= 1.")
-@click.option("--orbits", type=int, default=5_000_000, show_default=True,
-              help="Most orbits per chain.")
-@click.option("--seed", type=int, default=0, show_default=True,
-              help="Seed of the chains' random streams, an integer in [0, 2^64 - 1]; chain c "
-                   "of seed s is the same in every run.")
-@click.option("--record-every", type=int, default=None,
-              help="Keep every k-th aphelion spin, k >= 1 (default: ~1000 records per chain).")
-@click.option("--omega0-min", type=float, default=None,
-              help="Start spins uniform from, n (default 20; for --method symplectic the "
-                   "surrogate's lower edge + 1 n).")
-@click.option("--omega0-max", type=float, default=970.0, show_default=True,
-              help="... to, n (the authors' 0..4 rad/day ~ 0..970 n).")
-@click.option("--threshold", type=float, default=1000.0, show_default=True,
-              help="Record the first orbit above this spin, n.")
-@click.option("--fission-hours", type=float, default=None,
-              help="Fission rotation period, hours (default: the body's, 3 h).")
-@click.option("--capture-width", type=float, default=2.0, show_default=True,
-              help="Detector band half-width, n.")
-@click.option("--capture-delta", type=float, default=None,
-              help="Detector tracker step, rad/day (needs --body; default 1e-4 rad/day, the "
-                   "authors' value; for an explicit model 0.0242 n, its value for 2006 HY51).")
-@click.option("--n-stuck", type=int, default=200_000, show_default=True,
-              help="Orbits inside the band that count as capture.")
-@click.option("--tol", type=float, default=1e-10, show_default=True,
-              help="Tolerance of the exact method.")
+@click.option(
+    "--method",
+    type=click.Choice(["fast", "theta-star", "symplectic", "exact"]),
+    default="fast",
+    show_default=True,
+    help="fast = random-theta surrogate; theta-star = high-fidelity map; symplectic = "
+    "area-preserving surrogate (bundled, or from `grid --kind symplectic`); "
+    "exact = compiled exact map.",
+)
+@click.option(
+    "--surrogate",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Surrogate store (default: the bundled one for body and sigma).",
+)
+@click.option(
+    "--resolution",
+    type=click.Choice(["fine", "paper"]),
+    default="fine",
+    show_default=True,
+    help="Which bundled random-theta store to use.",
+)
+@click.option(
+    "--interpolation",
+    type=click.Choice(["bicubic", "linear"]),
+    default=None,
+    help="Surrogate interpolation (default: linear for fast, which the convergence "
+    "study shows robust at low spin; bicubic for theta-star, as the authors).",
+)
+@click.option(
+    "--chains",
+    type=int,
+    default=100,
+    show_default=True,
+    help="Number of chains (independent spin histories), >= 1.",
+)
+@click.option(
+    "--orbits", type=int, default=5_000_000, show_default=True, help="Most orbits per chain."
+)
+@click.option(
+    "--seed",
+    type=int,
+    default=0,
+    show_default=True,
+    help="Seed of the chains' random streams, an integer in [0, 2^64 - 1]; chain c "
+    "of seed s is the same in every run.",
+)
+@click.option(
+    "--record-every",
+    type=int,
+    default=None,
+    help="Keep every k-th aphelion spin, k >= 1 (default: ~1000 records per chain).",
+)
+@click.option(
+    "--omega0-min",
+    type=float,
+    default=None,
+    help="Start spins uniform from, n (default 20; for --method symplectic the "
+    "surrogate's lower edge + 1 n).",
+)
+@click.option(
+    "--omega0-max",
+    type=float,
+    default=970.0,
+    show_default=True,
+    help="... to, n (the authors' 0..4 rad/day ~ 0..970 n).",
+)
+@click.option(
+    "--threshold",
+    type=float,
+    default=1000.0,
+    show_default=True,
+    help="Record the first orbit above this spin, n.",
+)
+@click.option(
+    "--fission-hours",
+    type=float,
+    default=None,
+    help="Fission rotation period, hours (default: the body's, 3 h).",
+)
+@click.option(
+    "--capture-width",
+    type=float,
+    default=2.0,
+    show_default=True,
+    help="Detector band half-width, n.",
+)
+@click.option(
+    "--capture-delta",
+    type=float,
+    default=None,
+    help="Detector tracker step, rad/day (needs --body; default 1e-4 rad/day, the "
+    "authors' value; for an explicit model 0.0242 n, its value for 2006 HY51).",
+)
+@click.option(
+    "--n-stuck",
+    type=int,
+    default=200_000,
+    show_default=True,
+    help="Orbits inside the band that count as capture.",
+)
+@click.option(
+    "--tol", type=float, default=1e-10, show_default=True, help="Tolerance of the exact method."
+)
 @executor_options
 @output_option("walk.nc")
 @user_errors
-def walk_cmd(body, e, sigma, method, surrogate, resolution, interpolation, chains, orbits,
-             seed, record_every, omega0_min, omega0_max, threshold, fission_hours,
-             capture_width, capture_delta, n_stuck, tol, workers, scheduler, output, overwrite):
+def walk_cmd(
+    body,
+    e,
+    sigma,
+    method,
+    surrogate,
+    resolution,
+    interpolation,
+    chains,
+    orbits,
+    seed,
+    record_every,
+    omega0_min,
+    omega0_max,
+    threshold,
+    fission_hours,
+    capture_width,
+    capture_delta,
+    n_stuck,
+    tol,
+    workers,
+    scheduler,
+    output,
+    overwrite,
+):
     """Run an ensemble of spin histories and print its statistics.
 
     With no arguments: the paper's fast-method ensemble for 2006 HY51 at sigma = 0.2
@@ -92,17 +179,22 @@ def walk_cmd(body, e, sigma, method, surrogate, resolution, interpolation, chain
         record_every = max(1, orbits // 1000)
     record_every = check_count("record_every", record_every, minimum=1)
     if capture_delta is None:
-        delta_n = (DEFAULT_DELTA_RAD_DAY / b.n_rad_per_day if b is not None
-                   else CaptureDetector.delta)
+        delta_n = (
+            DEFAULT_DELTA_RAD_DAY / b.n_rad_per_day if b is not None else CaptureDetector.delta
+        )
     elif b is None:
-        raise UserError(f"--capture-delta={capture_delta!r} is in rad/day and an explicit "
-                        "model has no mean motion; accepted: --capture-delta with --body")
+        raise UserError(
+            f"--capture-delta={capture_delta!r} is in rad/day and an explicit "
+            "model has no mean motion; accepted: --capture-delta with --body"
+        )
     else:
         delta_n = check_real("capture_delta", capture_delta, lo=0.0) / b.n_rad_per_day
     if fission_hours is not None:
         if b is None:
-            raise UserError(f"--fission-hours={fission_hours!r} needs a body (its mean motion "
-                            "sets the fission spin in n); accepted: --fission-hours with --body")
+            raise UserError(
+                f"--fission-hours={fission_hours!r} needs a body (its mean motion "
+                "sets the fission spin in n); accepted: --fission-hours with --body"
+            )
         b = b.with_fission_period(fission_hours)
     sur = None
     path = None
@@ -115,30 +207,56 @@ def walk_cmd(body, e, sigma, method, surrogate, resolution, interpolation, chain
         # its band starts at a few hundred n: by default, starts from its lower edge
         omega0_min = max(omega0_min, sur.omega_min + 1.0) if omega0_default else omega0_min
     elif method != "exact":
-        path = surrogate or bundled_path(b.name if b else None, sigma, KIND_OF[method],
-                                         resolution, e=e)
-        sur = Surrogate(open_store(path, e=e, sigma=sigma, kind=KIND_OF[method]),
-                        method=interpolation, outside="nan")
+        path = surrogate or bundled_path(
+            b.name if b else None, sigma, KIND_OF[method], resolution, e=e
+        )
+        sur = Surrogate(
+            open_store(path, e=e, sigma=sigma, kind=KIND_OF[method]),
+            method=interpolation,
+            outside="nan",
+        )
         sur.ds.attrs["source_path"] = str(path)
     spec = WalkSpec(
-        method=method, e=e, sigma=sigma, chains=chains, orbits=orbits, seed=seed,
-        record_every=record_every, omega0_min=omega0_min,
-        omega0_max=omega0_max, threshold=threshold,
+        method=method,
+        e=e,
+        sigma=sigma,
+        chains=chains,
+        orbits=orbits,
+        seed=seed,
+        record_every=record_every,
+        omega0_min=omega0_min,
+        omega0_max=omega0_max,
+        threshold=threshold,
         fission_omega=b.fission_omega if b is not None else math.inf,
         detector=CaptureDetector(width=capture_width, delta=delta_n, n_stuck=n_stuck),
-        interpolation=interpolation, body=b.name if b else "", tol=tol)
-    with claim_output(output, inputs=[("--surrogate", path)], overwrite=overwrite,
-                      checkpointed=True), \
-            make_executor(workers, scheduler) as ex, \
-            ResumableProgress("chain", f"walk {method}") as bar:
-        ds = run_ensemble(spec, sur, ex, output=output, progress=bar.update,
-                          on_start=bar.on_start, notice=notice, overwrite=overwrite)
+        interpolation=interpolation,
+        body=b.name if b else "",
+        tol=tol,
+    )
+    with (
+        claim_output(
+            output, inputs=[("--surrogate", path)], overwrite=overwrite, checkpointed=True
+        ),
+        make_executor(workers, scheduler) as ex,
+        ResumableProgress("chain", f"walk {method}") as bar,
+    ):
+        ds = run_ensemble(
+            spec,
+            sur,
+            ex,
+            output=output,
+            progress=bar.update,
+            on_start=bar.on_start,
+            notice=notice,
+            overwrite=overwrite,
+        )
     click.echo(format_summary(ds, b))
     click.echo(f"wrote {output}")
 
 
 def format_summary(ds, body) -> str:
     """The walk's statistics as a table (spins in n and as rotation periods)."""
+
     def period(w):
         if body is None or not math.isfinite(w) or w == 0:
             return ""
@@ -149,26 +267,35 @@ def format_summary(ds, body) -> str:
         lo, hi = v.attrs["ci95_low"], v.attrs["ci95_high"]
         val = float(v)
         text = fmt.format(val) if math.isfinite(val) else f"{'n/a':>10}"
-        ci = (f"[{fmt.format(lo).strip()}, {fmt.format(hi).strip()}]"
-              if math.isfinite(lo) and math.isfinite(hi) else "")
+        ci = (
+            f"[{fmt.format(lo).strip()}, {fmt.format(hi).strip()}]"
+            if math.isfinite(lo) and math.isfinite(hi)
+            else ""
+        )
         extra = period(val) if unit == "n" else ""
         return f"  {name:<34} {text} {unit:<5} {extra:>11}  95% CI {ci}"
 
     a = ds.attrs
-    head = (f"{a['method']} walk: {a.get('body', 'explicit model')} e={a['e']} sigma={a['sigma']}, "
-            f"{a['chains']} chains x up to {a['orbits']:.3g} orbits, seed {a['seed']}")
+    head = (
+        f"{a['method']} walk: {a.get('body', 'explicit model')} e={a['e']} sigma={a['sigma']}, "
+        f"{a['chains']} chains x up to {a['orbits']:.3g} orbits, seed {a['seed']}"
+    )
     reasons = ds.stop_reason.attrs["flag_meanings"].split()
     counts = [int((ds.stop_reason.values == k).sum()) for k in range(len(reasons))]
-    stops = ", ".join(f"{r.replace('_', ' ')}: {c}" for r, c in zip(reasons, counts, strict=True) if c)
-    lines = [head,
-             row("median spin (all orbits)", "stat_median_omega"),
-             row("maximum spin", "stat_max_omega"),
-             row("fraction captured", "stat_fraction_captured", "", "{:10.3f}"),
-             row("25 % captured by orbit", "stat_capture_q25", "orb", "{:10.3g}"),
-             row("50 % captured by orbit", "stat_capture_q50", "orb", "{:10.3g}"),
-             row("fission probability", "stat_fission_probability", "", "{:10.3g}")
-             if body is not None else
-             f"  {'fission probability':<34} {'n/a':>10}        (explicit model: no fission "
-             "spin; give --body)",
-             f"  chains stopped: {stops}"]
+    stops = ", ".join(
+        f"{r.replace('_', ' ')}: {c}" for r, c in zip(reasons, counts, strict=True) if c
+    )
+    lines = [
+        head,
+        row("median spin (all orbits)", "stat_median_omega"),
+        row("maximum spin", "stat_max_omega"),
+        row("fraction captured", "stat_fraction_captured", "", "{:10.3f}"),
+        row("25 % captured by orbit", "stat_capture_q25", "orb", "{:10.3g}"),
+        row("50 % captured by orbit", "stat_capture_q50", "orb", "{:10.3g}"),
+        row("fission probability", "stat_fission_probability", "", "{:10.3g}")
+        if body is not None
+        else f"  {'fission probability':<34} {'n/a':>10}        (explicit model: no fission "
+        "spin; give --body)",
+        f"  chains stopped: {stops}",
+    ]
     return "\n".join(lines)

@@ -24,9 +24,13 @@ def _commands():
     if "plot" not in cli.commands:  # until `plot` is registered in cli/main.py
         from spinmodel.cli.plot_cmd import plot_cmd
 
-        cli = click.Group(name=cli.name, commands={**cli.commands, "plot": plot_cmd},
-                          help=cli.help, params=cli.params,
-                          context_settings=cli.context_settings)
+        cli = click.Group(
+            name=cli.name,
+            commands={**cli.commands, "plot": plot_cmd},
+            help=cli.help,
+            params=cli.params,
+            context_settings=cli.context_settings,
+        )
     return cli
 
 
@@ -53,8 +57,9 @@ def on_config(config, **kwargs):
     if nav is not None and (docs / "validation.md").exists():
         listed = any("validation.md" in str(v) for item in nav for v in item.values())
         if not listed:
-            at = next((i + 1 for i, item in enumerate(nav) if "resonance.md" in item.values()),
-                      len(nav))
+            at = next(
+                (i + 1 for i, item in enumerate(nav) if "resonance.md" in item.values()), len(nav)
+            )
             nav.insert(at, {"Validation": "validation.md"})
     return config
 

@@ -22,7 +22,21 @@ from .surrogate import Surrogate, open_store
 __version__ = package_version()
 
 __all__ = [
-    "AphelionMap", "AphelionMap3D", "Body", "IntegrationError", "IntegratorSettings", "ParameterError",
-    "SpinModel", "SpinModel3D", "SpinModelError", "StoreError", "Surrogate", "open_store", "UnknownBodyError", "bodies", "orbit",
-    "theta_star", "__version__",
+    "AphelionMap",
+    "AphelionMap3D",
+    "Body",
+    "IntegrationError",
+    "IntegratorSettings",
+    "ParameterError",
+    "SpinModel",
+    "SpinModel3D",
+    "SpinModelError",
+    "StoreError",
+    "Surrogate",
+    "open_store",
+    "UnknownBodyError",
+    "bodies",
+    "orbit",
+    "theta_star",
+    "__version__",
 ]

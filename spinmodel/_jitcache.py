@@ -53,7 +53,8 @@ def configure() -> Path | None:
     import numba
 
     base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
-        os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "numba")
+        os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "numba"
+    )
     name = f"spinmodel-{source_hash()}"
     for folder in (Path(base) / name, Path(tempfile.gettempdir()) / "numba" / name):
         if _writable(folder):

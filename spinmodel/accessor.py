@@ -22,18 +22,24 @@ class SpinAccessor:
     def describe(self) -> str:
         """A few lines: what the dataset is, its model, grid and provenance."""
         ds, a = self._ds, self._ds.attrs
-        lines = [f"spinmodel {self.kind} dataset: body={a.get('body', '-')}, e={a.get('e')}, "
-                 f"sigma={a.get('sigma')}"]
+        lines = [
+            f"spinmodel {self.kind} dataset: body={a.get('body', '-')}, e={a.get('e')}, "
+            f"sigma={a.get('sigma')}"
+        ]
         dims = ", ".join(f"{k}={v}" for k, v in ds.sizes.items())
         lines.append(f"  dims: {dims}; variables: {', '.join(ds.data_vars)}")
         for c in ds.coords:
             v = ds[c].values
             if v.size and v.dtype.kind in "fi":
-                lines.append(f"  {c}: {v.min():g} .. {v.max():g} {ds[c].attrs.get('units', '')}"
-                             f" ({v.size} values)")
-        lines.append(f"  integrator: {a.get('integrator', '-')}; created {a.get('created', '-')} "
-                     f"by spinmodel {a.get('spinmodel_version', '-')} "
-                     f"(CasADi {a.get('casadi_version', '-')})")
+                lines.append(
+                    f"  {c}: {v.min():g} .. {v.max():g} {ds[c].attrs.get('units', '')}"
+                    f" ({v.size} values)"
+                )
+        lines.append(
+            f"  integrator: {a.get('integrator', '-')}; created {a.get('created', '-')} "
+            f"by spinmodel {a.get('spinmodel_version', '-')} "
+            f"(CasADi {a.get('casadi_version', '-')})"
+        )
         if "command" in a:
             lines.append(f"  command: {a['command']}")
         return "\n".join(lines)
@@ -59,35 +65,55 @@ class SpinAccessor:
         a, b = self._ds, other
         for key in ("kind", "e", "sigma"):
             if a.attrs.get(key) != b.attrs.get(key):
-                raise ParameterError(f"cannot compare stores with different {key}: "
-                                     f"{a.attrs.get(key)!r} vs {b.attrs.get(key)!r}")
+                raise ParameterError(
+                    f"cannot compare stores with different {key}: "
+                    f"{a.attrs.get(key)!r} vs {b.attrs.get(key)!r}"
+                )
         tdim = "theta" if self.kind == "random-theta" else "theta_star"
         w = np.intersect1d(np.round(a.omega.values, 9), np.round(b.omega.values, 9))
         t = np.intersect1d(np.round(a[tdim].values, 12), np.round(b[tdim].values, 12))
         if w.size == 0 or t.size == 0:
             raise ParameterError("the two stores share no nodes")
         sel = {"omega": w, tdim: t}
-        aa = a.assign_coords(omega=np.round(a.omega.values, 9),
-                             **{tdim: np.round(a[tdim].values, 12)}).sel(sel)
-        bb = b.assign_coords(omega=np.round(b.omega.values, 9),
-                             **{tdim: np.round(b[tdim].values, 12)}).sel(sel)
+        aa = a.assign_coords(
+            omega=np.round(a.omega.values, 9), **{tdim: np.round(a[tdim].values, 12)}
+        ).sel(sel)
+        bb = b.assign_coords(
+            omega=np.round(b.omega.values, 9), **{tdim: np.round(b[tdim].values, 12)}
+        ).sel(sel)
         diff = xr.Dataset({v: aa[v] - bb[v] for v in a.data_vars if v in b.data_vars})
         for v in diff.data_vars:
-            diff[v].attrs = {"units": a[v].attrs.get("units", ""),
-                             "long_name": f"difference of {v} on shared nodes"}
-        diff.attrs = {"kind": self.kind, "e": a.attrs.get("e"), "sigma": a.attrs.get("sigma"),
-                      "max_abs": float(max(np.nanmax(np.abs(diff[v].values))
-                                           for v in diff.data_vars))}
+            diff[v].attrs = {
+                "units": a[v].attrs.get("units", ""),
+                "long_name": f"difference of {v} on shared nodes",
+            }
+        diff.attrs = {
+            "kind": self.kind,
+            "e": a.attrs.get("e"),
+            "sigma": a.attrs.get("sigma"),
+            "max_abs": float(max(np.nanmax(np.abs(diff[v].values)) for v in diff.data_vars)),
+        }
         return diff
 
-    def area(self, omega_min: float, omega_max: float, method: str = "bicubic",
-             omega_points: int = 201, theta_points: int = 32) -> xr.Dataset:
+    def area(
+        self,
+        omega_min: float,
+        omega_max: float,
+        method: str = "bicubic",
+        omega_points: int = 201,
+        theta_points: int = 32,
+    ) -> xr.Dataset:
         """det J - 1 of this theta-star store's map over an omega band (see `spinmodel.area`)."""
         from .area import det_map
 
-        return det_map("surrogate", sur=self.surrogate(method), omega_min=omega_min,
-                       omega_max=omega_max, omega_points=omega_points,
-                       theta_points=theta_points)
+        return det_map(
+            "surrogate",
+            sur=self.surrogate(method),
+            omega_min=omega_min,
+            omega_max=omega_max,
+            omega_points=omega_points,
+            theta_points=theta_points,
+        )
 
     def plot(self, var: str | None = None, ax=None, **kwargs):
         """Draw the dataset: a surface for a store, omega against orbit for a trace."""

@@ -30,8 +30,9 @@ FAST_TOL = 1e-10
 def check_backend(backend: str) -> str:
     """Return ``backend`` if known, else raise `ParameterError` listing the accepted ones."""
     if backend not in BACKENDS:
-        raise ParameterError(f"integrator={backend!r} is unknown; accepted: "
-                             + ", ".join(repr(b) for b in BACKENDS))
+        raise ParameterError(
+            f"integrator={backend!r} is unknown; accepted: " + ", ".join(repr(b) for b in BACKENDS)
+        )
     return backend
 
 
@@ -41,8 +42,10 @@ def _check_state(theta, omega):
     for name, arr in (("theta", theta), ("omega", omega)):
         if not np.all(np.isfinite(arr)):
             bad = float(arr[~np.isfinite(arr)].flat[0])
-            raise ParameterError(f"{name}={bad!r} is not finite; accepted: finite numbers "
-                                 f"({'rad' if name == 'theta' else 'units of n'})")
+            raise ParameterError(
+                f"{name}={bad!r} is not finite; accepted: finite numbers "
+                f"({'rad' if name == 'theta' else 'units of n'})"
+            )
     return np.broadcast_arrays(theta, omega)
 
 
@@ -67,8 +70,13 @@ class AphelionMap:
     >>> theta1, omega1 = amap(0.3, 200.0)
     """
 
-    def __init__(self, model: SpinModel, backend: str = "cvodes",
-                 settings: IntegratorSettings | None = None, tol: float = FAST_TOL) -> None:
+    def __init__(
+        self,
+        model: SpinModel,
+        backend: str = "cvodes",
+        settings: IntegratorSettings | None = None,
+        tol: float = FAST_TOL,
+    ) -> None:
         if not isinstance(model, SpinModel):
             raise ParameterError(f"model={model!r} is not a SpinModel")
         self.model = model
@@ -79,8 +87,10 @@ class AphelionMap:
         else:
             self.settings = settings or default_settings(backend)
             if self.settings.method != backend:
-                raise ParameterError(f"settings.method={self.settings.method!r} does not match "
-                                     f"integrator={backend!r}")
+                raise ParameterError(
+                    f"settings.method={self.settings.method!r} does not match "
+                    f"integrator={backend!r}"
+                )
             self.tol = None
 
     # ------------------------------------------------------------------ helpers
@@ -106,11 +116,13 @@ class AphelionMap:
             raise IntegrationError(
                 f"{self.backend} failed on the orbit from theta={theta!r}, omega={omega!r} "
                 f"(e={self.model.e}, sigma={self.model.sigma}): {str(exc).splitlines()[-1]}; "
-                "raise max_num_steps or loosen the tolerance") from None
+                "raise max_num_steps or loosen the tolerance"
+            ) from None
         xf = np.asarray(out[key], dtype=float)
         if not np.all(np.isfinite(xf)):
-            raise IntegrationError(f"{self.backend} returned a non-finite state from "
-                                   f"theta={theta!r}, omega={omega!r}")
+            raise IntegrationError(
+                f"{self.backend} returned a non-finite state from theta={theta!r}, omega={omega!r}"
+            )
         return xf
 
     # ------------------------------------------------------------------ the map
@@ -133,8 +145,9 @@ class AphelionMap:
         if self.backend == "fast":
             from . import fast
 
-            t1, w1, _ = fast.map_nodes(theta.ravel(), omega.ravel(), self.model.e,
-                                       self.model.sigma, tol=self.tol)
+            t1, w1, _ = fast.map_nodes(
+                theta.ravel(), omega.ravel(), self.model.e, self.model.sigma, tol=self.tol
+            )
             return t1.reshape(theta.shape), w1.reshape(theta.shape)
         F = integrator(self.settings)
         t1 = np.empty(theta.shape)
@@ -163,8 +176,9 @@ class AphelionMap:
             from . import fast
 
             if hasattr(fast, "map_nodes_jacobian"):
-                res = fast.map_nodes_jacobian(theta.ravel(), omega.ravel(), self.model.e,
-                                              self.model.sigma, tol=self.tol)
+                res = fast.map_nodes_jacobian(
+                    theta.ravel(), omega.ravel(), self.model.e, self.model.sigma, tol=self.tol
+                )
                 return np.asarray(res[2]).reshape(theta.shape + (2, 2))
         settings = self.settings or default_settings("cvodes")
         S = sensitivity_functions(settings)
@@ -178,8 +192,13 @@ class AphelionMap:
         return out
 
     # ------------------------------------------------------------------ traces
-    def iterate(self, theta0: float, omega0: float, orbits: int,
-                callback: Callable[[int], None] | None = None):
+    def iterate(
+        self,
+        theta0: float,
+        omega0: float,
+        orbits: int,
+        callback: Callable[[int], None] | None = None,
+    ):
         """Aphelion states of ``orbits`` successive orbits, start included.
 
         Returns
@@ -196,12 +215,21 @@ class AphelionMap:
 
             # The engine reduces theta to [0, 2 pi) after each orbit (full precision in
             # sin 2 theta over long chains) and counts the removed turns.
-            th, om, _, info = fast.iterate(theta0, omega0, self.model.e, self.model.sigma,
-                                           orbits, tol=self.tol, full_output=True)
+            th, om, _, info = fast.iterate(
+                theta0,
+                omega0,
+                self.model.e,
+                self.model.sigma,
+                orbits,
+                tol=self.tol,
+                full_output=True,
+            )
             if callback is not None:
                 callback(orbits)
-            return (np.asarray(th, dtype=float) + 2 * math.pi * np.asarray(info["turns"]),
-                    np.asarray(om, dtype=float))
+            return (
+                np.asarray(th, dtype=float) + 2 * math.pi * np.asarray(info["turns"]),
+                np.asarray(om, dtype=float),
+            )
         theta = np.empty(orbits + 1)
         omega = np.empty(orbits + 1)
         theta[0], omega[0] = theta0, omega0
@@ -225,18 +253,29 @@ class AphelionMap:
         if self.backend == "fast":
             from . import fast
 
-            th, om, _, info = fast.iterate(check_real("theta0", theta0),
-                                           check_real("omega0", omega0), self.model.e,
-                                           self.model.sigma, check_count("orbits", orbits),
-                                           tol=self.tol, full_output=True)
-            return (np.asarray(th, float), np.asarray(om, float),
-                    np.asarray(info["turns"], float))
+            th, om, _, info = fast.iterate(
+                check_real("theta0", theta0),
+                check_real("omega0", omega0),
+                self.model.e,
+                self.model.sigma,
+                check_count("orbits", orbits),
+                tol=self.tol,
+                full_output=True,
+            )
+            return (np.asarray(th, float), np.asarray(om, float), np.asarray(info["turns"], float))
         th, om = self.iterate(theta0, omega0, orbits)
         red = np.concatenate([[th[0]], np.mod(th[1:], 2 * math.pi)])
         return red, om, np.round((th - red) / (2 * math.pi))
 
-    def trace(self, theta0: float, omega0: float, orbits: int, *, body: str | None = None,
-              callback: Callable[[int], None] | None = None) -> xr.Dataset:
+    def trace(
+        self,
+        theta0: float,
+        omega0: float,
+        orbits: int,
+        *,
+        body: str | None = None,
+        callback: Callable[[int], None] | None = None,
+    ) -> xr.Dataset:
         """`iterate` as a self-describing Dataset with dimension ``orbit``."""
         theta, omega = self.iterate(theta0, omega0, orbits, callback=callback)
         return trace_dataset(theta, omega, self, body=body)
@@ -264,20 +303,25 @@ class AphelionMap:
             {
                 "theta": ("E", theta, {"units": "rad", "long_name": "body angle from pericentre"}),
                 "omega": ("E", omega, {"units": "n", "long_name": "spin rate"}),
-                "t": ("E", mean_anomaly(ecc, e), {"units": "1/n",
-                                                  "long_name": "time from pericentre"}),
+                "t": (
+                    "E",
+                    mean_anomaly(ecc, e),
+                    {"units": "1/n", "long_name": "time from pericentre"},
+                ),
                 "f": ("E", true_anomaly(ecc, e), {"units": "rad", "long_name": "true anomaly"}),
                 "r": ("E", r_over_a(ecc, e), {"units": "a", "long_name": "orbital distance"}),
             },
             coords={"E": ("E", ecc, {"units": "rad", "long_name": "eccentric anomaly"})},
-            attrs=provenance(kind="dense-orbit", e=e, sigma=self.model.sigma,
-                             integrator=settings.describe()),
+            attrs=provenance(
+                kind="dense-orbit", e=e, sigma=self.model.sigma, integrator=settings.describe()
+            ),
         )
         return ds
 
 
-def trace_dataset(theta, omega, amap: AphelionMap, *, body: str | None = None,
-                  first_orbit: int = 0) -> xr.Dataset:
+def trace_dataset(
+    theta, omega, amap: AphelionMap, *, body: str | None = None, first_orbit: int = 0
+) -> xr.Dataset:
     """Wrap aphelion states in a Dataset with units, long names and provenance."""
     theta = np.asarray(theta, dtype=float)
     omega = np.asarray(omega, dtype=float)
@@ -285,36 +329,63 @@ def trace_dataset(theta, omega, amap: AphelionMap, *, body: str | None = None,
     orbit = np.arange(first_orbit, first_orbit + theta.size)
     return xr.Dataset(
         {
-            "theta": ("orbit", theta, {"units": "rad", "long_name":
-                                       "aphelion angle of the long axis from pericentre, unwrapped"}),
+            "theta": (
+                "orbit",
+                theta,
+                {
+                    "units": "rad",
+                    "long_name": "aphelion angle of the long axis from pericentre, unwrapped",
+                },
+            ),
             "omega": ("orbit", omega, {"units": "n", "long_name": "aphelion spin rate"}),
-            "d_omega": ("orbit", d_omega, {"units": "n", "long_name":
-                                           "spin update omega[k] - omega[k-1] over the orbit "
-                                           "ending at aphelion k",
-                                           "comment": "NaN at the first orbit of the trace: "
-                                           "no earlier state to difference with"}),
+            "d_omega": (
+                "orbit",
+                d_omega,
+                {
+                    "units": "n",
+                    "long_name": "spin update omega[k] - omega[k-1] over the orbit "
+                    "ending at aphelion k",
+                    "comment": "NaN at the first orbit of the trace: "
+                    "no earlier state to difference with",
+                },
+            ),
         },
-        coords={"orbit": ("orbit", orbit, {"units": "1",
-                                           "long_name": "aphelion passage (0 = start)"})},
-        attrs=provenance(kind="trace", body=body, e=amap.model.e, sigma=amap.model.sigma,
-                         integrator=amap.describe()),
+        coords={
+            "orbit": ("orbit", orbit, {"units": "1", "long_name": "aphelion passage (0 = start)"})
+        },
+        attrs=provenance(
+            kind="trace",
+            body=body,
+            e=amap.model.e,
+            sigma=amap.model.sigma,
+            integrator=amap.describe(),
+        ),
     )
 
 
 def theta_star(theta_ap, omega_ap):
-    """theta* = theta_ap + pi omega_ap (reduced to [0, pi)), the angle extrapolated to pericentre."""
+    """theta* = theta_ap + pi omega_ap (reduced to [0, pi)), the angle extrapolated to
+    pericentre."""
     return np.mod(np.asarray(theta_ap) + math.pi * np.asarray(omega_ap), math.pi)
 
 
 __all__ = ["AphelionMap", "theta_star", "trace_dataset", "solve_kepler", "cos_sin_true_anomaly"]
 
 
-def run_trace(amap: AphelionMap, theta0: float, omega0: float, orbits: int, *,
-              output=None, checkpoint_every: int | None = None, body: str | None = None,
-              progress: Callable[[int], None] | None = None,
-              on_start: Callable[[int, int], None] | None = None,
-              notice: Callable[[str], None] | None = None,
-              overwrite: bool = False) -> xr.Dataset:
+def run_trace(
+    amap: AphelionMap,
+    theta0: float,
+    omega0: float,
+    orbits: int,
+    *,
+    output=None,
+    checkpoint_every: int | None = None,
+    body: str | None = None,
+    progress: Callable[[int], None] | None = None,
+    on_start: Callable[[int, int], None] | None = None,
+    notice: Callable[[str], None] | None = None,
+    overwrite: bool = False,
+) -> xr.Dataset:
     """A long exact trace in checkpointed segments; resumes an interrupted run.
 
     Parameters
@@ -348,17 +419,29 @@ def run_trace(amap: AphelionMap, theta0: float, omega0: float, orbits: int, *,
     if checkpoint_every is None:
         checkpoint_every = 10_000 if amap.backend == "fast" else 50
     every = check_count("checkpoint_every", checkpoint_every, minimum=1)
-    check_size("trace orbits", orbits, MAX_TRACE_ORBITS, "fewer --orbits (a trace is held in "
-               "memory: 24 bytes per orbit)")
+    check_size(
+        "trace orbits",
+        orbits,
+        MAX_TRACE_ORBITS,
+        "fewer --orbits (a trace is held in memory: 24 bytes per orbit)",
+    )
     n_seg = math.ceil(orbits / every)
     check_size("checkpoint segments", n_seg, MAX_SEGMENTS, "a larger --checkpoint-every")
     store = None
     segments: dict[int, dict] = {}
     if output is not None:
-        spec = {"kind": "trace", "e": amap.model.e, "sigma": amap.model.sigma,
-                "integrator": amap.describe(), "theta0": theta0, "omega0": omega0,
-                "orbits": orbits, "checkpoint_every": every, "body": body or "",
-                "parts_layout": 1}
+        spec = {
+            "kind": "trace",
+            "e": amap.model.e,
+            "sigma": amap.model.sigma,
+            "integrator": amap.describe(),
+            "theta0": theta0,
+            "omega0": omega0,
+            "orbits": orbits,
+            "checkpoint_every": every,
+            "body": body or "",
+            "parts_layout": 1,
+        }
         store = PartStore(output, spec, notice=notice)
         store.resume("trace", discard_other=overwrite)
 
@@ -366,7 +449,8 @@ def run_trace(amap: AphelionMap, theta0: float, omega0: float, orbits: int, *,
             n = min(every, orbits - k * every)
             return 0 <= k < n_seg and all(
                 name in seg and seg[name].shape == (n,)
-                for name in ("theta_reduced", "omega", "turns"))
+                for name in ("theta_reduced", "omega", "turns")
+            )
 
         for k, seg in sorted(store.load_valid(range(n_seg), valid).items()):
             if k == len(segments):  # only a contiguous prefix is usable
@@ -396,9 +480,10 @@ def run_trace(amap: AphelionMap, theta0: float, omega0: float, orbits: int, *,
     finally:
         if store is not None:
             store.discard_if_empty()
-    theta = np.concatenate([[theta0]] + [segments[k]["theta_reduced"]
-                                         + 2 * math.pi * segments[k]["turns"]
-                                         for k in range(n_seg)])
+    theta = np.concatenate(
+        [[theta0]]
+        + [segments[k]["theta_reduced"] + 2 * math.pi * segments[k]["turns"] for k in range(n_seg)]
+    )
     omega = np.concatenate([[omega0]] + [segments[k]["omega"] for k in range(n_seg)])
     ds = trace_dataset(theta, omega, amap, body=body)
     if store is not None:

@@ -37,8 +37,10 @@ def _partials(sur, ts, omega, h):
     out = {}
     for var in ("d_omega", "d_phi"):
         f = sur.evaluate
-        out[var] = ((f(var, ts + h, omega) - f(var, ts - h, omega)) / (2 * h),
-                    (f(var, ts, omega + h) - f(var, ts, omega - h)) / (2 * h))
+        out[var] = (
+            (f(var, ts + h, omega) - f(var, ts - h, omega)) / (2 * h),
+            (f(var, ts, omega + h) - f(var, ts, omega - h)) / (2 * h),
+        )
     return out["d_omega"], out["d_phi"]
 
 
@@ -76,8 +78,10 @@ def surrogate_jacobian(sur, theta, omega, h: float = 1e-5) -> np.ndarray:
 
 def _check_theta_star(sur, theta, omega):
     if sur.kind != "theta-star":
-        raise ParameterError(f"area diagnostics need a deterministic map; a {sur.kind!r} store "
-                             "redraws theta every orbit (accepted: a 'theta-star' store)")
+        raise ParameterError(
+            f"area diagnostics need a deterministic map; a {sur.kind!r} store "
+            "redraws theta every orbit (accepted: a 'theta-star' store)"
+        )
     return np.broadcast_arrays(np.asarray(theta, float), np.asarray(omega, float))
 
 
@@ -90,8 +94,17 @@ def exact_jacobian(model, theta, omega, tol: float = 1e-10) -> np.ndarray:
     return np.asarray(res[2]).reshape(theta.shape + (2, 2))
 
 
-def det_map(kind: str, *, sur=None, model=None, omega_min: float, omega_max: float,
-            omega_points: int = 201, theta_points: int = 64, tol: float = 1e-10) -> xr.Dataset:
+def det_map(
+    kind: str,
+    *,
+    sur=None,
+    model=None,
+    omega_min: float,
+    omega_max: float,
+    omega_points: int = 201,
+    theta_points: int = 64,
+    tol: float = 1e-10,
+) -> xr.Dataset:
     """det J - 1 over a grid of aphelion states (omega x theta in [0, pi)).
 
     Parameters
@@ -122,16 +135,27 @@ def det_map(kind: str, *, sur=None, model=None, omega_min: float, omega_max: flo
     else:
         raise ParameterError(f"kind={kind!r} is unknown; accepted: 'surrogate', 'exact'")
     ds = xr.Dataset(
-        {"det_minus_1": (("omega", "theta"), dm1,
-                         {"units": "1", "long_name": "det J - 1 of the one-orbit map"})},
-        coords={"omega": ("omega", w, {"units": "n", "long_name": "aphelion spin rate"}),
-                "theta": ("theta", t, {"units": "rad", "long_name": "aphelion angle"})},
+        {
+            "det_minus_1": (
+                ("omega", "theta"),
+                dm1,
+                {"units": "1", "long_name": "det J - 1 of the one-orbit map"},
+            )
+        },
+        coords={
+            "omega": ("omega", w, {"units": "n", "long_name": "aphelion spin rate"}),
+            "theta": ("theta", t, {"units": "rad", "long_name": "aphelion angle"}),
+        },
         attrs=provenance(kind="area", map=what, e=e, sigma=sigma, surrogate_checksum=src or None),
     )
     k = np.unravel_index(np.argmax(np.abs(dm1)), dm1.shape)
-    ds.attrs.update(max_abs_departure=float(abs(dm1[k])), departure_sign=int(np.sign(dm1[k])),
-                    worst_omega=float(w[k[0]]), worst_theta=float(t[k[1]]),
-                    mean_log_det=float(np.mean(np.log1p(dm1))))
+    ds.attrs.update(
+        max_abs_departure=float(abs(dm1[k])),
+        departure_sign=int(np.sign(dm1[k])),
+        worst_omega=float(w[k[0]]),
+        worst_theta=float(t[k[1]]),
+        mean_log_det=float(np.mean(np.log1p(dm1))),
+    )
     return ds
 
 
@@ -147,11 +171,16 @@ def cumulative_contraction(sur, theta0: float, omega0: float, orbits: int) -> xr
         t1, w1 = theta_star_step(sur, th[k], w[k])
         th[k + 1], w[k + 1] = float(t1), float(w1)
     return xr.Dataset(
-        {"omega": ("orbit", w, {"units": "n", "long_name": "aphelion spin rate"}),
-         "theta": ("orbit", th, {"units": "rad", "long_name": "aphelion angle, unwrapped"}),
-         "log_det": ("orbit", logdet, {"units": "1", "long_name": "log|det J| of this step"}),
-         "cumulative_log_det": ("orbit", np.cumsum(logdet),
-                                {"units": "1", "long_name": "cumulative contraction"})},
+        {
+            "omega": ("orbit", w, {"units": "n", "long_name": "aphelion spin rate"}),
+            "theta": ("orbit", th, {"units": "rad", "long_name": "aphelion angle, unwrapped"}),
+            "log_det": ("orbit", logdet, {"units": "1", "long_name": "log|det J| of this step"}),
+            "cumulative_log_det": (
+                "orbit",
+                np.cumsum(logdet),
+                {"units": "1", "long_name": "cumulative contraction"},
+            ),
+        },
         coords={"orbit": np.arange(orbits + 1)},
         attrs=provenance(kind="contraction", e=sur.e, sigma=sur.sigma),
     )

@@ -20,8 +20,9 @@ BUNDLED = {
 RESOLUTIONS = ("paper", "fine")
 
 
-def bundled_path(body: str | None, sigma: float, kind: str, resolution: str = "fine",
-                 e: float | None = None) -> Path:
+def bundled_path(
+    body: str | None, sigma: float, kind: str, resolution: str = "fine", e: float | None = None
+) -> Path:
     """Path of the bundled store for (body, sigma, kind, resolution).
 
     With ``body=None`` an explicit model uses the store of a catalogue body whose
@@ -45,6 +46,8 @@ def bundled_path(body: str | None, sigma: float, kind: str, resolution: str = "f
                 raise StoreError(f"bundled store {name!r} is missing from the installation")
             return path
     have = "; ".join(f"{b} sigma={s} {k} ({r})" for (b, s, k, r) in BUNDLED)
-    raise StoreError(f"no bundled {kind} store for body={body!r}, sigma={sigma!r} "
-                     f"({resolution}); bundled: {have}. Build one with `spinmodel grid --kind "
-                     f"{kind}` and pass it with --surrogate")
+    raise StoreError(
+        f"no bundled {kind} store for body={body!r}, sigma={sigma!r} "
+        f"({resolution}); bundled: {have}. Build one with `spinmodel grid --kind "
+        f"{kind}` and pass it with --surrogate"
+    )

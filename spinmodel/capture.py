@@ -30,21 +30,38 @@ def state_at(spec: WalkSpec, surrogate, chain: int, orbit: int) -> tuple[float, 
     """
     orbit = check_count("orbit", orbit, minimum=0)
     if orbit == 0:
-        out = walk_chunk(replace(spec, orbits=1, record_every=1), surrogate_tables(surrogate,
-                         spec.method), np.array([chain]))
+        out = walk_chunk(
+            replace(spec, orbits=1, record_every=1),
+            surrogate_tables(surrogate, spec.method),
+            np.array([chain]),
+        )
         return float(out["starts"][0, 1]), float(out["starts"][0, 0])
-    quiet = replace(spec, orbits=orbit, record_every=orbit,
-                    detector=CaptureDetector(width=spec.detector.width,
-                                             delta=spec.detector.delta, n_stuck=10**15))
+    quiet = replace(
+        spec,
+        orbits=orbit,
+        record_every=orbit,
+        detector=CaptureDetector(
+            width=spec.detector.width, delta=spec.detector.delta, n_stuck=10**15
+        ),
+    )
     out = walk_chunk(quiet, surrogate_tables(surrogate, spec.method), np.array([chain]))
     if int(out["i"][0, 0]) != orbit:
         raise ParameterError(f"chain {chain} stopped before orbit {orbit}")
     return float(out["f"][0, 3]), float(out["starts"][0, 2])
 
 
-def exact_verdict(walk: xr.Dataset, spec: WalkSpec, surrogate, *, leads=(1000, 20_000),
-                  orbits: int = 200_000, stick_min: int = 1000, executor=None,
-                  max_chains: int | None = None, chains=None) -> xr.Dataset:
+def exact_verdict(
+    walk: xr.Dataset,
+    spec: WalkSpec,
+    surrogate,
+    *,
+    leads=(1000, 20_000),
+    orbits: int = 200_000,
+    stick_min: int = 1000,
+    executor=None,
+    max_chains: int | None = None,
+    chains=None,
+) -> xr.Dataset:
     """Exact runs from states ``lead`` orbits before each surrogate capture.
 
     Parameters
@@ -92,10 +109,20 @@ def exact_verdict(walk: xr.Dataset, spec: WalkSpec, surrogate, *, leads=(1000, 2
             th, om = state_at(spec, surrogate, chain, orbit)
             cases.append((chain, lead, orbit, th, om, w_res))
     width = spec.detector.width
-    exact = WalkSpec(method="exact", e=spec.e, sigma=spec.sigma, chains=len(cases),
-                     orbits=orbits, record_every=1, detector=spec.detector, tol=spec.tol,
-                     starts=tuple((c[3], c[4]) for c in cases), hist_min=spec.hist_min,
-                     hist_max=spec.hist_max, body=spec.body)
+    exact = WalkSpec(
+        method="exact",
+        e=spec.e,
+        sigma=spec.sigma,
+        chains=len(cases),
+        orbits=orbits,
+        record_every=1,
+        detector=spec.detector,
+        tol=spec.tol,
+        starts=tuple((c[3], c[4]) for c in cases),
+        hist_min=spec.hist_min,
+        hist_max=spec.hist_max,
+        body=spec.body,
+    )
     ex = run_ensemble(exact, None, executor)
     outcome, stick, near = [], [], []
     for k, case in enumerate(cases):
@@ -118,24 +145,46 @@ def exact_verdict(walk: xr.Dataset, spec: WalkSpec, surrogate, *, leads=(1000, 2
     return xr.Dataset(
         {
             "chain": ("case", arr[:, 0].astype(int), {"long_name": "surrogate chain"}),
-            "lead": ("case", arr[:, 1].astype(int),
-                     {"long_name": "orbits before the surrogate capture the exact run starts"}),
+            "lead": (
+                "case",
+                arr[:, 1].astype(int),
+                {"long_name": "orbits before the surrogate capture the exact run starts"},
+            ),
             "start_orbit": ("case", arr[:, 2].astype(int), {"long_name": "orbit of the start"}),
             "theta_start": ("case", arr[:, 3].astype(float), {"units": "rad"}),
             "omega_start": ("case", arr[:, 4].astype(float), {"units": "n"}),
-            "omega_resonance": ("case", arr[:, 5].astype(float),
-                                {"units": "n", "long_name": "surrogate capture spin"}),
+            "omega_resonance": (
+                "case",
+                arr[:, 5].astype(float),
+                {"units": "n", "long_name": "surrogate capture spin"},
+            ),
             "outcome": ("case", np.array(outcome), {"long_name": "exact-map verdict"}),
-            "sticking_orbits": ("case", np.array(stick), {
-                "long_name": f"orbits before the exact run first leaves resonance +- {width:g} n"}),
-            "orbits_near": ("case", np.array(near), {
-                "long_name": f"orbits within resonance +- {width:g} n"}),
-            "exact_captured": ("case", ex.captured.values.astype(np.int8),
-                               {"long_name": "authors' detector on the exact run"}),
+            "sticking_orbits": (
+                "case",
+                np.array(stick),
+                {"long_name": f"orbits before the exact run first leaves resonance +- {width:g} n"},
+            ),
+            "orbits_near": (
+                "case",
+                np.array(near),
+                {"long_name": f"orbits within resonance +- {width:g} n"},
+            ),
+            "exact_captured": (
+                "case",
+                ex.captured.values.astype(np.int8),
+                {"long_name": "authors' detector on the exact run"},
+            ),
             "exact_omega_final": ("case", ex.omega_final.values, {"units": "n"}),
         },
-        attrs=provenance(kind="capture-verdict", e=spec.e, sigma=spec.sigma, orbits=orbits,
-                         leads=str(tuple(leads)), capture_width=width,
-                         n_stuck=spec.detector.n_stuck, surrogate_method=spec.method,
-                         interpolation=spec.interpolation),
+        attrs=provenance(
+            kind="capture-verdict",
+            e=spec.e,
+            sigma=spec.sigma,
+            orbits=orbits,
+            leads=str(tuple(leads)),
+            capture_width=width,
+            n_stuck=spec.detector.n_stuck,
+            surrogate_method=spec.method,
+            interpolation=spec.interpolation,
+        ),
     )

@@ -18,8 +18,15 @@ from .surrogate import Surrogate, open_store
 CHECK_CHUNK = 25
 
 
-def check_store(path, *, samples: int = 200, seed: int = 0, integrator: str | None = None,
-                tol: float | None = None, progress: bool = False) -> xr.Dataset:
+def check_store(
+    path,
+    *,
+    samples: int = 200,
+    seed: int = 0,
+    integrator: str | None = None,
+    tol: float | None = None,
+    progress: bool = False,
+) -> xr.Dataset:
     """Recompute random off-node points exactly; interpolation errors per interpolator.
 
     Parameters
@@ -57,8 +64,9 @@ def check_store(path, *, samples: int = 200, seed: int = 0, integrator: str | No
         bar = tqdm(total=samples, desc="check", unit="point", disable=None)
     for k in starts:
         sl = slice(k, min(samples, k + CHECK_CHUNK))
-        out = compute_points(spec.kind, spec.e, spec.sigma, omega[sl], angle[sl], integrator,
-                             tol, amap=amap)
+        out = compute_points(
+            spec.kind, spec.e, spec.sigma, omega[sl], angle[sl], integrator, tol, amap=amap
+        )
         for v in exact:
             exact[v][sl] = out[v]
         if progress:
@@ -82,9 +90,16 @@ def check_store(path, *, samples: int = 200, seed: int = 0, integrator: str | No
             "sample_omega": ("sample", omega, {"units": "n"}),
             "sample_angle": ("sample", angle, {"units": "rad"}),
         },
-        attrs={"store": str(path), "samples": samples, "seed": seed, "kind": spec.kind,
-               "e": spec.e, "sigma": spec.sigma, "omega_step": spec.omega_step,
-               "theta_points": spec.theta_points},
+        attrs={
+            "store": str(path),
+            "samples": samples,
+            "seed": seed,
+            "kind": spec.kind,
+            "e": spec.e,
+            "sigma": spec.sigma,
+            "omega_step": spec.omega_step,
+            "theta_points": spec.theta_points,
+        },
     )
     for v in exact:
         res[f"exact_{v}"] = ("sample", exact[v])
@@ -94,15 +109,19 @@ def check_store(path, *, samples: int = 200, seed: int = 0, integrator: str | No
 def format_check(res: xr.Dataset) -> str:
     """The check as a small table."""
     unit = {"d_omega": "n", "d_phi": "rad"}
-    lines = [f"{res.attrs['store']}: {res.attrs['kind']}, {res.attrs['samples']} off-node "
-             f"points (seed {res.attrs['seed']}), step {res.attrs['omega_step']:g} n, "
-             f"{res.attrs['theta_points']} angle nodes",
-             f"{'variable':<9} {'method':<8} {'max':>11} {'p99':>11} {'median':>11}"]
+    lines = [
+        f"{res.attrs['store']}: {res.attrs['kind']}, {res.attrs['samples']} off-node "
+        f"points (seed {res.attrs['seed']}), step {res.attrs['omega_step']:g} n, "
+        f"{res.attrs['theta_points']} angle nodes",
+        f"{'variable':<9} {'method':<8} {'max':>11} {'p99':>11} {'median':>11}",
+    ]
     for k in range(res.sizes["case"]):
         v = str(res.variable.values[k])
-        lines.append(f"{v:<9} {str(res.method.values[k]):<8} "
-                     f"{res.max_error.values[k]:>11.3e} {res.p99_error.values[k]:>11.3e} "
-                     f"{res.median_error.values[k]:>11.3e} {unit[v]}")
+        lines.append(
+            f"{v:<9} {str(res.method.values[k]):<8} "
+            f"{res.max_error.values[k]:>11.3e} {res.p99_error.values[k]:>11.3e} "
+            f"{res.median_error.values[k]:>11.3e} {unit[v]}"
+        )
     return "\n".join(lines)
 
 
@@ -130,13 +149,14 @@ def check_symplectic(path, source=None, *, samples: int = 200, seed: int = 0) ->
 
     samples = check_count("samples", samples, minimum=10)
     sym = SymplecticSurrogate(open_symplectic(path))
-    src = source or bundled_path(sym.ds.attrs.get("body") or None, sym.sigma, "theta-star",
-                                 e=sym.e)
+    src = source or bundled_path(sym.ds.attrs.get("body") or None, sym.sigma, "theta-star", e=sym.e)
     store = open_store(src, e=sym.e, sigma=sym.sigma, kind="theta-star")
     want = sym.ds.attrs.get("source_checksum", "")
     if want and store.attrs.get("checksum") != want:
-        raise StoreError(f"{str(src)!r} is not the store {str(path)!r} was fitted to "
-                         "(checksums differ); accepted: its source store, given with --from")
+        raise StoreError(
+            f"{str(src)!r} is not the store {str(path)!r} was fitted to "
+            "(checksums differ); accepted: its source store, given with --from"
+        )
     return accuracy_report(sym, store, points=samples, seed=seed)
 
 

@@ -29,8 +29,15 @@ class StoreError(SpinModelError, OSError):
     """A surrogate or result file that is missing, corrupted or of another model."""
 
 
-def check_real(name: str, value, *, lo: float | None = None, hi: float | None = None,
-               lo_open: bool = True, hi_open: bool = True) -> float:
+def check_real(
+    name: str,
+    value,
+    *,
+    lo: float | None = None,
+    hi: float | None = None,
+    lo_open: bool = True,
+    hi_open: bool = True,
+) -> float:
     """Return ``value`` as a float, or raise `ParameterError` naming it and the accepted range.
 
     Parameters
@@ -54,7 +61,9 @@ def check_real(name: str, value, *, lo: float | None = None, hi: float | None = 
             else:
                 raise TypeError
         except TypeError:
-            raise ParameterError(f"{name}={value!r} is not a number; accepted: {accepted}") from None
+            raise ParameterError(
+                f"{name}={value!r} is not a number; accepted: {accepted}"
+            ) from None
     try:
         x = float(value)
     except (TypeError, ValueError):
@@ -62,7 +71,8 @@ def check_real(name: str, value, *, lo: float | None = None, hi: float | None = 
     if not math.isfinite(x):
         raise ParameterError(f"{name}={value!r} is not finite; accepted: {accepted}")
     bad = (lo is not None and (x <= lo if lo_open else x < lo)) or (
-        hi is not None and (x >= hi if hi_open else x > hi))
+        hi is not None and (x >= hi if hi_open else x > hi)
+    )
     if bad:
         raise ParameterError(f"{name}={value!r} is out of range; accepted: {accepted}")
     return x
@@ -70,8 +80,9 @@ def check_real(name: str, value, *, lo: float | None = None, hi: float | None = 
 
 def check_count(name: str, value, *, minimum: int = 1, maximum: int | None = None) -> int:
     """Return ``value`` as an int in [``minimum``, ``maximum``] or raise `ParameterError`."""
-    accepted = (f"an integer >= {minimum}" if maximum is None
-                else f"an integer in [{minimum}, {maximum}]")
+    accepted = (
+        f"an integer >= {minimum}" if maximum is None else f"an integer in [{minimum}, {maximum}]"
+    )
     if isinstance(value, bool):
         raise ParameterError(f"{name}={value!r} is not an integer; accepted: {accepted}")
     try:
@@ -106,8 +117,10 @@ def check_size(what: str, count: float, limit: float, hint: str) -> None:
         How to ask for less (e.g. "a coarser --omega-step").
     """
     if count > limit:
-        raise ParameterError(f"{what} = {count:.3g} is more than this toolkit accepts "
-                             f"({limit:.3g}); accepted: {hint}")
+        raise ParameterError(
+            f"{what} = {count:.3g} is more than this toolkit accepts "
+            f"({limit:.3g}); accepted: {hint}"
+        )
 
 
 def _describe(lo, hi, lo_open, hi_open) -> str:

@@ -53,8 +53,9 @@ class Executor:
     name = "base"
     workers = 1
 
-    def run(self, chunks: Sequence[Chunk], on_result: Callable[[object, object], None],
-            retries: int = 1) -> None:
+    def run(
+        self, chunks: Sequence[Chunk], on_result: Callable[[object, object], None], retries: int = 1
+    ) -> None:
         raise NotImplementedError
 
     def close(self) -> None:
@@ -131,8 +132,12 @@ def worker_init(parent_pid: int, period: float = WATCHDOG_PERIOD) -> None:
                 os._exit(1)
         except (OSError, AttributeError):  # pragma: no cover - no usable libc
             pass
-    threading.Thread(target=_parent_watchdog, args=(parent_pid, period), daemon=True,
-                     name="spinmodel-parent-watchdog").start()
+    threading.Thread(
+        target=_parent_watchdog,
+        args=(parent_pid, period),
+        daemon=True,
+        name="spinmodel-parent-watchdog",
+    ).start()
 
 
 class ProcessExecutor(Executor):
@@ -151,8 +156,12 @@ class ProcessExecutor(Executor):
     def _new_pool(self):
         if self._pool is not None:
             self._pool.shutdown(wait=False, cancel_futures=True)
-        self._pool = ProcessPoolExecutor(self.workers, mp_context=mp.get_context("spawn"),
-                                         initializer=worker_init, initargs=(os.getpid(),))
+        self._pool = ProcessPoolExecutor(
+            self.workers,
+            mp_context=mp.get_context("spawn"),
+            initializer=worker_init,
+            initargs=(os.getpid(),),
+        )
         return self._pool
 
     def worker_pids(self) -> list[int]:
@@ -178,12 +187,24 @@ class ProcessExecutor(Executor):
                         result = fut.result()
                     except BrokenProcessPool as exc:
                         broken = True
-                        self._retry_or_fail(chunk, attempts, retries, pending, failures,
-                                            f"worker died ({exc.__class__.__name__})")
+                        self._retry_or_fail(
+                            chunk,
+                            attempts,
+                            retries,
+                            pending,
+                            failures,
+                            f"worker died ({exc.__class__.__name__})",
+                        )
                         continue
                     except Exception as exc:  # noqa: BLE001 - reported with the chunk's label
-                        self._retry_or_fail(chunk, attempts, retries, pending, failures,
-                                            str(exc) or exc.__class__.__name__)
+                        self._retry_or_fail(
+                            chunk,
+                            attempts,
+                            retries,
+                            pending,
+                            failures,
+                            str(exc) or exc.__class__.__name__,
+                        )
                         continue
                     on_result(chunk.key, result)
             if broken:
@@ -227,8 +248,10 @@ class DaskExecutor(Executor):
         try:
             from distributed import Client
         except ImportError as exc:  # pragma: no cover - depends on the extra
-            raise ParameterError("--scheduler needs dask.distributed; install the "
-                                 "'distributed' extra: pip install 'spinmodel[distributed]'") from exc
+            raise ParameterError(
+                "--scheduler needs dask.distributed; install the "
+                "'distributed' extra: pip install 'spinmodel[distributed]'"
+            ) from exc
         if client is None:
             scheduler = check_scheduler_address(scheduler)
             try:
@@ -242,9 +265,11 @@ class DaskExecutor(Executor):
                 client = Client(scheduler, timeout="10s")
             except Exception as exc:  # noqa: BLE001 - OSError, TimeoutError, ValueError, ...
                 first = (str(exc).strip().splitlines() or [exc.__class__.__name__])[0]
-                raise ParameterError(f"scheduler={scheduler!r}: cannot connect ({first[:200]}); "
-                                     "accepted: the address of a running dask scheduler, "
-                                     "e.g. tcp://host:8786") from None
+                raise ParameterError(
+                    f"scheduler={scheduler!r}: cannot connect ({first[:200]}); "
+                    "accepted: the address of a running dask scheduler, "
+                    "e.g. tcp://host:8786"
+                ) from None
             self._owns = True
         else:
             self._owns = False
@@ -275,7 +300,9 @@ class DaskExecutor(Executor):
             self.client.close()
 
 
-_ADDRESS = re.compile(r"^(?:(tcp|tls|inproc|ucx|ws|wss)://)?(\[[0-9a-fA-F:]+\]|[\w.-]+)(?::(\d+))?$")
+_ADDRESS = re.compile(
+    r"^(?:(tcp|tls|inproc|ucx|ws|wss)://)?(\[[0-9a-fA-F:]+\]|[\w.-]+)(?::(\d+))?$"
+)
 
 
 def check_scheduler_address(address) -> str:
@@ -284,8 +311,9 @@ def check_scheduler_address(address) -> str:
     text = "" if address is None else str(address).strip()
     m = _ADDRESS.match(text)
     if not m or (m.group(3) is not None and not 0 < int(m.group(3)) < 65536):
-        raise ParameterError(f"scheduler={address!r} is not a scheduler address; "
-                             f"accepted: {accepted}")
+        raise ParameterError(
+            f"scheduler={address!r} is not a scheduler address; accepted: {accepted}"
+        )
     return text
 
 

@@ -9,8 +9,8 @@ Two kinds (one dataset layout each; dimensions ``omega`` x ``theta`` or ``theta_
   ``d_phi = theta' - theta_ap - pi (omega + omega')``.
 
 A build computes omega-blocks as independent chunks on an `Executor`; each finished block is
-saved at once beside the output (``OUTPUT.parts/``, a `PartStore`), so an interrupted build resumes where it
-stopped, and the assembled netCDF is written atomically once every block is in.
+saved at once beside the output (``OUTPUT.parts/``, a `PartStore`), so an interrupted build
+resumes where it stopped, and the assembled netCDF is written atomically once every block is in.
 """
 
 from __future__ import annotations
@@ -44,17 +44,26 @@ MAX_PIECES = 1e6
 #: theta-star grid small enough to ship (the authors' is -1000..1600 n, 10001 x 151); the
 #: latter is the bundled store's grid (0.26 n divides 1600 - (-399.92) n).
 DEFAULTS = {
-    "random-theta": {"omega_min": -1000.0, "omega_max": 2000.0, "omega_step": 20.0,
-                     "theta_points": 11},
-    "theta-star": {"omega_min": -399.92, "omega_max": 1600.0, "omega_step": 0.26,
-                   "theta_points": 31},
+    "random-theta": {
+        "omega_min": -1000.0,
+        "omega_max": 2000.0,
+        "omega_step": 20.0,
+        "theta_points": 11,
+    },
+    "theta-star": {
+        "omega_min": -399.92,
+        "omega_max": 1600.0,
+        "omega_step": 0.26,
+        "theta_points": 31,
+    },
 }
 
 
 def check_kind(kind: str) -> str:
     if kind not in KINDS:
-        raise ParameterError(f"kind={kind!r} is unknown; accepted: "
-                             + ", ".join(repr(k) for k in KINDS))
+        raise ParameterError(
+            f"kind={kind!r} is unknown; accepted: " + ", ".join(repr(k) for k in KINDS)
+        )
     return kind
 
 
@@ -109,17 +118,23 @@ class GridSpec:
         check_real("omega_step", self.omega_step, lo=0.0)
         check_count("theta_points", self.theta_points, minimum=3)
         if self.omega_max <= self.omega_min:
-            raise ParameterError(f"omega_max={self.omega_max!r} must exceed "
-                                 f"omega_min={self.omega_min!r}")
+            raise ParameterError(
+                f"omega_max={self.omega_max!r} must exceed omega_min={self.omega_min!r}"
+            )
         span = (self.omega_max - self.omega_min) / self.omega_step
-        check_size("grid nodes", (span + 1) * self.theta_points, MAX_NODES,
-                   "a coarser --omega-step, a narrower omega range or fewer --theta-points")
+        check_size(
+            "grid nodes",
+            (span + 1) * self.theta_points,
+            MAX_NODES,
+            "a coarser --omega-step, a narrower omega range or fewer --theta-points",
+        )
         if abs(span - round(span)) > 1e-6:
             up = round(self.omega_min + math.ceil(span) * self.omega_step, 10)
             raise ParameterError(
                 f"omega_step={self.omega_step!r} does not divide omega_max - omega_min = "
                 f"{self.omega_max - self.omega_min!r}; accepted: a step that divides the range "
-                f"(e.g. omega_max={up!r} n, the next node up)")
+                f"(e.g. omega_max={up!r} n, the next node up)"
+            )
 
     @property
     def n_omega(self) -> int:
@@ -135,8 +150,16 @@ class GridSpec:
         return json.dumps(asdict(self), sort_keys=True)
 
 
-def compute_points(kind: str, e: float, sigma: float, omegas: np.ndarray, angles: np.ndarray,
-                   integrator: str, tol: float, amap=None) -> dict[str, np.ndarray]:
+def compute_points(
+    kind: str,
+    e: float,
+    sigma: float,
+    omegas: np.ndarray,
+    angles: np.ndarray,
+    integrator: str,
+    tol: float,
+    amap=None,
+) -> dict[str, np.ndarray]:
     """Exact map at paired points (omegas[k], angles[k]); the angle is theta for the
     random-theta kind and theta* for theta-star. ``amap`` reuses a built `AphelionMap`.
 
@@ -157,8 +180,15 @@ def compute_points(kind: str, e: float, sigma: float, omegas: np.ndarray, angles
     return out
 
 
-def compute_block(kind: str, e: float, sigma: float, omegas: np.ndarray, thetas: np.ndarray,
-                  integrator: str, tol: float) -> dict[str, np.ndarray]:
+def compute_block(
+    kind: str,
+    e: float,
+    sigma: float,
+    omegas: np.ndarray,
+    thetas: np.ndarray,
+    integrator: str,
+    tol: float,
+) -> dict[str, np.ndarray]:
     """Exact map at every (omega, theta) node of a block: the grid's unit of work.
 
     Returns arrays of shape (len(omegas), len(thetas)) for each variable of the kind.
@@ -177,9 +207,15 @@ def content_checksum(ds: xr.Dataset) -> str:
     return h.hexdigest()
 
 
-def make_dataset(spec: GridSpec, data: dict[str, np.ndarray], *, integrator_description: str,
-                 created: str | None = None, command: str | None = None,
-                 meta: dict | None = None) -> xr.Dataset:
+def make_dataset(
+    spec: GridSpec,
+    data: dict[str, np.ndarray],
+    *,
+    integrator_description: str,
+    created: str | None = None,
+    command: str | None = None,
+    meta: dict | None = None,
+) -> xr.Dataset:
     """The store's Dataset: dims (omega, theta|theta_star), units, provenance, checksum."""
     tdim = theta_dim(spec.kind)
     long = {
@@ -187,23 +223,47 @@ def make_dataset(spec: GridSpec, data: dict[str, np.ndarray], *, integrator_desc
         "d_phi": "phase update theta' - theta_ap - pi (omega + omega')",
     }
     ds = xr.Dataset(
-        {v: (("omega", tdim), data[v], {"units": "n" if v == "d_omega" else "rad",
-                                         "long_name": long[v]}) for v in variables(spec.kind)},
+        {
+            v: (
+                ("omega", tdim),
+                data[v],
+                {"units": "n" if v == "d_omega" else "rad", "long_name": long[v]},
+            )
+            for v in variables(spec.kind)
+        },
         coords={
-            "omega": ("omega", spec.omega_nodes(), {"units": "n",
-                                                    "long_name": "aphelion spin rate"}),
-            tdim: (tdim, spec.theta_nodes(), {
-                "units": "rad",
-                "long_name": "aphelion angle from pericentre" if tdim == "theta" else
-                "theta* = theta_ap + pi omega (angle extrapolated to pericentre)"}),
+            "omega": (
+                "omega",
+                spec.omega_nodes(),
+                {"units": "n", "long_name": "aphelion spin rate"},
+            ),
+            tdim: (
+                tdim,
+                spec.theta_nodes(),
+                {
+                    "units": "rad",
+                    "long_name": "aphelion angle from pericentre"
+                    if tdim == "theta"
+                    else "theta* = theta_ap + pi omega (angle extrapolated to pericentre)",
+                },
+            ),
         },
     )
     attrs = provenance(
-        kind=spec.kind, body=spec.body or None, e=spec.e, sigma=spec.sigma,
-        omega_min=spec.omega_min, omega_max=spec.omega_max, omega_step=spec.omega_step,
-        theta_points=spec.theta_points, integrator=integrator_description,
-        integrator_backend=spec.integrator, tol=spec.tol, layout_version=LAYOUT_VERSION,
-        grid_spec=spec.to_json())
+        kind=spec.kind,
+        body=spec.body or None,
+        e=spec.e,
+        sigma=spec.sigma,
+        omega_min=spec.omega_min,
+        omega_max=spec.omega_max,
+        omega_step=spec.omega_step,
+        theta_points=spec.theta_points,
+        integrator=integrator_description,
+        integrator_backend=spec.integrator,
+        tol=spec.tol,
+        layout_version=LAYOUT_VERSION,
+        grid_spec=spec.to_json(),
+    )
     if meta is not None:
         set_history(attrs, meta)
     if created is not None:
@@ -250,16 +310,27 @@ class GridBuild:
         Receives one-line notices (damaged pieces recomputed, discarded partial builds).
     """
 
-    def __init__(self, spec: GridSpec, output, block_rows: int = 8, *, overwrite: bool = False,
-                 notice: Callable[[str], None] | None = None) -> None:
+    def __init__(
+        self,
+        spec: GridSpec,
+        output,
+        block_rows: int = 8,
+        *,
+        overwrite: bool = False,
+        notice: Callable[[str], None] | None = None,
+    ) -> None:
         self.spec = spec
         self.output = Path(output)
         self.block_rows = check_count("block_rows", block_rows, minimum=1)
         self.overwrite = bool(overwrite)
         self.notice = notice
         self.n_blocks = math.ceil(spec.n_omega / self.block_rows)
-        check_size("checkpoint pieces (omega blocks)", self.n_blocks, MAX_PIECES,
-                   "a larger --block-rows or a coarser --omega-step")
+        check_size(
+            "checkpoint pieces (omega blocks)",
+            self.n_blocks,
+            MAX_PIECES,
+            "a larger --block-rows or a coarser --omega-step",
+        )
         self.store = PartStore(self.output, self.parts_spec(), notice=notice)
         self.parts = self.store.folder
 
@@ -278,29 +349,39 @@ class GridBuild:
                 raise StoreError(
                     f"{str(self.output)!r} already holds another grid or model "
                     f"({_diff(old, self.spec)}); refusing to mix them: choose another --output "
-                    "or remove the file (or pass --overwrite)")
+                    "or remove the file (or pass --overwrite)"
+                )
             return "done"
         old = self.store.existing_spec()
         if old is None:
             return "new"
         if old != normalise(self.parts_spec()):
-            what = "another grid or model" if any(
-                old.get(k) != v for k, v in normalise(asdict(self.spec)).items()) else \
-                "the same grid with other checkpoint settings"
+            what = (
+                "another grid or model"
+                if any(old.get(k) != v for k, v in normalise(asdict(self.spec)).items())
+                else "the same grid with other checkpoint settings"
+            )
             detail = spec_diff(old, self.parts_spec())
             if self.overwrite:
                 self.store.remove()
                 if self.notice is not None:
-                    self.notice(f"--overwrite: discarded the partial build in "
-                                f"{str(self.parts)!r} ({detail})")
+                    self.notice(
+                        f"--overwrite: discarded the partial build in "
+                        f"{str(self.parts)!r} ({detail})"
+                    )
                 return "new"
-            hint = (f"; rerun with --block-rows {old['block_rows']} to finish it"
-                    if "block_rows" in old and old.get("block_rows") != self.block_rows
-                    and what.startswith("the same") else "; rerun that command to finish it")
+            hint = (
+                f"; rerun with --block-rows {old['block_rows']} to finish it"
+                if "block_rows" in old
+                and old.get("block_rows") != self.block_rows
+                and what.startswith("the same")
+                else "; rerun that command to finish it"
+            )
             raise StoreError(
                 f"{str(self.parts)!r} holds a partial build of {what} ({detail}); a resume "
                 f"would not reproduce the uninterrupted store{hint}, or remove the folder "
-                "(or pass --overwrite)")
+                "(or pass --overwrite)"
+            )
         return "resume"
 
     def block_rows_of(self, b: int) -> slice:
@@ -324,8 +405,12 @@ class GridBuild:
     def _rows_in(self, blocks) -> int:
         return sum(self.block_rows_of(b).stop - self.block_rows_of(b).start for b in blocks)
 
-    def run(self, executor, progress: Callable[[int], None] | None = None,
-            on_start: Callable[[int, int], None] | None = None) -> xr.Dataset:
+    def run(
+        self,
+        executor,
+        progress: Callable[[int], None] | None = None,
+        on_start: Callable[[int, int], None] | None = None,
+    ) -> xr.Dataset:
         """Compute missing blocks, then assemble and write the store; return it."""
         from .executor import Chunk
 
@@ -342,11 +427,22 @@ class GridBuild:
         chunks = []
         for b in sorted(set(range(self.n_blocks)) - done):
             rows = self.block_rows_of(b)
-            chunks.append(Chunk(
-                key=b, func=compute_block,
-                args=(self.spec.kind, self.spec.e, self.spec.sigma, omegas[rows], thetas,
-                      self.spec.integrator, self.spec.tol),
-                label=f"block {b} (omega {omegas[rows][0]:g}..{omegas[rows][-1]:g} n)"))
+            chunks.append(
+                Chunk(
+                    key=b,
+                    func=compute_block,
+                    args=(
+                        self.spec.kind,
+                        self.spec.e,
+                        self.spec.sigma,
+                        omegas[rows],
+                        thetas,
+                        self.spec.integrator,
+                        self.spec.tol,
+                    ),
+                    label=f"block {b} (omega {omegas[rows][0]:g}..{omegas[rows][-1]:g} n)",
+                )
+            )
 
         def on_result(b, data):
             rows = self.block_rows_of(b)
@@ -369,10 +465,14 @@ class GridBuild:
         pieces = self.store.load_valid(range(self.n_blocks), self._valid_piece)
         missing = set(range(self.n_blocks)) - set(pieces)
         if missing:
-            raise StoreError(f"cannot assemble {str(self.output)!r}: {len(missing)} block(s) "
-                             "missing or damaged; rerun the command to recompute them")
-        data = {v: np.full((self.spec.n_omega, self.spec.theta_points), np.nan)
-                for v in variables(self.spec.kind)}
+            raise StoreError(
+                f"cannot assemble {str(self.output)!r}: {len(missing)} block(s) "
+                "missing or damaged; rerun the command to recompute them"
+            )
+        data = {
+            v: np.full((self.spec.n_omega, self.spec.theta_points), np.nan)
+            for v in variables(self.spec.kind)
+        }
         filled = np.zeros(self.spec.n_omega, dtype=np.int64)
         for b in range(self.n_blocks):
             rows = self.block_rows_of(b)
@@ -382,8 +482,9 @@ class GridBuild:
         if not np.all(filled == 1):  # pragma: no cover - guaranteed by the block layout
             raise StoreError(f"cannot assemble {str(self.output)!r}: blocks do not tile the grid")
         meta = self.store.meta()
-        ds = make_dataset(self.spec, data, integrator_description=integrator_description(self.spec),
-                          meta=meta)
+        ds = make_dataset(
+            self.spec, data, integrator_description=integrator_description(self.spec), meta=meta
+        )
         write_netcdf_atomic(ds, self.output)
         self.store.remove()
         return ds

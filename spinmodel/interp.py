@@ -139,10 +139,18 @@ def interp2_pair(t1, t2, omega0, d_omega, method, omega, phi):
         return a, b
     tu = u - i
     tv = v - j
-    wu = ((1 - tu) ** 3 / 6, (3 * tu**3 - 6 * tu**2 + 4) / 6,
-          (-3 * tu**3 + 3 * tu**2 + 3 * tu + 1) / 6, tu**3 / 6)
-    wv = ((1 - tv) ** 3 / 6, (3 * tv**3 - 6 * tv**2 + 4) / 6,
-          (-3 * tv**3 + 3 * tv**2 + 3 * tv + 1) / 6, tv**3 / 6)
+    wu = (
+        (1 - tu) ** 3 / 6,
+        (3 * tu**3 - 6 * tu**2 + 4) / 6,
+        (-3 * tu**3 + 3 * tu**2 + 3 * tu + 1) / 6,
+        tu**3 / 6,
+    )
+    wv = (
+        (1 - tv) ** 3 / 6,
+        (3 * tv**3 - 6 * tv**2 + 4) / 6,
+        (-3 * tv**3 + 3 * tv**2 + 3 * tv + 1) / 6,
+        tv**3 / 6,
+    )
     a = 0.0
     b = 0.0
     for p in range(4):
@@ -195,8 +203,9 @@ def padded_eval(P, n_w, n_p, omega0, d_omega, method, omega, phi):
     if not inside:
         return np.nan
     if method == LINEAR:
-        return ((1 - tu) * ((1 - tv) * P[i + 1, j + 1] + tv * P[i + 1, j + 2])
-                + tu * ((1 - tv) * P[i + 2, j + 1] + tv * P[i + 2, j + 2]))
+        return (1 - tu) * ((1 - tv) * P[i + 1, j + 1] + tv * P[i + 1, j + 2]) + tu * (
+            (1 - tv) * P[i + 2, j + 1] + tv * P[i + 2, j + 2]
+        )
     a0, a1, a2, a3 = _bspline_weights(tu)
     b0, b1, b2, b3 = _bspline_weights(tv)
     r0 = b0 * P[i, j] + b1 * P[i, j + 1] + b2 * P[i, j + 2] + b3 * P[i, j + 3]
@@ -217,19 +226,33 @@ def padded_eval_pair(P1, P2, n_w, n_p, omega0, d_omega, method, omega, phi):
         w01 = (1 - tu) * tv
         w10 = tu * (1 - tv)
         w11 = tu * tv
-        return (w00 * P1[i + 1, j + 1] + w01 * P1[i + 1, j + 2] + w10 * P1[i + 2, j + 1]
-                + w11 * P1[i + 2, j + 2],
-                w00 * P2[i + 1, j + 1] + w01 * P2[i + 1, j + 2] + w10 * P2[i + 2, j + 1]
-                + w11 * P2[i + 2, j + 2])
+        return (
+            w00 * P1[i + 1, j + 1]
+            + w01 * P1[i + 1, j + 2]
+            + w10 * P1[i + 2, j + 1]
+            + w11 * P1[i + 2, j + 2],
+            w00 * P2[i + 1, j + 1]
+            + w01 * P2[i + 1, j + 2]
+            + w10 * P2[i + 2, j + 1]
+            + w11 * P2[i + 2, j + 2],
+        )
     a = _bspline_weights(tu)
     b = _bspline_weights(tv)
     x = 0.0
     y = 0.0
     for p in range(4):
-        r1 = b[0] * P1[i + p, j] + b[1] * P1[i + p, j + 1] + b[2] * P1[i + p, j + 2] \
+        r1 = (
+            b[0] * P1[i + p, j]
+            + b[1] * P1[i + p, j + 1]
+            + b[2] * P1[i + p, j + 2]
             + b[3] * P1[i + p, j + 3]
-        r2 = b[0] * P2[i + p, j] + b[1] * P2[i + p, j + 1] + b[2] * P2[i + p, j + 2] \
+        )
+        r2 = (
+            b[0] * P2[i + p, j]
+            + b[1] * P2[i + p, j + 1]
+            + b[2] * P2[i + p, j + 2]
             + b[3] * P2[i + p, j + 3]
+        )
         x += a[p] * r1
         y += a[p] * r2
     return x, y

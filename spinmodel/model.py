@@ -60,14 +60,17 @@ class _Symbols:
         self.ode_E = ca.vertcat(self.omega * q, acc / q**2)
         self.ode_t = ca.vertcat(self.omega, acc / q**3)
         self.kepler = self.E - self.e * ca.sin(self.E) - self.t
-        # Hamiltonian in time (per unit C n^2): H = omega^2/2 - (3/4) sigma (a/r)^3 cos 2(theta - f).
+        # Hamiltonian in time (per unit C n^2):
+        # H = omega^2/2 - (3/4) sigma (a/r)^3 cos 2(theta - f).
         cf, sf = cos_sin_true_anomaly(self.E, self.e)
         cos2 = ca.cos(2 * self.theta) * (cf * cf - sf * sf) + ca.sin(2 * self.theta) * 2 * sf * cf
         self.hamiltonian = self.omega**2 / 2 - 0.75 * self.sigma * cos2 / q**3
-        self.rhs_E = ca.Function("rhs_E", [self.E, self.x, self.p], [self.ode_E],
-                                 ["E", "x", "p"], ["dxdE"])
-        self.rhs_t = ca.Function("rhs_t", [self.t, self.x, self.E, self.p], [self.ode_t],
-                                 ["t", "x", "E", "p"], ["dxdt"])
+        self.rhs_E = ca.Function(
+            "rhs_E", [self.E, self.x, self.p], [self.ode_E], ["E", "x", "p"], ["dxdE"]
+        )
+        self.rhs_t = ca.Function(
+            "rhs_t", [self.t, self.x, self.E, self.p], [self.ode_t], ["t", "x", "E", "p"], ["dxdt"]
+        )
 
 
 @functools.cache
@@ -104,8 +107,9 @@ def integrator(settings: IntegratorSettings, grid: tuple[float, ...] | None = No
     return one_orbit_integrator("aphelion_map", symbols(), settings, grid)
 
 
-def one_orbit_integrator(name: str, s, settings: IntegratorSettings,
-                         grid: tuple[float, ...] | None = None) -> ca.Function:
+def one_orbit_integrator(
+    name: str, s, settings: IntegratorSettings, grid: tuple[float, ...] | None = None
+) -> ca.Function:
     """CVODES on ``s.ode_E`` in E, or IDAS on ``s.ode_t`` with ``s.kepler``, from -pi to pi.
 
     ``s`` holds the symbols (``E``, ``t``, ``x``, ``p``, ``ode_E``, ``ode_t``, ``kepler``) of
@@ -131,8 +135,9 @@ def sensitivity_functions(settings: IntegratorSettings) -> ca.Function:
     return sensitivities("aphelion_map_sens", integrator(settings), settings, 2, 2)
 
 
-def sensitivities(name: str, F: ca.Function, settings: IntegratorSettings, nx: int,
-                  n_p: int) -> ca.Function:
+def sensitivities(
+    name: str, F: ca.Function, settings: IntegratorSettings, nx: int, n_p: int
+) -> ca.Function:
     """(x0, p) -> (xf, J, Jp) of the one-orbit integrator ``F`` (nx states, n_p parameters).
 
     IDAS's z0 (E at aphelion, -pi) is set here, so callers pass only x0 and p.
@@ -143,8 +148,9 @@ def sensitivities(name: str, F: ca.Function, settings: IntegratorSettings, nx: i
     if settings.method == "idas":
         args["z0"] = -math.pi
     xf = F(**args)["xf"]
-    return ca.Function(name, [x0, p], [xf, ca.jacobian(xf, x0), ca.jacobian(xf, p)],
-                       ["x0", "p"], ["xf", "J", "Jp"])
+    return ca.Function(
+        name, [x0, p], [xf, ca.jacobian(xf, x0), ca.jacobian(xf, p)], ["x0", "p"], ["xf", "J", "Jp"]
+    )
 
 
 class SpinModel:
@@ -187,8 +193,9 @@ class SpinModel:
         """The shared CasADi integrator for this model's method (see `integrator`)."""
         settings = settings or default_settings(method)
         if settings.method != method:
-            raise ParameterError(f"settings.method={settings.method!r} does not match "
-                                 f"method={method!r}")
+            raise ParameterError(
+                f"settings.method={settings.method!r} does not match method={method!r}"
+            )
         return integrator(settings)
 
     def __repr__(self) -> str:

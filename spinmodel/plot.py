@@ -45,12 +45,12 @@ FIGURES = {
 
 #: Sizes of the computations behind each figure: (full, quick).
 SIZES = {
-    "fig1": (400, 100),              # exact orbits
-    "fig2": (20_000, 1_000),         # exact orbits
-    "fig3": (181, 37),               # exact-curve points
-    "fig5": (50_000, 5_000),         # walk orbits (record_every = 1)
-    "fig6": (400, 100),              # exact orbits
-    "stationary": ((16, 1_000_000), (4, 50_000)),          # (chains, orbits) per method
+    "fig1": (400, 100),  # exact orbits
+    "fig2": (20_000, 1_000),  # exact orbits
+    "fig3": (181, 37),  # exact-curve points
+    "fig5": (50_000, 5_000),  # walk orbits (record_every = 1)
+    "fig6": (400, 100),  # exact orbits
+    "stationary": ((16, 1_000_000), (4, 50_000)),  # (chains, orbits) per method
     # chains, orbits, n_stuck, start spin range (n); quick starts next to the resonances
     "capture": ((32, 4_000_000, 200_000, (20.0, 970.0)), (16, 500_000, 2_000, (940.0, 975.0))),
     "section": ((400, 0.6), (150, 0.3)),  # orbits per start, half-band in n
@@ -63,11 +63,40 @@ FIG3_OMEGA = 200.0
 #: Start of the Fig. 1 / Fig. 2 traces (rad, n): the `spinmodel trace` defaults.
 TRACE_START = (0.0, 200.0)
 
-_CLASS_STYLE = {"elliptic": dict(marker="o", color="tab:green", label="elliptic"),
-                "hyperbolic": dict(marker="x", color="tab:red", label="hyperbolic"),
-                "parabolic": dict(marker="s", color="tab:orange", label="parabolic")}
-_NICE_PERIODS = np.array([0.1, 0.15, 0.2, 0.3, 0.5, 0.75, 1, 1.5, 2, 3, 4, 5, 7, 10, 15, 20, 30,
-                          50, 75, 100, 150, 200, 300, 500, 1000])
+_CLASS_STYLE = {
+    "elliptic": dict(marker="o", color="tab:green", label="elliptic"),
+    "hyperbolic": dict(marker="x", color="tab:red", label="hyperbolic"),
+    "parabolic": dict(marker="s", color="tab:orange", label="parabolic"),
+}
+_NICE_PERIODS = np.array(
+    [
+        0.1,
+        0.15,
+        0.2,
+        0.3,
+        0.5,
+        0.75,
+        1,
+        1.5,
+        2,
+        3,
+        4,
+        5,
+        7,
+        10,
+        15,
+        20,
+        30,
+        50,
+        75,
+        100,
+        150,
+        200,
+        300,
+        500,
+        1000,
+    ]
+)
 
 
 def _pyplot():
@@ -139,7 +168,7 @@ def add_period_axis(ax, n_rad_per_day: float, axis: str = "y"):
         w = np.maximum(np.abs(np.asarray(w, dtype=float)), 1e-3)
         return 2 * math.pi / (n * w)
 
-    lo, hi = (ax.get_ylim() if axis == "y" else ax.get_xlim())
+    lo, hi = ax.get_ylim() if axis == "y" else ax.get_xlim()
     wmax = max(abs(lo), abs(hi))
     wmin = max(min(abs(lo), abs(hi)) if lo * hi > 0 else 1e-3, 1e-3)
     pmin, pmax = period(wmax), period(wmin)
@@ -178,8 +207,9 @@ def _period_axis(ax, ds, body, axis, period_axis):
 
 
 # ---------------------------------------------------------------- the paper's figures
-def plot_trace(ds: xr.Dataset, ax=None, *, body: str | None = None, period_axis: bool = True,
-               **kwargs):
+def plot_trace(
+    ds: xr.Dataset, ax=None, *, body: str | None = None, period_axis: bool = True, **kwargs
+):
     """Aphelion spin against orbit number for a trace (paper Fig. 1).
 
     Parameters
@@ -204,8 +234,9 @@ def plot_trace(ds: xr.Dataset, ax=None, *, body: str | None = None, period_axis:
     return ax
 
 
-def plot_update_scatter(datasets, ax=None, *, body: str | None = None,
-                        period_axis: bool = True, **kwargs):
+def plot_update_scatter(
+    datasets, ax=None, *, body: str | None = None, period_axis: bool = True, **kwargs
+):
     """Spin update d_omega,i = omega_i - omega_i-1 against omega_i-1 (paper Fig. 2).
 
     Parameters
@@ -231,8 +262,14 @@ def plot_update_scatter(datasets, ax=None, *, body: str | None = None,
     return ax
 
 
-def exact_update_curve(model, omega: float = FIG3_OMEGA, points: int = 181, *,
-                       backend: str = "fast", body: str | None = None) -> xr.Dataset:
+def exact_update_curve(
+    model,
+    omega: float = FIG3_OMEGA,
+    points: int = 181,
+    *,
+    backend: str = "fast",
+    body: str | None = None,
+) -> xr.Dataset:
     """d_omega(theta) at fixed aphelion spin from the exact map (paper Fig. 3).
 
     Parameters
@@ -260,17 +297,40 @@ def exact_update_curve(model, omega: float = FIG3_OMEGA, points: int = 181, *,
     theta = np.linspace(0.0, math.pi, points)
     _, w1 = amap(theta, np.full(points, omega))
     return xr.Dataset(
-        {"d_omega": ("theta", w1 - omega, {"units": "n", "long_name":
-                                           "spin update omega' - omega after one orbit"})},
-        coords={"theta": ("theta", theta, {"units": "rad",
-                                           "long_name": "aphelion angle from pericentre"})},
-        attrs=provenance(kind="update-curve", body=body, e=model.e, sigma=model.sigma,
-                         omega=omega, integrator=amap.describe()))
+        {
+            "d_omega": (
+                "theta",
+                w1 - omega,
+                {"units": "n", "long_name": "spin update omega' - omega after one orbit"},
+            )
+        },
+        coords={
+            "theta": (
+                "theta",
+                theta,
+                {"units": "rad", "long_name": "aphelion angle from pericentre"},
+            )
+        },
+        attrs=provenance(
+            kind="update-curve",
+            body=body,
+            e=model.e,
+            sigma=model.sigma,
+            omega=omega,
+            integrator=amap.describe(),
+        ),
+    )
 
 
-def plot_update_curve(ds: xr.Dataset | None = None, omega: float = FIG3_OMEGA,
-                      var: str = "d_omega", ax=None, method="bicubic", points: int = 361,
-                      exact: xr.Dataset | None = None):
+def plot_update_curve(
+    ds: xr.Dataset | None = None,
+    omega: float = FIG3_OMEGA,
+    var: str = "d_omega",
+    ax=None,
+    method="bicubic",
+    points: int = 361,
+    exact: xr.Dataset | None = None,
+):
     """The update function at fixed omega over the aphelion angle (paper Fig. 3).
 
     Parameters
@@ -291,17 +351,34 @@ def plot_update_curve(ds: xr.Dataset | None = None, omega: float = FIG3_OMEGA,
     if exact is not None:
         _need(exact, ("d_omega",), "theta", "an exact update curve")
         omega = float(exact.attrs.get("omega", omega))
-        ax.plot(exact.theta.values, exact.d_omega.values, "-", color="k", lw=1.5,
-                label=f"exact map ({exact.sizes['theta']} angles)")
+        ax.plot(
+            exact.theta.values,
+            exact.d_omega.values,
+            "-",
+            color="k",
+            lw=1.5,
+            label=f"exact map ({exact.sizes['theta']} angles)",
+        )
     if ds is not None:
         sur = Surrogate(ds, method=method)
         angle = np.linspace(0, np.pi, points)
-        ax.plot(angle, sur.evaluate(var, angle, np.full(points, float(omega))), "--",
-                color="tab:blue", label=f"store, {method}")
+        ax.plot(
+            angle,
+            sur.evaluate(var, angle, np.full(points, float(omega))),
+            "--",
+            color="tab:blue",
+            label=f"store, {method}",
+        )
         tdim = "theta" if sur.kind == "random-theta" else "theta_star"
         sel = ds[var].sel(omega=omega, method="nearest")
-        ax.plot(ds[tdim].values, sel.values, "o", color="tab:blue", ms=4,
-                label=f"store nodes at {float(sel.omega):g} n")
+        ax.plot(
+            ds[tdim].values,
+            sel.values,
+            "o",
+            color="tab:blue",
+            ms=4,
+            label=f"store nodes at {float(sel.omega):g} n",
+        )
     src = ds if ds is not None else exact
     ax.axhline(0.0, color="0.6", lw=0.6)
     ax.set_xlabel("aphelion angle theta [rad]" if tdim == "theta" else "theta* [rad]")
@@ -312,10 +389,19 @@ def plot_update_curve(ds: xr.Dataset | None = None, omega: float = FIG3_OMEGA,
     return ax
 
 
-def plot_surface(ds: xr.Dataset, var: str = "d_omega", ax=None, *,
-                 omega_range: tuple[float, float] | None = (0.0, 1200.0),
-                 clip: float = 2.0, cmap: str = "RdBu_r", interpolation: str | None = "bicubic",
-                 resolution: tuple[int, int] = (600, 91), period_axis: bool = True, **kwargs):
+def plot_surface(
+    ds: xr.Dataset,
+    var: str = "d_omega",
+    ax=None,
+    *,
+    omega_range: tuple[float, float] | None = (0.0, 1200.0),
+    clip: float = 2.0,
+    cmap: str = "RdBu_r",
+    interpolation: str | None = "bicubic",
+    resolution: tuple[int, int] = (600, 91),
+    period_axis: bool = True,
+    **kwargs,
+):
     """A surrogate store as a map of ``var`` over (omega, angle) (paper Fig. 4).
 
     Parameters
@@ -358,8 +444,13 @@ def plot_surface(ds: xr.Dataset, var: str = "d_omega", ax=None, *,
     lim = float(np.percentile(np.abs(finite), 100 - clip)) if finite.size else 1.0
     kw = {"cmap": cmap, "vmin": -lim, "vmax": lim, "shading": "auto"} | kwargs
     mesh = ax.pcolormesh(wgrid, tgrid, vals, rasterized=True, **kw)
-    ax.figure.colorbar(mesh, ax=ax, extend="both", pad=0.02,
-                       label=f"{var} [{ds[var].attrs.get('units', '')}] (clipped)")
+    ax.figure.colorbar(
+        mesh,
+        ax=ax,
+        extend="both",
+        pad=0.02,
+        label=f"{var} [{ds[var].attrs.get('units', '')}] (clipped)",
+    )
     ax.set_xlabel("aphelion spin rate omega [n]")
     ax.set_ylabel("aphelion angle theta [rad]" if tdim == "theta" else "theta* [rad]")
     ax.set_title(_title(ds, f"{kind} store"))
@@ -367,9 +458,17 @@ def plot_surface(ds: xr.Dataset, var: str = "d_omega", ax=None, *,
     return ax
 
 
-def plot_walk(ds: xr.Dataset, ax=None, *, chain: int = 0, start: int = 0,
-              orbits: int = 50_000, body: str | None = None, period_axis: bool = True,
-              **kwargs):
+def plot_walk(
+    ds: xr.Dataset,
+    ax=None,
+    *,
+    chain: int = 0,
+    start: int = 0,
+    orbits: int = 50_000,
+    body: str | None = None,
+    period_axis: bool = True,
+    **kwargs,
+):
     """A section of one chain's spin history (paper Fig. 5).
 
     Parameters
@@ -394,14 +493,20 @@ def plot_walk(ds: xr.Dataset, ax=None, *, chain: int = 0, start: int = 0,
     every = int(a.get("record_every", 1))
     ax.set_xlabel("orbit" + (f" (every {every}th recorded)" if every > 1 else ""))
     ax.set_ylabel("aphelion spin rate omega [n]")
-    ax.set_title(_title(ds, f"{a.get('method')} walk, chain {int(ds.chain[chain])}, "
-                            f"{int(step[sel][-1] - step[sel][0]):,} orbits"))
+    ax.set_title(
+        _title(
+            ds,
+            f"{a.get('method')} walk, chain {int(ds.chain[chain])}, "
+            f"{int(step[sel][-1] - step[sel][0]):,} orbits",
+        )
+    )
     _period_axis(ax, ds, body, "y", period_axis)
     return ax
 
 
-def plot_resonance_run(ds: xr.Dataset, ax=None, *, body: str | None = None,
-                       period_axis: bool = True, **kwargs):
+def plot_resonance_run(
+    ds: xr.Dataset, ax=None, *, body: str | None = None, period_axis: bool = True, **kwargs
+):
     """Aphelion spin of exact orbits started at a resonance endpoint (paper Fig. 6).
 
     Parameters
@@ -416,8 +521,12 @@ def plot_resonance_run(ds: xr.Dataset, ax=None, *, body: str | None = None,
     ax.plot(ds.orbit.values, ds.omega.values, ".", **kw)
     a = ds.attrs
     if "fp_omega" in a:
-        ax.axhline(float(a["fp_omega"]), color="tab:green", lw=1,
-                   label=f"{a.get('fp_stability', '')} point {float(a['fp_omega']):.4f} n")
+        ax.axhline(
+            float(a["fp_omega"]),
+            color="tab:green",
+            lw=1,
+            label=f"{a.get('fp_stability', '')} point {float(a['fp_omega']):.4f} n",
+        )
         ax.legend(fontsize="small", loc="upper right")
     ax.ticklabel_format(axis="y", useOffset=False)
     ax.set_xlabel("orbit")
@@ -430,12 +539,21 @@ def plot_resonance_run(ds: xr.Dataset, ax=None, *, body: str | None = None,
 # ---------------------------------------------------------------- beyond the paper
 def _walk_label(ds: xr.Dataset) -> str:
     a = ds.attrs
-    return (f"{a.get('method')} (sigma={a.get('sigma')}, {int(a.get('chains', ds.sizes['chain']))}"
-            f" x {float(a.get('orbits', 0)):.3g} orbits)")
+    return (
+        f"{a.get('method')} (sigma={a.get('sigma')}, {int(a.get('chains', ds.sizes['chain']))}"
+        f" x {float(a.get('orbits', 0)):.3g} orbits)"
+    )
 
 
-def plot_stationary(datasets, ax=None, *, bin_width: float = 10.0, labels=None,
-                    body: str | None = None, period_axis: bool = True):
+def plot_stationary(
+    datasets,
+    ax=None,
+    *,
+    bin_width: float = 10.0,
+    labels=None,
+    body: str | None = None,
+    period_axis: bool = True,
+):
     """Stationary distribution of the aphelion spin, one curve per walk (overlaid).
 
     Parameters
@@ -467,8 +585,7 @@ def plot_stationary(datasets, ax=None, *, bin_width: float = 10.0, labels=None,
         hi_all = max(hi_all, x[nz[-1]] + group * width0)
         label = labels[k] if labels is not None else _walk_label(ds)
         med = ds["stat_median_omega"].values if "stat_median_omega" in ds else math.nan
-        ax.step(x, dens, where="mid", lw=1.2,
-                label=f"{label}; median {float(med):.0f} n")
+        ax.step(x, dens, where="mid", lw=1.2, label=f"{label}; median {float(med):.0f} n")
     if not math.isfinite(lo_all):
         raise ParameterError("the walks hold no histogram counts")
     ax.set_xlim(lo_all, hi_all)
@@ -502,16 +619,20 @@ def plot_capture_cdf(datasets, ax=None, *, labels=None, paper: bool = True):
         orb = np.sort(np.asarray(ds.capture_orbit.values, dtype=float)[capt])
         n = capt.size
         right = max(right, float(ds.attrs.get("orbits", 1)))
-        label = labels[k] if labels is not None else (
-            f"{_walk_label(ds)}, n_stuck={int(ds.attrs.get('n_stuck', 0)):,}")
+        label = (
+            labels[k]
+            if labels is not None
+            else (f"{_walk_label(ds)}, n_stuck={int(ds.attrs.get('n_stuck', 0)):,}")
+        )
         if orb.size == 0:
             ax.plot([], [], label=f"{label}: no chain captured")
             continue
         any_captured = True
         x = np.concatenate([orb, [float(ds.attrs.get("orbits", orb[-1]))]])
         y = np.concatenate([np.arange(1, orb.size + 1) / n, [orb.size / n]])
-        ax.step(np.maximum(x, 1.0), y, where="post", lw=1.5,
-                label=f"{label}: {orb.size}/{n} captured")
+        ax.step(
+            np.maximum(x, 1.0), y, where="post", lw=1.5, label=f"{label}: {orb.size}/{n} captured"
+        )
     if paper:
         px, py = zip(*PAPER_CAPTURE, strict=True)
         ax.plot(px, py, "D", color="tab:red", label="paper (theta-star, 512 chains)")
@@ -531,9 +652,16 @@ def _theta_x(theta):
     return np.mod(np.asarray(theta) + math.pi / 4, math.pi) - math.pi / 4
 
 
-def section_traces(model, theta0, omega0, orbits: int = 400, *, tol: float | None = None,
-                   body: str | None = None, callback: Callable[[int], None] | None = None
-                   ) -> xr.Dataset:
+def section_traces(
+    model,
+    theta0,
+    omega0,
+    orbits: int = 400,
+    *,
+    tol: float | None = None,
+    body: str | None = None,
+    callback: Callable[[int], None] | None = None,
+) -> xr.Dataset:
     """Exact-map orbits of many starts at once with the fast engine, for a Poincare section.
 
     Parameters
@@ -555,8 +683,9 @@ def section_traces(model, theta0, omega0, orbits: int = 400, *, tol: float | Non
     from .provenance import provenance
 
     orbits = check_count("orbits", orbits, minimum=1)
-    th, om = np.broadcast_arrays(np.atleast_1d(np.asarray(theta0, float)),
-                                 np.atleast_1d(np.asarray(omega0, float)))
+    th, om = np.broadcast_arrays(
+        np.atleast_1d(np.asarray(theta0, float)), np.atleast_1d(np.asarray(omega0, float))
+    )
     amap = AphelionMap(model, backend="fast", tol=tol or FAST_TOL)
     theta = np.empty((th.size, orbits + 1))
     omega = np.empty_like(theta)
@@ -566,19 +695,41 @@ def section_traces(model, theta0, omega0, orbits: int = 400, *, tol: float | Non
         if callback is not None:
             callback(1)
     return xr.Dataset(
-        {"theta": (("start", "orbit"), theta, {"units": "rad", "long_name":
-                                               "aphelion angle from pericentre, unwrapped"}),
-         "omega": (("start", "orbit"), omega, {"units": "n", "long_name": "aphelion spin rate"})},
-        coords={"start": ("start", np.arange(th.size), {"long_name": "start index"}),
-                "orbit": ("orbit", np.arange(orbits + 1),
-                          {"long_name": "aphelion passage (0 = start)"})},
-        attrs=provenance(kind="section-traces", body=body, e=model.e, sigma=model.sigma,
-                         integrator=amap.describe()))
+        {
+            "theta": (
+                ("start", "orbit"),
+                theta,
+                {"units": "rad", "long_name": "aphelion angle from pericentre, unwrapped"},
+            ),
+            "omega": (("start", "orbit"), omega, {"units": "n", "long_name": "aphelion spin rate"}),
+        },
+        coords={
+            "start": ("start", np.arange(th.size), {"long_name": "start index"}),
+            "orbit": (
+                "orbit",
+                np.arange(orbits + 1),
+                {"long_name": "aphelion passage (0 = start)"},
+            ),
+        },
+        attrs=provenance(
+            kind="section-traces",
+            body=body,
+            e=model.e,
+            sigma=model.sigma,
+            integrator=amap.describe(),
+        ),
+    )
 
 
-def plot_section(points: xr.Dataset | None = None, traces=(), ax=None, *,
-                 omega_range: tuple[float, float] | None = None, body: str | None = None,
-                 period_axis: bool = True):
+def plot_section(
+    points: xr.Dataset | None = None,
+    traces=(),
+    ax=None,
+    *,
+    omega_range: tuple[float, float] | None = None,
+    body: str | None = None,
+    period_axis: bool = True,
+):
     """Poincare section (theta mod pi, omega) at aphelion with fixed points by class.
 
     Parameters
@@ -606,8 +757,9 @@ def plot_section(points: xr.Dataset | None = None, traces=(), ax=None, *,
         om = np.atleast_2d(ds.omega.values)
         rows.extend(zip(th, om, strict=True))
     for k, (th, om) in enumerate(rows):
-        ax.plot(_theta_x(th), om, ".", ms=1.2, color=cmap(k / max(1, len(rows) - 1)),
-                rasterized=True)
+        ax.plot(
+            _theta_x(th), om, ".", ms=1.2, color=cmap(k / max(1, len(rows) - 1)), rasterized=True
+        )
     src = points if points is not None else traces[0]
     if points is not None:
         _need_kind(points, "resonances")
@@ -615,9 +767,15 @@ def plot_section(points: xr.Dataset | None = None, traces=(), ax=None, *,
         for kind, style in _CLASS_STYLE.items():
             sel = stab == kind
             if sel.any():
-                ax.plot(_theta_x(points.theta.values[sel]), points.omega.values[sel],
-                        ls="none", ms=7, mew=2, mfc="none" if kind != "hyperbolic" else None,
-                        **style)
+                ax.plot(
+                    _theta_x(points.theta.values[sel]),
+                    points.omega.values[sel],
+                    ls="none",
+                    ms=7,
+                    mew=2,
+                    mfc="none" if kind != "hyperbolic" else None,
+                    **style,
+                )
         ax.legend(fontsize="small", loc="upper right", framealpha=0.9)
     if omega_range is None:
         if points is not None and points.sizes["point"]:
@@ -627,8 +785,10 @@ def plot_section(points: xr.Dataset | None = None, traces=(), ax=None, *,
     if omega_range is not None:
         ax.set_ylim(*omega_range)
     ax.set_xlim(-math.pi / 4, 3 * math.pi / 4)
-    ax.set_xticks([-math.pi / 4, 0, math.pi / 4, math.pi / 2, 3 * math.pi / 4],
-                  ["-pi/4", "0", "pi/4", "pi/2", "3pi/4"])
+    ax.set_xticks(
+        [-math.pi / 4, 0, math.pi / 4, math.pi / 2, 3 * math.pi / 4],
+        ["-pi/4", "0", "pi/4", "pi/2", "3pi/4"],
+    )
     ax.ticklabel_format(axis="y", useOffset=False)
     ax.set_xlabel("aphelion angle theta mod pi [rad]")
     ax.set_ylabel("aphelion spin rate omega [n]")
@@ -651,8 +811,7 @@ def plot_dataset(ds, var=None, ax=None, *, figure: str | None = None, **kwargs):
     kind = ds.attrs.get("kind")
     if figure is not None:
         if figure not in FIGURES:
-            raise ParameterError(f"figure={figure!r} is unknown; accepted: "
-                                 + ", ".join(FIGURES))
+            raise ParameterError(f"figure={figure!r} is unknown; accepted: " + ", ".join(FIGURES))
         return _draw(figure, [ds], ax=ax, **({"var": var} if var else {}), **kwargs)
     if kind in ("random-theta", "theta-star"):
         return plot_surface(ds, var or "d_omega", ax=ax, **kwargs)
@@ -691,8 +850,9 @@ def _draw(name: str, datasets: Sequence[xr.Dataset], ax=None, **opts):
     def one(*accepted):
         sel = _by_kind(ds, *accepted)
         if not sel:
-            raise ParameterError(f"figure {name!r} needs a {' or '.join(accepted)} dataset; "
-                                 f"got {kinds}")
+            raise ParameterError(
+                f"figure {name!r} needs a {' or '.join(accepted)} dataset; got {kinds}"
+            )
         return sel
 
     if name == "fig1":
@@ -704,8 +864,9 @@ def _draw(name: str, datasets: Sequence[xr.Dataset], ax=None, **opts):
         exact = _by_kind(ds, "update-curve")
         if not stores and not exact:
             one("random-theta", "theta-star", "update-curve")
-        return plot_update_curve(stores[0] if stores else None, ax=ax,
-                                 exact=exact[0] if exact else None, **opts)
+        return plot_update_curve(
+            stores[0] if stores else None, ax=ax, exact=exact[0] if exact else None, **opts
+        )
     if name == "fig4":
         return plot_surface(one("random-theta", "theta-star")[0], ax=ax, **opts)
     if name == "fig5":
@@ -750,8 +911,9 @@ def save_figure(fig, path, *, dpi: int = 110) -> None:
 
     suffix = Path(path).suffix.lower()
     if suffix not in (".png", ".pdf", ".svg"):
-        raise ParameterError(f"output {str(path)!r} has extension {suffix!r}; accepted: "
-                             ".png, .pdf, .svg")
+        raise ParameterError(
+            f"output {str(path)!r} has extension {suffix!r}; accepted: .png, .pdf, .svg"
+        )
     fig.savefig(path, dpi=dpi, metadata={"Software": None} if suffix == ".png" else None)
     _pyplot().close(fig)
 
@@ -784,8 +946,21 @@ def _fast_trace(model, theta0, omega0, orbits, body, bar_factory, desc, chunk: i
     return trace_dataset(np.concatenate(theta), np.concatenate(omega), amap, body=body)
 
 
-def _walk(method, body_obj, e, sigma, chains, orbits, *, record_every, seed=0, n_stuck=None,
-          omega0=(20.0, 970.0), resolution="fine", bar_factory=_null_bar):
+def _walk(
+    method,
+    body_obj,
+    e,
+    sigma,
+    chains,
+    orbits,
+    *,
+    record_every,
+    seed=0,
+    n_stuck=None,
+    omega0=(20.0, 970.0),
+    resolution="fine",
+    bar_factory=_null_bar,
+):
     from .bundled import bundled_path
     from .surrogate import Surrogate, open_store
     from .walk import CaptureDetector, WalkSpec, run_ensemble
@@ -793,21 +968,42 @@ def _walk(method, body_obj, e, sigma, chains, orbits, *, record_every, seed=0, n
     kind = {"fast": "random-theta", "theta-star": "theta-star"}[method]
     path = bundled_path(body_obj.name if body_obj else None, sigma, kind, resolution)
     sur = Surrogate(open_store(path, e=e, sigma=sigma, kind=kind), outside="nan")
-    det = CaptureDetector() if body_obj is None else CaptureDetector(
-        delta=1e-4 / body_obj.n_rad_per_day)
+    det = (
+        CaptureDetector()
+        if body_obj is None
+        else CaptureDetector(delta=1e-4 / body_obj.n_rad_per_day)
+    )
     if n_stuck is not None:
         det = CaptureDetector(width=det.width, delta=det.delta, n_stuck=n_stuck)
-    spec = WalkSpec(method=method, e=e, sigma=sigma, chains=chains, orbits=orbits, seed=seed,
-                    record_every=record_every, omega0_min=omega0[0], omega0_max=omega0[1],
-                    fission_omega=body_obj.fission_omega if body_obj else math.inf,
-                    detector=det, body=body_obj.name if body_obj else "")
+    spec = WalkSpec(
+        method=method,
+        e=e,
+        sigma=sigma,
+        chains=chains,
+        orbits=orbits,
+        seed=seed,
+        record_every=record_every,
+        omega0_min=omega0[0],
+        omega0_max=omega0[1],
+        fission_omega=body_obj.fission_omega if body_obj else math.inf,
+        detector=det,
+        body=body_obj.name if body_obj else "",
+    )
     with bar_factory(chains, "chain", f"walk {method}") as bar:
         return run_ensemble(spec, sur, progress=bar.update)
 
 
-def figure_data(name: str, *, quick: bool = False, body: str | None = None,
-                e: float | None = None, sigma: float | None = None, size=None,
-                datasets: Sequence[xr.Dataset] = (), progress=None) -> list[xr.Dataset]:
+def figure_data(
+    name: str,
+    *,
+    quick: bool = False,
+    body: str | None = None,
+    e: float | None = None,
+    sigma: float | None = None,
+    size=None,
+    datasets: Sequence[xr.Dataset] = (),
+    progress=None,
+) -> list[xr.Dataset]:
     """Compute the datasets figure ``name`` needs, with the toolkit's defaults.
 
     Exact orbits use the compiled fast engine; walks use the bundled surrogate stores.
@@ -859,15 +1055,21 @@ def figure_data(name: str, *, quick: bool = False, body: str | None = None,
             from .bundled import bundled_path
             from .surrogate import open_store
 
-            out.append(open_store(bundled_path(bname, sigma, "random-theta", "fine"),
-                                  e=e, sigma=sigma))
+            out.append(
+                open_store(bundled_path(bname, sigma, "random-theta", "fine"), e=e, sigma=sigma)
+            )
         return out
     if name == "fig4":
         from .bundled import bundled_path
         from .surrogate import open_store
 
-        return [open_store(bundled_path(bname, sigma, "random-theta",
-                                        "paper" if quick else "fine"), e=e, sigma=sigma)]
+        return [
+            open_store(
+                bundled_path(bname, sigma, "random-theta", "paper" if quick else "fine"),
+                e=e,
+                sigma=sigma,
+            )
+        ]
     if name == "fig5":
         return [_walk("fast", b, e, sigma, 1, n, record_every=1, bar_factory=bar)]
     if name == "fig6":
@@ -876,16 +1078,48 @@ def figure_data(name: str, *, quick: bool = False, body: str | None = None,
         return [_fast_trace(model, PAPER_THETA0, PAPER_OMEGA0, n, bname, bar, "trace")]
     if name == "stationary":
         chains, orbits = n
-        out = [_walk("fast", b, e, sigma, chains, orbits, record_every=max(1, orbits // 1000),
-                     bar_factory=bar)]
+        out = [
+            _walk(
+                "fast",
+                b,
+                e,
+                sigma,
+                chains,
+                orbits,
+                record_every=max(1, orbits // 1000),
+                bar_factory=bar,
+            )
+        ]
         with contextlib.suppress(StoreError):  # the store is optional here
-            out.append(_walk("theta-star", b, e, sigma, chains, orbits,
-                             record_every=max(1, orbits // 1000), bar_factory=bar))
+            out.append(
+                _walk(
+                    "theta-star",
+                    b,
+                    e,
+                    sigma,
+                    chains,
+                    orbits,
+                    record_every=max(1, orbits // 1000),
+                    bar_factory=bar,
+                )
+            )
         return out
     if name == "capture":
         chains, orbits, n_stuck, omega0 = n
-        return [_walk("theta-star", b, e, sigma, chains, orbits, omega0=omega0,
-                      record_every=max(1, orbits // 1000), n_stuck=n_stuck, bar_factory=bar)]
+        return [
+            _walk(
+                "theta-star",
+                b,
+                e,
+                sigma,
+                chains,
+                orbits,
+                omega0=omega0,
+                record_every=max(1, orbits // 1000),
+                n_stuck=n_stuck,
+                bar_factory=bar,
+            )
+        ]
     # section
     orbits, half = n
     pts = _by_kind(datasets, "resonances")
@@ -895,15 +1129,29 @@ def figure_data(name: str, *, quick: bool = False, body: str | None = None,
         from .resonance import PAPER_OMEGA0, fixed_points_dataset, scan_fixed_points
 
         centre = round(PAPER_OMEGA0 * 2) / 2  # the nearest resonance ~ half-integer n
-        found = scan_fixed_points(model, centre - half, centre + half, step=0.01,
-                                  refine="fast", island=not quick, island_orbits=100)
-        points = fixed_points_dataset(found, model, body=bname, integrator="fast",
-                                      omega_min=centre - half, omega_max=centre + half,
-                                      step=0.01)
+        found = scan_fixed_points(
+            model,
+            centre - half,
+            centre + half,
+            step=0.01,
+            refine="fast",
+            island=not quick,
+            island_orbits=100,
+        )
+        points = fixed_points_dataset(
+            found,
+            model,
+            body=bname,
+            integrator="fast",
+            omega_min=centre - half,
+            omega_max=centre + half,
+            step=0.01,
+        )
     ell = points.stability.values.astype(str) == "elliptic"
     th0, om0 = [], []
-    for t, w, isl in zip(points.theta.values[ell], points.omega.values[ell],
-                         points.island.values[ell], strict=True):
+    for t, w, isl in zip(
+        points.theta.values[ell], points.omega.values[ell], points.island.values[ell], strict=True
+    ):
         width = isl if np.isfinite(isl) and isl > 0 else 0.18
         offs = np.linspace(0.15, 1.3, 4 if quick else 7) * width
         th0.extend([t] * offs.size)
@@ -925,8 +1173,10 @@ def _as_list(datasets) -> list:
 
 def _need(ds, variables, dim, what):
     if dim not in ds.dims or any(v not in ds for v in variables):
-        raise ParameterError(f"this {ds.attrs.get('kind')!r} dataset is not {what} "
-                             f"(needs {', '.join(variables)} over {dim!r})")
+        raise ParameterError(
+            f"this {ds.attrs.get('kind')!r} dataset is not {what} "
+            f"(needs {', '.join(variables)} over {dim!r})"
+        )
 
 
 def _need_kind(ds, kind):
@@ -935,8 +1185,22 @@ def _need_kind(ds, kind):
 
 
 __all__ = [
-    "FIGURES", "SIZES", "add_period_axis", "exact_update_curve", "figure_data",
-    "make_figure", "plot_capture_cdf", "plot_dataset", "plot_resonance_run", "plot_section",
-    "plot_stationary", "plot_surface", "plot_trace", "plot_update_curve",
-    "plot_update_scatter", "plot_walk", "save_figure", "section_traces",
+    "FIGURES",
+    "SIZES",
+    "add_period_axis",
+    "exact_update_curve",
+    "figure_data",
+    "make_figure",
+    "plot_capture_cdf",
+    "plot_dataset",
+    "plot_resonance_run",
+    "plot_section",
+    "plot_stationary",
+    "plot_surface",
+    "plot_trace",
+    "plot_update_curve",
+    "plot_update_scatter",
+    "plot_walk",
+    "save_figure",
+    "section_traces",
 ]

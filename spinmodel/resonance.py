@@ -114,8 +114,7 @@ class PeriodicPoint:
 
 
 @functools.cache
-def _cycle_functions(step: ca.Function, period: int, solver: str, abstol: float,
-                     max_iter: int):
+def _cycle_functions(step: ca.Function, period: int, solver: str, abstol: float, max_iter: int):
     """G(x, params..., shift), M(x, params...), Phi^k(x, params...) and the rootfinder."""
     n = step.size1_in(0)
     x = ca.MX.sym("x", n)
@@ -125,8 +124,9 @@ def _cycle_functions(step: ca.Function, period: int, solver: str, abstol: float,
     for _ in range(period):
         y = step(y, *params)
     names = ["x"] + [step.name_in(i) for i in range(1, step.n_in())]
-    G = ca.Function("cycle_residual", [x, *params, shift], [y - x - shift],
-                    names + ["shift"], ["g"])
+    G = ca.Function(
+        "cycle_residual", [x, *params, shift], [y - x - shift], names + ["shift"], ["g"]
+    )
     M = ca.Function("monodromy", [x, *params], [ca.jacobian(y, x)], names, ["M"])
     P = ca.Function("cycle_map", [x, *params], [y], names, ["y"])
     opts = {"abstol": abstol, "max_iter": max_iter, "error_on_fail": False}
@@ -137,11 +137,18 @@ def _cycle_functions(step: ca.Function, period: int, solver: str, abstol: float,
     return G, M, P, rf
 
 
-def solve_periodic_point(step: ca.Function, x0: Sequence[float], *, period: int = 1,
-                         shift: Sequence[float] | None = None, params: Sequence = (),
-                         solver: str = "newton", abstol: float = DEFAULT_ABSTOL,
-                         max_iter: int = 20, parabolic_tol: float = PARABOLIC_TOL
-                         ) -> PeriodicPoint:
+def solve_periodic_point(
+    step: ca.Function,
+    x0: Sequence[float],
+    *,
+    period: int = 1,
+    shift: Sequence[float] | None = None,
+    params: Sequence = (),
+    solver: str = "newton",
+    abstol: float = DEFAULT_ABSTOL,
+    max_iter: int = 20,
+    parabolic_tol: float = PARABOLIC_TOL,
+) -> PeriodicPoint:
     """Newton solve of Phi^k(x) = x + shift for any map given as a CasADi Function.
 
     Parameters
@@ -176,8 +183,9 @@ def solve_periodic_point(step: ca.Function, x0: Sequence[float], *, period: int 
     """
     period = check_count("period", period, minimum=1)
     if period > MAX_PERIOD:
-        raise ParameterError(f"period={period} is out of range; accepted: an integer in "
-                             f"[1, {MAX_PERIOD}]")
+        raise ParameterError(
+            f"period={period} is out of range; accepted: an integer in [1, {MAX_PERIOD}]"
+        )
     if solver not in ("newton", "kinsol"):
         raise ParameterError(f"solver={solver!r} is unknown; accepted: 'newton', 'kinsol'")
     abstol = check_real("abstol", abstol, lo=0.0, hi=1.0)
@@ -201,23 +209,30 @@ def solve_periodic_point(step: ca.Function, x0: Sequence[float], *, period: int 
     except RuntimeError as exc:
         raise FixedPointError(
             f"Newton from x0={x0.tolist()} (period {period}) failed inside the map: "
-            f"{str(exc).splitlines()[-1]}; last residual unknown") from None
+            f"{str(exc).splitlines()[-1]}; last residual unknown"
+        ) from None
     residual = float(np.max(np.abs(g))) if np.all(np.isfinite(g)) else math.nan
     iterations = int(stats.get("iter_count", -1))
     if not (stats.get("success", False) and residual <= abstol):
         raise FixedPointError(
             f"Newton from x0={x0.tolist()} (period {period}) did not converge in "
             f"{iterations if iterations >= 0 else max_iter} iterations: last residual "
-            f"{residual:.3g} > abstol {abstol:.3g} at x={x.tolist()}", residual)
+            f"{residual:.3g} > abstol {abstol:.3g} at x={x.tolist()}",
+            residual,
+        )
     try:
         Mx = np.asarray(M(x, *params), dtype=float)
     except RuntimeError as exc:
-        raise IntegrationError(f"monodromy at x={x.tolist()} failed: "
-                               f"{str(exc).splitlines()[-1]}") from None
-    return PeriodicPoint(x=tuple(float(v) for v in x),
-                         monodromy=tuple(tuple(float(v) for v in row) for row in Mx),
-                         residual=residual, iterations=iterations,
-                         stability=classify(Mx, parabolic_tol))
+        raise IntegrationError(
+            f"monodromy at x={x.tolist()} failed: {str(exc).splitlines()[-1]}"
+        ) from None
+    return PeriodicPoint(
+        x=tuple(float(v) for v in x),
+        monodromy=tuple(tuple(float(v) for v in row) for row in Mx),
+        residual=residual,
+        iterations=iterations,
+        stability=classify(Mx, parabolic_tol),
+    )
 
 
 # ---------------------------------------------------------------- the spin model
@@ -238,8 +253,10 @@ def exact_step(settings: IntegratorSettings | None = None) -> ca.Function:
     """
     settings = settings or default_settings("cvodes")
     if settings.method not in ("cvodes", "idas"):
-        raise ParameterError(f"settings.method={settings.method!r}; accepted: 'cvodes' or "
-                             "'idas' (the finder differentiates through their sensitivities)")
+        raise ParameterError(
+            f"settings.method={settings.method!r}; accepted: 'cvodes' or "
+            "'idas' (the finder differentiates through their sensitivities)"
+        )
     F = integrator(settings)
     x = ca.MX.sym("x", 2)
     p = ca.MX.sym("p", 2)
@@ -247,8 +264,9 @@ def exact_step(settings: IntegratorSettings | None = None) -> ca.Function:
     # started at aphelion (E = -pi), as in spinmodel.model.sensitivity_functions.
     args = {"x0": x, "p": p, **({"z0": -math.pi} if settings.method == "idas" else {})}
     xf = F(**args)["xf"]
-    return ca.Function("aphelion_step", [x, p], [xf[:, -1] if xf.size2() > 1 else xf],
-                       ["x", "p"], ["xf"])
+    return ca.Function(
+        "aphelion_step", [x, p], [xf[:, -1] if xf.size2() > 1 else xf], ["x", "p"], ["xf"]
+    )
 
 
 def _fast():
@@ -282,21 +300,20 @@ def _jacobian_many(model: SpinModel, theta, omega, tol: float = FAST_SCAN_TOL):
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
     fast = _fast()
     if fast is not None:
-        return np.asarray(fast.map_nodes_jacobian(theta, omega, model.e, model.sigma,
-                                                  tol=tol)[2])
+        return np.asarray(fast.map_nodes_jacobian(theta, omega, model.e, model.sigma, tol=tol)[2])
     from .aphelion import AphelionMap
 
     return AphelionMap(model).jacobian(theta, omega)
 
 
-def _iterate(model: SpinModel, theta0: float, omega0: float, orbits: int,
-             backend: str = "fast"):
+def _iterate(model: SpinModel, theta0: float, omega0: float, orbits: int, backend: str = "fast"):
     from .aphelion import AphelionMap
 
     if backend == "fast" and _fast() is None:  # pragma: no cover
         backend = "cvodes"
-    amap = AphelionMap(model, backend=backend, **({"tol": FAST_SCAN_TOL} if backend == "fast"
-                                                 else {}))
+    amap = AphelionMap(
+        model, backend=backend, **({"tol": FAST_SCAN_TOL} if backend == "fast" else {})
+    )
     return amap.iterate(theta0, omega0, orbits)
 
 
@@ -380,13 +397,22 @@ def estimate_half_turns(model: SpinModel, theta0: float, omega0: float, period: 
     return int(round((th - theta0) / math.pi))
 
 
-def find_fixed_point(model: SpinModel, theta0: float = PAPER_THETA0,
-                     omega0: float = PAPER_OMEGA0, *, period: int = 1,
-                     half_turns: int | None = None,
-                     settings: IntegratorSettings | None = None, solver: str = "newton",
-                     abstol: float = DEFAULT_ABSTOL, max_iter: int = 20,
-                     max_jump: float = MAX_JUMP, amplitude: bool = True,
-                     island: bool = True, island_orbits: int = PAPER_ORBITS) -> FixedPoint:
+def find_fixed_point(
+    model: SpinModel,
+    theta0: float = PAPER_THETA0,
+    omega0: float = PAPER_OMEGA0,
+    *,
+    period: int = 1,
+    half_turns: int | None = None,
+    settings: IntegratorSettings | None = None,
+    solver: str = "newton",
+    abstol: float = DEFAULT_ABSTOL,
+    max_iter: int = 20,
+    max_jump: float = MAX_JUMP,
+    amplitude: bool = True,
+    island: bool = True,
+    island_orbits: int = PAPER_ORBITS,
+) -> FixedPoint:
     """Newton-refine a resonance of the exact map from a guess, with its stability.
 
     Parameters
@@ -431,47 +457,69 @@ def find_fixed_point(model: SpinModel, theta0: float = PAPER_THETA0,
     theta0, omega0 = _check_guess(theta0, omega0)
     period = check_count("period", period, minimum=1)
     if period > MAX_PERIOD:
-        raise ParameterError(f"period={period} is out of range; accepted: an integer in "
-                             f"[1, {MAX_PERIOD}]")
+        raise ParameterError(
+            f"period={period} is out of range; accepted: an integer in [1, {MAX_PERIOD}]"
+        )
     max_jump = check_real("max_jump", max_jump, lo=0.0)
     if half_turns is None:
         half_turns = estimate_half_turns(model, theta0, omega0, period)
     else:
-        half_turns = check_count("half_turns", half_turns, minimum=-10**9)
+        half_turns = check_count("half_turns", half_turns, minimum=-(10**9))
         expected = 2 * period * omega0
         if abs(half_turns - expected) > 2 * period * max(1.0, 0.05 * abs(omega0)):
             raise ParameterError(
                 f"half_turns={half_turns} is inconsistent with omega0={omega0} and "
-                f"period={period}; accepted: about 2 k omega0 = {expected:.0f}")
+                f"period={period}; accepted: about 2 k omega0 = {expected:.0f}"
+            )
     shift = (half_turns * math.pi, 0.0)
-    pp = solve_periodic_point(exact_step(settings), (theta0, omega0), period=period,
-                              shift=shift, params=(model.p,), solver=solver, abstol=abstol,
-                              max_iter=max_iter)
+    pp = solve_periodic_point(
+        exact_step(settings),
+        (theta0, omega0),
+        period=period,
+        shift=shift,
+        params=(model.p,),
+        solver=solver,
+        abstol=abstol,
+        max_iter=max_iter,
+    )
     theta, omega = pp.x
     if abs(omega - omega0) > max_jump:
         raise FixedPointError(
             f"Newton from (theta0={theta0}, omega0={omega0}) converged to omega={omega:.6f}, "
             f"{abs(omega - omega0):.3g} n from the guess (> max_jump {max_jump} n: another "
             f"resonance); residual {pp.residual:.3g}; give a closer guess or half_turns",
-            pp.residual)
-    fp = FixedPoint(theta=theta, omega=omega, period=period, half_turns=half_turns,
-                    residual=pp.residual, iterations=pp.iterations, monodromy=pp.monodromy,
-                    stability=pp.stability, method="casadi")
-    return _decorate(model, fp, amplitude=amplitude, island=island,
-                     island_orbits=island_orbits)
+            pp.residual,
+        )
+    fp = FixedPoint(
+        theta=theta,
+        omega=omega,
+        period=period,
+        half_turns=half_turns,
+        residual=pp.residual,
+        iterations=pp.iterations,
+        monodromy=pp.monodromy,
+        stability=pp.stability,
+        method="casadi",
+    )
+    return _decorate(model, fp, amplitude=amplitude, island=island, island_orbits=island_orbits)
 
 
-def _decorate(model, fp: FixedPoint, *, amplitude: bool, island: bool,
-              island_orbits: int) -> FixedPoint:
+def _decorate(
+    model, fp: FixedPoint, *, amplitude: bool, island: bool, island_orbits: int
+) -> FixedPoint:
     Om = update_amplitude(model, fp.theta, fp.omega) if amplitude else math.nan
-    isl = (island_half_width(model, fp, orbits=island_orbits)
-           if island and fp.kind == "elliptic" else math.nan)
+    isl = (
+        island_half_width(model, fp, orbits=island_orbits)
+        if island and fp.kind == "elliptic"
+        else math.nan
+    )
     return replace(fp, Omega=Om, island=isl)
 
 
 # ---------------------------------------------------------------- paper criterion
-def update_amplitude(model: SpinModel, theta, omega, *, width: float = 1.0,
-                     samples: int = 65) -> np.ndarray | float:
+def update_amplitude(
+    model: SpinModel, theta, omega, *, width: float = 1.0, samples: int = 65
+) -> np.ndarray | float:
     """The paper's local amplitude Omega of the spin update near (theta, omega).
 
     Parameters
@@ -541,8 +589,9 @@ def _trapped(model, fps: Sequence[FixedPoint], idx, omega0, orbits: int) -> np.n
     return ok
 
 
-def island_half_widths(model: SpinModel, fps: Sequence[FixedPoint], *,
-                       orbits: int = PAPER_ORBITS, bisections: int = 7) -> np.ndarray:
+def island_half_widths(
+    model: SpinModel, fps: Sequence[FixedPoint], *, orbits: int = PAPER_ORBITS, bisections: int = 7
+) -> np.ndarray:
     """Half-width along omega of the stable island around each elliptic point, units of n.
 
     Starts (theta_fp, omega_fp +- delta) are iterated ``orbits`` cycles with the fast
@@ -594,8 +643,9 @@ def island_half_widths(model: SpinModel, fps: Sequence[FixedPoint], *,
     return out
 
 
-def island_half_width(model: SpinModel, fp: FixedPoint, *, orbits: int = PAPER_ORBITS,
-                      bisections: int = 7) -> float:
+def island_half_width(
+    model: SpinModel, fp: FixedPoint, *, orbits: int = PAPER_ORBITS, bisections: int = 7
+) -> float:
     """`island_half_widths` of one point (NaN unless elliptic)."""
     return float(island_half_widths(model, [fp], orbits=orbits, bisections=bisections)[0])
 
@@ -623,12 +673,22 @@ def _bracket_roots(f, a, b, fa, fb, iterations: int = 30, xtol: float = 1e-12):
     return np.where(np.abs(fa) < np.abs(fb), a, b)
 
 
-def scan_fixed_points(model: SpinModel, omega_min: float, omega_max: float, *,
-                      step: float = 0.01, lines: Sequence[float] = (0.0, math.pi / 2),
-                      refine: str = "casadi", settings: IntegratorSettings | None = None,
-                      abstol: float = DEFAULT_ABSTOL, island: bool = True,
-                      island_orbits: int = 100, period_tol: float = 1e-6,
-                      progress=None, on_start=None) -> list[FixedPoint]:
+def scan_fixed_points(
+    model: SpinModel,
+    omega_min: float,
+    omega_max: float,
+    *,
+    step: float = 0.01,
+    lines: Sequence[float] = (0.0, math.pi / 2),
+    refine: str = "casadi",
+    settings: IntegratorSettings | None = None,
+    abstol: float = DEFAULT_ABSTOL,
+    island: bool = True,
+    island_orbits: int = 100,
+    period_tol: float = 1e-6,
+    progress=None,
+    on_start=None,
+) -> list[FixedPoint]:
     """All symmetric period-1 resonances with omega in [omega_min, omega_max].
 
     Parameters
@@ -662,8 +722,10 @@ def scan_fixed_points(model: SpinModel, omega_min: float, omega_max: float, *,
     omega_min = check_real("omega_min", omega_min, lo=-OMEGA_LIMIT, hi=OMEGA_LIMIT)
     omega_max = check_real("omega_max", omega_max, lo=-OMEGA_LIMIT, hi=OMEGA_LIMIT)
     if omega_max <= omega_min:
-        raise ParameterError(f"omega_max={omega_max} is not above omega_min={omega_min}; "
-                             "accepted: omega_min < omega_max")
+        raise ParameterError(
+            f"omega_max={omega_max} is not above omega_min={omega_min}; "
+            "accepted: omega_min < omega_max"
+        )
     step = check_real("step", step, lo=0.0, hi=0.25)
     if refine not in ("casadi", "fast"):
         raise ParameterError(f"refine={refine!r} is unknown; accepted: 'casadi', 'fast'")
@@ -693,15 +755,30 @@ def scan_fixed_points(model: SpinModel, omega_min: float, omega_max: float, *,
         amp = np.atleast_1d(update_amplitude(model, np.full(roots.shape, s), roots))
         for j in range(roots.size):
             res = max(abs(t1[j] - s - m[j] * math.pi), abs(w1[j] - roots[j]))
-            fp = FixedPoint(theta=s, omega=float(roots[j]), period=1, half_turns=int(m[j]),
-                            residual=float(res), iterations=0,
-                            monodromy=tuple(tuple(float(v) for v in r) for r in jac[j]),
-                            stability=classify(jac[j]), Omega=float(amp[j]), method="fast")
+            fp = FixedPoint(
+                theta=s,
+                omega=float(roots[j]),
+                period=1,
+                half_turns=int(m[j]),
+                residual=float(res),
+                iterations=0,
+                monodromy=tuple(tuple(float(v) for v in r) for r in jac[j]),
+                stability=classify(jac[j]),
+                Omega=float(amp[j]),
+                method="fast",
+            )
             if refine == "casadi":
                 try:
-                    fp2 = find_fixed_point(model, s, float(roots[j]), half_turns=int(m[j]),
-                                           settings=settings, abstol=abstol, amplitude=False,
-                                           island=False)
+                    fp2 = find_fixed_point(
+                        model,
+                        s,
+                        float(roots[j]),
+                        half_turns=int(m[j]),
+                        settings=settings,
+                        abstol=abstol,
+                        amplitude=False,
+                        island=False,
+                    )
                     fp = replace(fp2, Omega=fp.Omega)
                 except FixedPointError:
                     # Keep the fast root; its method says it was not refined.
@@ -717,9 +794,15 @@ def scan_fixed_points(model: SpinModel, omega_min: float, omega_max: float, *,
 
 
 # ---------------------------------------------------------------- datasets
-def fixed_points_dataset(points: Sequence[FixedPoint], model: SpinModel, *,
-                         body: str | None = None, integrator: str | None = None,
-                         extra_coords: dict | None = None, **attrs) -> xr.Dataset:
+def fixed_points_dataset(
+    points: Sequence[FixedPoint],
+    model: SpinModel,
+    *,
+    body: str | None = None,
+    integrator: str | None = None,
+    extra_coords: dict | None = None,
+    **attrs,
+) -> xr.Dataset:
     """The resonances as a self-describing Dataset over dimension ``point``.
 
     Complex eigenvalues are stored as ``eigenvalue_real`` / ``eigenvalue_imag`` over a
@@ -733,69 +816,158 @@ def fixed_points_dataset(points: Sequence[FixedPoint], model: SpinModel, *,
     ev = np.array([p.stability.eigenvalues for p in points], dtype=complex).reshape(n, 2)
     mono = np.array([p.monodromy for p in points], dtype=float).reshape(n, 2, 2)
     data = {
-        "theta": ("point", col(lambda p: p.theta),
-                  {"units": "rad", "long_name": "aphelion angle of the long axis from pericentre"}),
-        "omega": ("point", col(lambda p: p.omega),
-                  {"units": "n", "long_name": "aphelion spin rate"}),
-        "half_turns": ("point", col(lambda p: p.half_turns, np.int64),
-                       {"units": "1",
-                        "long_name": "half-turns m per cycle: theta_k = theta + m pi"}),
-        "period": ("point", col(lambda p: p.period, np.int64),
-                   {"units": "1", "long_name": "orbits per cycle k"}),
-        "stability": ("point", np.array([p.stability.kind for p in points], dtype=object),
-                      {"long_name": "linear stability (elliptic / hyperbolic / parabolic)"}),
-        "trace": ("point", col(lambda p: p.stability.trace),
-                  {"units": "1", "long_name": "trace of the monodromy matrix"}),
-        "determinant": ("point", col(lambda p: p.stability.determinant),
-                        {"units": "1", "long_name": "determinant of the monodromy matrix"}),
-        "eigenvalue_real": (("point", "eig"), ev.real,
-                            {"units": "1", "long_name": "real part of the monodromy eigenvalues"}),
-        "eigenvalue_imag": (("point", "eig"), ev.imag,
-                            {"units": "1",
-                             "long_name": "imaginary part of the monodromy eigenvalues"}),
-        "monodromy": (("point", "row", "col"), mono,
-                      {"units": "1", "long_name":
-                       "monodromy matrix d(theta_k, omega_k)/d(theta, omega) (theta in rad "
-                       "and omega in n, both dimensionless)"}),
-        "residue": ("point", col(lambda p: p.stability.residue),
-                    {"units": "1", "long_name": "Greene residue (2 - trace)/4"}),
-        "rotation_number": ("point", col(lambda p: p.stability.rotation_number),
-                            {"units": "1/cycle", "long_name":
-                             "arccos(trace/2)/(2 pi) of an elliptic point (NaN otherwise)"}),
-        "Omega": ("point", col(lambda p: p.Omega),
-                  {"units": "n", "long_name": "local update amplitude: half the peak-to-peak of "
-                   "d_omega over omega +- 1/2 n at the point's theta"}),
-        "paper_criterion": ("point", col(lambda p: p.paper_criterion, np.int8),
-                            {"units": "1", "long_name": "Omega < n/pi (the paper's stability "
-                             "condition)", "flag_values": np.array([0, 1], np.int8),
-                             "flag_meanings": "false true"}),
-        "restoring": ("point", col(lambda p: p.restoring, np.int8),
-                      {"units": "1", "long_name": "trace < 2: the update opposes an omega "
-                       "offset (the paper's minus-sign root)",
-                       "flag_values": np.array([0, 1], np.int8), "flag_meanings": "false true"}),
-        "island": ("point", col(lambda p: p.island),
-                   {"units": "n", "long_name": "island half-width along omega at fixed theta "
-                    "(NaN when not elliptic or not estimated)"}),
-        "residual": ("point", col(lambda p: p.residual),
-                     {"units": "1", "long_name":
-                      "max |Phi^k(x) - x - (m pi, 0)| at the point (theta in rad and omega "
-                      "in n, both dimensionless)"}),
-        "iterations": ("point", col(lambda p: p.iterations, np.int64),
-                       {"units": "1", "long_name": "Newton iterations"}),
-        "method": ("point", np.array([p.method for p in points], dtype=object),
-                   {"long_name": "casadi: CVODES Newton and monodromy; fast: compiled engine "
-                    "root and variational Jacobian"}),
+        "theta": (
+            "point",
+            col(lambda p: p.theta),
+            {"units": "rad", "long_name": "aphelion angle of the long axis from pericentre"},
+        ),
+        "omega": (
+            "point",
+            col(lambda p: p.omega),
+            {"units": "n", "long_name": "aphelion spin rate"},
+        ),
+        "half_turns": (
+            "point",
+            col(lambda p: p.half_turns, np.int64),
+            {"units": "1", "long_name": "half-turns m per cycle: theta_k = theta + m pi"},
+        ),
+        "period": (
+            "point",
+            col(lambda p: p.period, np.int64),
+            {"units": "1", "long_name": "orbits per cycle k"},
+        ),
+        "stability": (
+            "point",
+            np.array([p.stability.kind for p in points], dtype=object),
+            {"long_name": "linear stability (elliptic / hyperbolic / parabolic)"},
+        ),
+        "trace": (
+            "point",
+            col(lambda p: p.stability.trace),
+            {"units": "1", "long_name": "trace of the monodromy matrix"},
+        ),
+        "determinant": (
+            "point",
+            col(lambda p: p.stability.determinant),
+            {"units": "1", "long_name": "determinant of the monodromy matrix"},
+        ),
+        "eigenvalue_real": (
+            ("point", "eig"),
+            ev.real,
+            {"units": "1", "long_name": "real part of the monodromy eigenvalues"},
+        ),
+        "eigenvalue_imag": (
+            ("point", "eig"),
+            ev.imag,
+            {"units": "1", "long_name": "imaginary part of the monodromy eigenvalues"},
+        ),
+        "monodromy": (
+            ("point", "row", "col"),
+            mono,
+            {
+                "units": "1",
+                "long_name": "monodromy matrix d(theta_k, omega_k)/d(theta, omega) (theta in rad "
+                "and omega in n, both dimensionless)",
+            },
+        ),
+        "residue": (
+            "point",
+            col(lambda p: p.stability.residue),
+            {"units": "1", "long_name": "Greene residue (2 - trace)/4"},
+        ),
+        "rotation_number": (
+            "point",
+            col(lambda p: p.stability.rotation_number),
+            {
+                "units": "1/cycle",
+                "long_name": "arccos(trace/2)/(2 pi) of an elliptic point (NaN otherwise)",
+            },
+        ),
+        "Omega": (
+            "point",
+            col(lambda p: p.Omega),
+            {
+                "units": "n",
+                "long_name": "local update amplitude: half the peak-to-peak of "
+                "d_omega over omega +- 1/2 n at the point's theta",
+            },
+        ),
+        "paper_criterion": (
+            "point",
+            col(lambda p: p.paper_criterion, np.int8),
+            {
+                "units": "1",
+                "long_name": "Omega < n/pi (the paper's stability condition)",
+                "flag_values": np.array([0, 1], np.int8),
+                "flag_meanings": "false true",
+            },
+        ),
+        "restoring": (
+            "point",
+            col(lambda p: p.restoring, np.int8),
+            {
+                "units": "1",
+                "long_name": "trace < 2: the update opposes an omega "
+                "offset (the paper's minus-sign root)",
+                "flag_values": np.array([0, 1], np.int8),
+                "flag_meanings": "false true",
+            },
+        ),
+        "island": (
+            "point",
+            col(lambda p: p.island),
+            {
+                "units": "n",
+                "long_name": "island half-width along omega at fixed theta "
+                "(NaN when not elliptic or not estimated)",
+            },
+        ),
+        "residual": (
+            "point",
+            col(lambda p: p.residual),
+            {
+                "units": "1",
+                "long_name": "max |Phi^k(x) - x - (m pi, 0)| at the point (theta in rad and omega "
+                "in n, both dimensionless)",
+            },
+        ),
+        "iterations": (
+            "point",
+            col(lambda p: p.iterations, np.int64),
+            {"units": "1", "long_name": "Newton iterations"},
+        ),
+        "method": (
+            "point",
+            np.array([p.method for p in points], dtype=object),
+            {
+                "long_name": "casadi: CVODES Newton and monodromy; fast: compiled engine "
+                "root and variational Jacobian"
+            },
+        ),
     }
-    coords = {"point": ("point", np.arange(n), {"units": "1",
-                                                "long_name": "periodic point index"}),
-              "eig": ("eig", np.arange(2),
-                      {"units": "1", "long_name": "eigenvalue index (largest modulus first)"})}
+    coords = {
+        "point": ("point", np.arange(n), {"units": "1", "long_name": "periodic point index"}),
+        "eig": (
+            "eig",
+            np.arange(2),
+            {"units": "1", "long_name": "eigenvalue index (largest modulus first)"},
+        ),
+    }
     if extra_coords:
         coords.update(extra_coords)
-    return xr.Dataset(data, coords=coords,
-                      attrs=provenance(kind="resonances", body=body, e=model.e,
-                                       sigma=model.sigma, integrator=integrator,
-                                       abstol_newton=DEFAULT_ABSTOL, **attrs))
+    return xr.Dataset(
+        data,
+        coords=coords,
+        attrs=provenance(
+            kind="resonances",
+            body=body,
+            e=model.e,
+            sigma=model.sigma,
+            integrator=integrator,
+            abstol_newton=DEFAULT_ABSTOL,
+            **attrs,
+        ),
+    )
 
 
 # ---------------------------------------------------------------- verification
@@ -809,10 +981,17 @@ def _normal_form(fp: FixedPoint) -> np.ndarray:
     return np.linalg.inv(P)
 
 
-def verify_orbit(model: SpinModel, theta0: float = PAPER_THETA0, omega0: float = PAPER_OMEGA0,
-                 orbits: int = PAPER_ORBITS, *, fixed_point: FixedPoint | None = None,
-                 backend: str = "cvodes", body: str | None = None,
-                 settings: IntegratorSettings | None = None) -> xr.Dataset:
+def verify_orbit(
+    model: SpinModel,
+    theta0: float = PAPER_THETA0,
+    omega0: float = PAPER_OMEGA0,
+    orbits: int = PAPER_ORBITS,
+    *,
+    fixed_point: FixedPoint | None = None,
+    backend: str = "cvodes",
+    body: str | None = None,
+    settings: IntegratorSettings | None = None,
+) -> xr.Dataset:
     """Integrate exact orbits from a start and measure its circulation around a resonance.
 
     Parameters
@@ -851,8 +1030,11 @@ def verify_orbit(model: SpinModel, theta0: float = PAPER_THETA0, omega0: float =
     if fixed_point is None:
         fixed_point = find_fixed_point(model, theta0, omega0, settings=settings)
     fp = fixed_point
-    amap = AphelionMap(model, backend=backend,
-                       **({"settings": settings} if settings and backend == "cvodes" else {}))
+    amap = AphelionMap(
+        model,
+        backend=backend,
+        **({"settings": settings} if settings and backend == "cvodes" else {}),
+    )
     theta, omega = amap.iterate(theta0, omega0, orbits)
     k = np.arange(orbits + 1)
     # Offsets are measured every orbit against the cycle's m pi/k per orbit (exact for k=1).
@@ -873,37 +1055,79 @@ def verify_orbit(model: SpinModel, theta0: float = PAPER_THETA0, omega0: float =
     inside = bool(np.nanmax(np.abs(d_omega)) <= fp.island) if np.isfinite(fp.island) else False
     ds = xr.Dataset(
         {
-            "theta": ("orbit", theta, {"units": "rad", "long_name":
-                                       "aphelion angle from pericentre, unwrapped"}),
+            "theta": (
+                "orbit",
+                theta,
+                {"units": "rad", "long_name": "aphelion angle from pericentre, unwrapped"},
+            ),
             "omega": ("orbit", omega, {"units": "n", "long_name": "aphelion spin rate"}),
-            "d_theta": ("orbit", d_theta, {"units": "rad", "long_name":
-                                           "theta - theta_fp - orbit m pi/k, wrapped to "
-                                           "[-pi/2, pi/2)"}),
+            "d_theta": (
+                "orbit",
+                d_theta,
+                {
+                    "units": "rad",
+                    "long_name": "theta - theta_fp - orbit m pi/k, wrapped to [-pi/2, pi/2)",
+                },
+            ),
             "d_omega": ("orbit", d_omega, {"units": "n", "long_name": "omega - omega_fp"}),
-            "winding": ("orbit", winding, {"units": "rad", "long_name":
-                                           "cumulative angle around the resonance in its "
-                                           "normal-form coordinates (every k-th orbit)"}),
+            "winding": (
+                "orbit",
+                winding,
+                {
+                    "units": "rad",
+                    "long_name": "cumulative angle around the resonance in its "
+                    "normal-form coordinates (every k-th orbit)",
+                },
+            ),
         },
         coords={"orbit": ("orbit", k, {"long_name": "aphelion passage (0 = start)"})},
         attrs=provenance(
-            kind="resonance-verification", body=body, e=model.e, sigma=model.sigma,
-            integrator=amap.describe(), theta0=theta0, omega0=omega0, orbits=orbits,
-            omega_min=float(omega.min()), omega_max=float(omega.max()),
+            kind="resonance-verification",
+            body=body,
+            e=model.e,
+            sigma=model.sigma,
+            integrator=amap.describe(),
+            theta0=theta0,
+            omega0=omega0,
+            orbits=orbits,
+            omega_min=float(omega.min()),
+            omega_max=float(omega.max()),
             d_theta_max=float(np.abs(d_theta).max()),
             circulations=circ,
             mean_rotation=circ / cycles if cycles else math.nan,
-            fp_theta=fp.theta, fp_omega=fp.omega, fp_period=fp.period,
-            fp_half_turns=fp.half_turns, fp_stability=fp.kind,
-            fp_trace=fp.stability.trace, fp_rotation_number=fp.stability.rotation_number,
-            fp_island=fp.island, fp_residual=fp.residual, inside_island=inside),
+            fp_theta=fp.theta,
+            fp_omega=fp.omega,
+            fp_period=fp.period,
+            fp_half_turns=fp.half_turns,
+            fp_stability=fp.kind,
+            fp_trace=fp.stability.trace,
+            fp_rotation_number=fp.stability.rotation_number,
+            fp_island=fp.island,
+            fp_residual=fp.residual,
+            inside_island=inside,
+        ),
     )
     return ds
 
 
 __all__ = [
-    "DEFAULT_ABSTOL", "FixedPoint", "FixedPointError", "PAPER_OMEGA0", "PAPER_ORBITS",
-    "PAPER_THETA0", "PeriodicPoint", "Stability", "classify", "criterion_agreement",
+    "DEFAULT_ABSTOL",
+    "FixedPoint",
+    "FixedPointError",
+    "PAPER_OMEGA0",
+    "PAPER_ORBITS",
+    "PAPER_THETA0",
+    "PeriodicPoint",
+    "Stability",
+    "classify",
+    "criterion_agreement",
     "estimate_half_turns",
-    "exact_step", "find_fixed_point", "fixed_points_dataset", "island_half_width",
-    "scan_fixed_points", "solve_periodic_point", "update_amplitude", "verify_orbit",
+    "exact_step",
+    "find_fixed_point",
+    "fixed_points_dataset",
+    "island_half_width",
+    "scan_fixed_points",
+    "solve_periodic_point",
+    "update_amplitude",
+    "verify_orbit",
 ]

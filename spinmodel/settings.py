@@ -38,9 +38,13 @@ class IntegratorSettings:
     def __post_init__(self) -> None:
         if self.method not in ("cvodes", "idas"):
             raise ParameterError(
-                f"method={self.method!r} is not a CasADi integrator here; accepted: 'cvodes', 'idas'")
+                f"method={self.method!r} is not a CasADi integrator here; "
+                "accepted: 'cvodes', 'idas'"
+            )
         if self.multistep not in ("adams", "bdf"):
-            raise ParameterError(f"multistep={self.multistep!r} is unknown; accepted: 'adams', 'bdf'")
+            raise ParameterError(
+                f"multistep={self.multistep!r} is unknown; accepted: 'adams', 'bdf'"
+            )
         check_real("abstol", self.abstol, lo=0.0, hi=1e-3, hi_open=False)
         check_real("reltol", self.reltol, lo=0.0, hi=1e-3, hi_open=False)
         check_count("max_num_steps", self.max_num_steps, minimum=1)
@@ -62,8 +66,10 @@ class IntegratorSettings:
 
     def describe(self) -> str:
         """A one-line description for provenance attributes."""
-        return (f"{self.method} {self.multistep} abstol={self.abstol:g} reltol={self.reltol:g} "
-                f"max_num_steps={self.max_num_steps}")
+        return (
+            f"{self.method} {self.multistep} abstol={self.abstol:g} reltol={self.reltol:g} "
+            f"max_num_steps={self.max_num_steps}"
+        )
 
 
 #: theta is kept unwrapped and reaches 2 pi omega (thousands of rad), so a relative

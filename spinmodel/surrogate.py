@@ -21,8 +21,9 @@ from .interp import METHODS, interp2_many, prepare_table
 OUTSIDE = ("raise", "nan", "clamp")
 
 
-def open_store(path, *, e: float | None = None, sigma: float | None = None,
-               kind: str | None = None) -> xr.Dataset:
+def open_store(
+    path, *, e: float | None = None, sigma: float | None = None, kind: str | None = None
+) -> xr.Dataset:
     """Open a surrogate store and check it.
 
     Parameters
@@ -59,9 +60,11 @@ def open_store(path, *, e: float | None = None, sigma: float | None = None,
         raise StoreError(f"{where} is a {k!r} store; this method needs {kind!r}")
     for name, want in (("e", e), ("sigma", sigma)):
         if want is not None and not math.isclose(getattr(spec, name), want, rel_tol=1e-12):
-            raise StoreError(f"{where} was built for {name}={getattr(spec, name)!r}, "
-                             f"not the requested {name}={want!r}; build one with "
-                             "`spinmodel grid` for this model")
+            raise StoreError(
+                f"{where} was built for {name}={getattr(spec, name)!r}, "
+                f"not the requested {name}={want!r}; build one with "
+                "`spinmodel grid` for this model"
+            )
     return ds
 
 
@@ -83,11 +86,14 @@ class Surrogate:
         if not isinstance(ds, xr.Dataset):
             ds = open_store(Path(ds))
         if method not in METHODS:
-            raise ParameterError(f"interpolation={method!r} is unknown; accepted: "
-                                 + ", ".join(repr(m) for m in METHODS))
+            raise ParameterError(
+                f"interpolation={method!r} is unknown; accepted: "
+                + ", ".join(repr(m) for m in METHODS)
+            )
         if outside not in OUTSIDE:
-            raise ParameterError(f"outside={outside!r} is unknown; accepted: "
-                                 + ", ".join(repr(o) for o in OUTSIDE))
+            raise ParameterError(
+                f"outside={outside!r} is unknown; accepted: " + ", ".join(repr(o) for o in OUTSIDE)
+            )
         self.ds = ds
         self.kind = ds.attrs["kind"]
         self.spec = spec_from_attrs(ds.attrs)
@@ -97,8 +103,9 @@ class Surrogate:
         self.omega0 = float(ds.omega.values[0])
         self.d_omega_step = float(self.spec.omega_step)
         self.omega_max = float(ds.omega.values[-1])
-        self.tables = {v: prepare_table(ds[v].values[:, :-1], self.method_code)
-                       for v in variables(self.kind)}
+        self.tables = {
+            v: prepare_table(ds[v].values[:, :-1], self.method_code) for v in variables(self.kind)
+        }
 
     @property
     def e(self) -> float:
@@ -114,8 +121,10 @@ class Surrogate:
         if np.any(out):
             if self.outside == "raise":
                 bad = float(omega[out].flat[0])
-                raise ParameterError(f"omega={bad!r} is outside the surrogate; accepted: "
-                                     f"[{self.omega0:g}, {self.omega_max:g}] n")
+                raise ParameterError(
+                    f"omega={bad!r} is outside the surrogate; accepted: "
+                    f"[{self.omega0:g}, {self.omega_max:g}] n"
+                )
             if self.outside == "clamp":
                 omega = np.clip(omega, self.omega0, self.omega_max)
         return omega
@@ -123,13 +132,22 @@ class Surrogate:
     def evaluate(self, var: str, angle, omega) -> np.ndarray:
         """Interpolate variable ``var`` at (angle, omega); angle in rad (period pi)."""
         if var not in self.tables:
-            raise ParameterError(f"variable {var!r} is not in a {self.kind!r} store; accepted: "
-                                 + ", ".join(self.tables))
+            raise ParameterError(
+                f"variable {var!r} is not in a {self.kind!r} store; accepted: "
+                + ", ".join(self.tables)
+            )
         omega = self._omega(omega)
         angle, omega = np.broadcast_arrays(np.asarray(angle, float), omega)
         out = np.empty(omega.size)
-        interp2_many(self.tables[var], self.omega0, self.d_omega_step, self.method_code,
-                     np.ascontiguousarray(omega.ravel()), np.ascontiguousarray(angle.ravel()), out)
+        interp2_many(
+            self.tables[var],
+            self.omega0,
+            self.d_omega_step,
+            self.method_code,
+            np.ascontiguousarray(omega.ravel()),
+            np.ascontiguousarray(angle.ravel()),
+            out,
+        )
         return out.reshape(omega.shape)
 
     def d_omega(self, angle, omega) -> np.ndarray:

@@ -203,8 +203,9 @@ def _solve_p(C, n_w, n_p, w0, dw, j, db, omega, P0):
         # converged when the step is at rounding, or when it is below NEWTON_QUAD_STEP, so
         # that the error it leaves, ~ |V_qPP / 2g| step^2, is at rounding; the first step
         # is never the last, and skipping its test saves a mispredicted branch
-        if it + 1 >= NEWTON_MIN_ITER and (abs(step) <= NEWTON_QUAD_STEP
-                                           or abs(step) <= NEWTON_RTOL * max(1.0, abs(P))):
+        if it + 1 >= NEWTON_MIN_ITER and (
+            abs(step) <= NEWTON_QUAD_STEP or abs(step) <= NEWTON_RTOL * max(1.0, abs(P))
+        ):
             return P, True
     return P, False
 
@@ -258,8 +259,12 @@ def symplectic_step(C, n_w, n_p, w0, dw, theta, omega):
         return np.nan, np.nan, False
     i, x = _row_index(n_w, w0, 1.0 / dw, P)
     _, da, _ = _weights(x)
-    vp = (da[0] * _row(C, i, j, b) + da[1] * _row(C, i + 1, j, b)
-          + da[2] * _row(C, i + 2, j, b) + da[3] * _row(C, i + 3, j, b)) / dw
+    vp = (
+        da[0] * _row(C, i, j, b)
+        + da[1] * _row(C, i + 1, j, b)
+        + da[2] * _row(C, i + 2, j, b)
+        + da[3] * _row(C, i + 3, j, b)
+    ) / dw
     # unreduced q keeps theta' on the exact map's branch (theta' ~ theta + 2 pi omega)
     return qf + vp + math.pi * P, P, True
 
@@ -345,10 +350,18 @@ def _basis(t: np.ndarray, order: int) -> np.ndarray:
     """Cubic B-spline weights (order 0) or their first derivatives (order 1), shape (m, 4)."""
     s = 1.0 - t
     if order == 0:
-        return np.stack([s**3 / 6, (3 * t**3 - 6 * t**2 + 4) / 6,
-                         (-3 * t**3 + 3 * t**2 + 3 * t + 1) / 6, t**3 / 6], -1)
-    return np.stack([-0.5 * s**2, 0.5 * (3 * t**2 - 4 * t), 0.5 * (-3 * t**2 + 2 * t + 1),
-                     0.5 * t**2], -1)
+        return np.stack(
+            [
+                s**3 / 6,
+                (3 * t**3 - 6 * t**2 + 4) / 6,
+                (-3 * t**3 + 3 * t**2 + 3 * t + 1) / 6,
+                t**3 / 6,
+            ],
+            -1,
+        )
+    return np.stack(
+        [-0.5 * s**2, 0.5 * (3 * t**2 - 4 * t), 0.5 * (-3 * t**2 + 2 * t + 1), 0.5 * t**2], -1
+    )
 
 
 def _locate_np(n_w, n_p, w0, dw, q, P):
@@ -395,8 +408,9 @@ def twist_minimum(store_ds: xr.Dataset) -> np.ndarray:
     return (np.diff(P, axis=0) / np.diff(w)[:, None]).min(axis=1)
 
 
-def default_band(store_ds: xr.Dataset, twist_min: float = DEFAULT_TWIST,
-                 margin: float = DEFAULT_MARGIN) -> tuple[float, float]:
+def default_band(
+    store_ds: xr.Dataset, twist_min: float = DEFAULT_TWIST, margin: float = DEFAULT_MARGIN
+) -> tuple[float, float]:
     """The band above the store's highest omega where the twist falls below ``twist_min``
     (plus ``margin`` n), to its top. The default threshold DEFAULT_TWIST is stricter than
     the existence condition: the fit's one-orbit error grows as the twist drops."""
@@ -405,9 +419,11 @@ def default_band(store_ds: xr.Dataset, twist_min: float = DEFAULT_TWIST,
     bad = np.nonzero(g < twist_min)[0]
     lo = float(w[0]) if bad.size == 0 else float(w[bad[-1] + 1]) + margin
     if lo >= float(w[-1]):
-        raise ParameterError("the store's map violates the twist condition up to its top "
-                             f"omega={w[-1]:g} n; accepted: a store with a band where "
-                             f"d omega'/d omega > {twist_min:g} at fixed theta*")
+        raise ParameterError(
+            "the store's map violates the twist condition up to its top "
+            f"omega={w[-1]:g} n; accepted: a store with a band where "
+            f"d omega'/d omega > {twist_min:g} at fixed theta*"
+        )
     return lo, float(w[-1])
 
 
@@ -497,9 +513,9 @@ def _block_cholesky_factor(Nb):
         M = solve_triangular(L, B, lower=True, check_finite=False, overwrite_b=True)
         G = M.T @ M
         for s in range(1, k + 1):
-            Nb[r, s] = M[:, (s - 1) * n_q:s * n_q]
+            Nb[r, s] = M[:, (s - 1) * n_q : s * n_q]
             for t in range(s, k + 1):
-                Nb[r + s, t - s] -= G[(s - 1) * n_q:s * n_q, (t - 1) * n_q:t * n_q]
+                Nb[r + s, t - s] -= G[(s - 1) * n_q : s * n_q, (t - 1) * n_q : t * n_q]
 
 
 def _block_cholesky_apply(U, rhs):
@@ -555,12 +571,13 @@ def _solve_window(i, tu, j, tv, D, F, r0, r1, n_q, dw, weight_omega, smoothing):
         # one step of iterative refinement against the unridged equations
         x = _block_cholesky_apply(U, rhs)
         return x + _block_cholesky_apply(U, rhs - _block_matvec(Nb, x))
-    raise ParameterError("the generating-function fit is singular even with a ridge of "
-                         f"{RIDGES[-1]:g}; accepted: a band with data in every knot interval")
+    raise ParameterError(
+        "the generating-function fit is singular even with a ridge of "
+        f"{RIDGES[-1]:g}; accepted: a band with data in every knot interval"
+    )
 
 
-def _solve_windows(i, tu, j, tv, D, F, n_rows, n_q, dw, weight_omega, smoothing,
-                   window_rows):
+def _solve_windows(i, tu, j, tv, D, F, n_rows, n_q, dw, weight_omega, smoothing, window_rows):
     """Coefficients from overlapping windows of coefficient rows, stitched.
 
     Each window solves for rows [r0, r1) from the data whose 4 x 4 stencil lies inside it;
@@ -583,18 +600,19 @@ def _solve_windows(i, tu, j, tv, D, F, n_rows, n_q, dw, weight_omega, smoothing,
             # align V's constant, then blend linearly across the middle half of the overlap
             # (a window's edge rows are poorly determined and get no weight)
             ov = slice(r0, filled)
-            c += np.mean(coef[ov] - c[:filled - r0])
+            c += np.mean(coef[ov] - c[: filled - r0])
             x = (np.arange(filled - r0) + 0.5) / (filled - r0)
             s = np.clip(2.0 * x - 0.5, 0.0, 1.0)[:, None]  # outer quarters: one window only
-            coef[ov] = (1 - s) * coef[ov] + s * c[:filled - r0]
-        coef[filled:r1] = c[filled - r0:]
+            coef[ov] = (1 - s) * coef[ov] + s * c[: filled - r0]
+        coef[filled:r1] = c[filled - r0 :]
         filled = r1
         r0 = r1 - overlap
     return coef - coef.mean()
 
 
-def zero_flux(store_ds: xr.Dataset, omega_min: float | None = None,
-              omega_max: float | None = None) -> xr.Dataset:
+def zero_flux(
+    store_ds: xr.Dataset, omega_min: float | None = None, omega_max: float | None = None
+) -> xr.Dataset:
     """The zero-flux check: the theta*-mean of d_omega at fixed omega' (and at fixed omega).
 
     An exact symplectic map of the cylinder carries no net flux, so for the kick
@@ -618,43 +636,72 @@ def zero_flux(store_ds: xr.Dataset, omega_min: float | None = None,
     D = ds.d_omega.values[rows][:, :-1]
     P = w[:, None] + D
     if (np.diff(P, axis=0) <= 0).any():
-        raise ParameterError(f"band [{omega_min:g}, {omega_max:g}] n violates the twist "
-                             "condition (omega' not increasing with omega at fixed theta*); "
-                             "accepted: a band where it increases (see default_band)")
+        raise ParameterError(
+            f"band [{omega_min:g}, {omega_max:g}] n violates the twist "
+            "condition (omega' not increasing with omega at fixed theta*); "
+            "accepted: a band where it increases (see default_band)"
+        )
     grid = w[(w >= P.min(axis=0).max()) & (w <= P.max(axis=0).min())]
     Dp = np.stack([CubicSpline(P[:, k], D[:, k])(grid) for k in range(D.shape[1])], -1)
     Dw = D[np.searchsorted(w, grid)] if grid.size else D[:0]
     attrs = {"units": "n"}
     return xr.Dataset(
-        {"flux_fixed_omega_prime": ("omega_prime", Dp.mean(-1), {
-            **attrs, "long_name": "theta*-mean of d_omega at fixed omega' (zero for an exact "
-                                  "symplectic map)"}),
-         "flux_fixed_omega": ("omega_prime", Dw.mean(-1), {
-             **attrs, "long_name": "theta*-mean of d_omega at fixed omega (same lattice)"}),
-         "amplitude": ("omega_prime", np.abs(Dp).max(-1), {
-             **attrs, "long_name": "max over theta* of |d_omega| at fixed omega'"})},
-        coords={"omega_prime": ("omega_prime", grid, {"units": "n",
-                                                      "long_name": "new aphelion spin"})},
-        attrs={"source_checksum": ds.attrs.get("checksum", "")})
+        {
+            "flux_fixed_omega_prime": (
+                "omega_prime",
+                Dp.mean(-1),
+                {
+                    **attrs,
+                    "long_name": "theta*-mean of d_omega at fixed omega' (zero for an exact "
+                    "symplectic map)",
+                },
+            ),
+            "flux_fixed_omega": (
+                "omega_prime",
+                Dw.mean(-1),
+                {**attrs, "long_name": "theta*-mean of d_omega at fixed omega (same lattice)"},
+            ),
+            "amplitude": (
+                "omega_prime",
+                np.abs(Dp).max(-1),
+                {**attrs, "long_name": "max over theta* of |d_omega| at fixed omega'"},
+            ),
+        },
+        coords={
+            "omega_prime": ("omega_prime", grid, {"units": "n", "long_name": "new aphelion spin"})
+        },
+        attrs={"source_checksum": ds.attrs.get("checksum", "")},
+    )
 
 
 def _check_store(store_ds) -> xr.Dataset:
     if not isinstance(store_ds, xr.Dataset):
-        raise ParameterError(f"store_ds={type(store_ds).__name__} is not a store; accepted: "
-                             "an xarray.Dataset of kind 'theta-star' (spinmodel.open_store)")
+        raise ParameterError(
+            f"store_ds={type(store_ds).__name__} is not a store; accepted: "
+            "an xarray.Dataset of kind 'theta-star' (spinmodel.open_store)"
+        )
     kind = store_ds.attrs.get("kind")
     if kind != "theta-star":
-        raise ParameterError(f"store kind={kind!r} cannot be fitted; accepted: 'theta-star' "
-                             "(a deterministic map with d_omega and d_phi)")
+        raise ParameterError(
+            f"store kind={kind!r} cannot be fitted; accepted: 'theta-star' "
+            "(a deterministic map with d_omega and d_phi)"
+        )
     return store_ds
 
 
-def fit_generating_function(store_ds: xr.Dataset, omega_min: float | None = None,
-                            omega_max: float | None = None, theta_points: int | None = None,
-                            *, upsample: int = 4, omega_step: float | None = None,
-                            weight_omega: float = math.pi,
-                            smoothing: float = 1e-12, twist_min: float = TWIST_MIN,
-                            window_rows: int = 480) -> xr.Dataset:
+def fit_generating_function(
+    store_ds: xr.Dataset,
+    omega_min: float | None = None,
+    omega_max: float | None = None,
+    theta_points: int | None = None,
+    *,
+    upsample: int = 4,
+    omega_step: float | None = None,
+    weight_omega: float = math.pi,
+    smoothing: float = 1e-12,
+    twist_min: float = TWIST_MIN,
+    window_rows: int = 480,
+) -> xr.Dataset:
     """Fit the generating function V(theta*, omega') of a theta-star store.
 
     Parameters
@@ -716,22 +763,24 @@ def fit_generating_function(store_ds: xr.Dataset, omega_min: float | None = None
         omega_min = lo_d if omega_min is None else omega_min
         omega_max = hi_d if omega_max is None else omega_max
     lo_s, hi_s = float(w_all[0]), float(w_all[-1])
-    omega_min = check_real("omega_min", omega_min, lo=lo_s, hi=hi_s, lo_open=False,
-                           hi_open=False)
-    omega_max = check_real("omega_max", omega_max, lo=lo_s, hi=hi_s, lo_open=False,
-                           hi_open=False)
+    omega_min = check_real("omega_min", omega_min, lo=lo_s, hi=hi_s, lo_open=False, hi_open=False)
+    omega_max = check_real("omega_max", omega_max, lo=lo_s, hi=hi_s, lo_open=False, hi_open=False)
     if omega_max <= omega_min:
         raise ParameterError(f"omega_max={omega_max!r} must exceed omega_min={omega_min!r}")
     n_store = spec.theta_points - 1
     upsample = check_count("upsample", upsample, minimum=1)
-    n_q = (upsample * n_store if theta_points is None
-           else check_count("theta_points", theta_points, minimum=4))
-    step = spec.omega_step if omega_step is None else check_real("omega_step", omega_step,
-                                                                 lo=0.0)
+    n_q = (
+        upsample * n_store
+        if theta_points is None
+        else check_count("theta_points", theta_points, minimum=4)
+    )
+    step = spec.omega_step if omega_step is None else check_real("omega_step", omega_step, lo=0.0)
     k_step = step / spec.omega_step
     if abs(k_step - round(k_step)) > 1e-9:
-        raise ParameterError(f"omega_step={omega_step!r} is not a multiple of the store's step "
-                             f"{spec.omega_step!r}; accepted: a multiple of it")
+        raise ParameterError(
+            f"omega_step={omega_step!r} is not a multiple of the store's step "
+            f"{spec.omega_step!r}; accepted: a multiple of it"
+        )
     weight_omega = check_real("weight_omega", weight_omega, lo=0.0)
     smoothing = check_real("smoothing", smoothing, lo=0.0)
     twist_min = check_real("twist_min", twist_min, lo=0.0)
@@ -739,8 +788,10 @@ def fit_generating_function(store_ds: xr.Dataset, omega_min: float | None = None
 
     rows = (w_all >= omega_min - 1e-9) & (w_all <= omega_max + 1e-9)
     if rows.sum() < 8:
-        raise ParameterError(f"band [{omega_min:g}, {omega_max:g}] n holds {rows.sum()} store "
-                             "rows; accepted: at least 8")
+        raise ParameterError(
+            f"band [{omega_min:g}, {omega_max:g}] n holds {rows.sum()} store "
+            "rows; accepted: at least 8"
+        )
     w = w_all[rows]
     q_nodes = np.arange(n_q) * math.pi / n_q
     D = trig_resample(ds.d_omega.values[rows][:, :-1], n_q)
@@ -754,7 +805,8 @@ def fit_generating_function(store_ds: xr.Dataset, omega_min: float | None = None
             f"d omega'/d omega at fixed theta* falls to {g.min():.3g} for omega in "
             f"[{badw.min():g}, {badw.max():g}] n, so no type-2 generating function exists "
             f"there; accepted: a band where it stays > {twist_min:g} (default band: "
-            f"omega_min={default_band(ds)[0]:g})")
+            f"omega_min={default_band(ds)[0]:g})"
+        )
 
     # knots on the store's lattice, inside the omega' range covered at every theta*
     P_lo = P.min(axis=0).max()
@@ -762,8 +814,10 @@ def fit_generating_function(store_ds: xr.Dataset, omega_min: float | None = None
     w0 = lo_s + math.ceil((P_lo - lo_s) / step - 1e-9) * step
     n_w = int(math.floor((P_hi - w0) / step + 1e-9)) + 1
     if n_w < 4:
-        raise ParameterError(f"band [{omega_min:g}, {omega_max:g}] n is too narrow for "
-                             "omega_step; accepted: a band of at least 4 knots of omega'")
+        raise ParameterError(
+            f"band [{omega_min:g}, {omega_max:g}] n is too narrow for "
+            "omega_step; accepted: a band of at least 4 knots of omega'"
+        )
     w_last = w0 + (n_w - 1) * step
     use = (P >= w0) & (P <= w_last)
     Pu = P[use]
@@ -779,8 +833,9 @@ def fit_generating_function(store_ds: xr.Dataset, omega_min: float | None = None
     a, da = _basis(tu, 0), _basis(tu, 1) / step
     b, db = _basis(tv, 0), _basis(tv, 1) / hq
     ridx = (i[:, None] + np.arange(4))[:, :, None]
-    coef = _solve_windows(i, tu, j, tv, Du, Fu, n_rows, n_q, step, weight_omega, smoothing,
-                          window_rows)
+    coef = _solve_windows(
+        i, tu, j, tv, Du, Fu, n_rows, n_q, step, weight_omega, smoothing, window_rows
+    )
 
     # residuals at the data
     C = pad_coefficients(coef)
@@ -789,21 +844,48 @@ def fit_generating_function(store_ds: xr.Dataset, omega_min: float | None = None
     vp = np.einsum("ma,mb,mab->m", da, b, Cg)
     r_w = -vq - Du
     r_p = vp - Fu
-    fit = FitResult(float(np.sqrt(np.mean(r_w**2))), float(np.abs(r_w).max()),
-                    float(np.sqrt(np.mean(r_p**2))), float(np.abs(r_p).max()), int(m),
-                    int(n_unk), time.perf_counter() - t_start)
+    fit = FitResult(
+        float(np.sqrt(np.mean(r_w**2))),
+        float(np.abs(r_w).max()),
+        float(np.sqrt(np.mean(r_p**2))),
+        float(np.abs(r_p).max()),
+        int(m),
+        int(n_unk),
+        time.perf_counter() - t_start,
+    )
     return make_symplectic_dataset(
-        coef, w0=w0, dw=step, n_w=n_w, e=spec.e, sigma=spec.sigma, body=spec.body,
-        source_checksum=ds.attrs.get("checksum", ""), source_spec=spec.to_json(),
-        band=(float(w[0]), float(w[-1])), fit=fit, weight_omega=weight_omega,
-        smoothing=smoothing)
+        coef,
+        w0=w0,
+        dw=step,
+        n_w=n_w,
+        e=spec.e,
+        sigma=spec.sigma,
+        body=spec.body,
+        source_checksum=ds.attrs.get("checksum", ""),
+        source_spec=spec.to_json(),
+        band=(float(w[0]), float(w[-1])),
+        fit=fit,
+        weight_omega=weight_omega,
+        smoothing=smoothing,
+    )
 
 
-def make_symplectic_dataset(coef: np.ndarray, *, w0: float, dw: float, n_w: int, e: float,
-                            sigma: float, body: str = "", source_checksum: str = "",
-                            source_spec: str = "", band: tuple[float, float] | None = None,
-                            fit: FitResult | None = None, weight_omega: float = math.pi,
-                            smoothing: float = 0.0) -> xr.Dataset:
+def make_symplectic_dataset(
+    coef: np.ndarray,
+    *,
+    w0: float,
+    dw: float,
+    n_w: int,
+    e: float,
+    sigma: float,
+    body: str = "",
+    source_checksum: str = "",
+    source_spec: str = "",
+    band: tuple[float, float] | None = None,
+    fit: FitResult | None = None,
+    weight_omega: float = math.pi,
+    smoothing: float = 0.0,
+) -> xr.Dataset:
     """The self-describing dataset of a fitted generating function (kind "symplectic").
 
     Parameters
@@ -819,29 +901,56 @@ def make_symplectic_dataset(coef: np.ndarray, *, w0: float, dw: float, n_w: int,
     if coef.shape[0] != n_w + 3:
         raise ParameterError(f"coef has {coef.shape[0]} rows; accepted: n_w + 3 = {n_w + 3}")
     ds = xr.Dataset(
-        {"V_coef": (("omega_prime", "theta_star"), coef, {
-            "units": "rad n",
-            "long_name": "cubic B-spline coefficients of the generating function V(theta*, "
-                         "omega') (F2 = theta* omega' + V); d_omega = -dV/dtheta*, "
-                         "d_phi = dV/domega'"})},
+        {
+            "V_coef": (
+                ("omega_prime", "theta_star"),
+                coef,
+                {
+                    "units": "rad n",
+                    "long_name": "cubic B-spline coefficients of the generating function V(theta*, "
+                    "omega') (F2 = theta* omega' + V); d_omega = -dV/dtheta*, "
+                    "d_phi = dV/domega'",
+                },
+            )
+        },
         coords={
-            "omega_prime": ("omega_prime", w0 + dw * (np.arange(n_w + 3) - 1.0), {
-                "units": "n", "long_name": "B-spline knot in the new aphelion spin omega'"}),
-            "theta_star": ("theta_star", (np.arange(n_p) + KNOT_OFFSET) * math.pi / n_p, {
-                "units": "rad", "long_name": "periodic B-spline knot in theta* = theta_ap + "
-                                             "pi omega (period pi)"}),
+            "omega_prime": (
+                "omega_prime",
+                w0 + dw * (np.arange(n_w + 3) - 1.0),
+                {"units": "n", "long_name": "B-spline knot in the new aphelion spin omega'"},
+            ),
+            "theta_star": (
+                "theta_star",
+                (np.arange(n_p) + KNOT_OFFSET) * math.pi / n_p,
+                {
+                    "units": "rad",
+                    "long_name": "periodic B-spline knot in theta* = theta_ap + "
+                    "pi omega (period pi)",
+                },
+            ),
         },
     )
     fit_attrs = {} if fit is None else {f"fit_{k}": v for k, v in asdict(fit).items()}
     attrs = provenance(
-        kind=KIND, body=body or None, e=float(e), sigma=float(sigma),
-        source_checksum=source_checksum or None, source_grid_spec=source_spec or None,
-        omega_prime_min=float(w0), omega_prime_step=float(dw), omega_prime_points=int(n_w),
-        omega_prime_max=float(w0 + (n_w - 1) * dw), theta_points=int(n_p),
+        kind=KIND,
+        body=body or None,
+        e=float(e),
+        sigma=float(sigma),
+        source_checksum=source_checksum or None,
+        source_grid_spec=source_spec or None,
+        omega_prime_min=float(w0),
+        omega_prime_step=float(dw),
+        omega_prime_points=int(n_w),
+        omega_prime_max=float(w0 + (n_w - 1) * dw),
+        theta_points=int(n_p),
         band_omega_min=None if band is None else band[0],
         band_omega_max=None if band is None else band[1],
-        weight_omega=float(weight_omega), smoothing=float(smoothing),
-        theta_knot_offset=KNOT_OFFSET, layout_version=LAYOUT_VERSION, **fit_attrs)
+        weight_omega=float(weight_omega),
+        smoothing=float(smoothing),
+        theta_knot_offset=KNOT_OFFSET,
+        layout_version=LAYOUT_VERSION,
+        **fit_attrs,
+    )
     attrs["checksum"] = content_checksum(ds)
     ds.attrs = attrs
     return ds
@@ -861,14 +970,18 @@ def open_symplectic(path, *, e: float | None = None, sigma: float | None = None)
     ds = open_checked(path, required=("V_coef",))
     where = repr(str(path))
     if ds.attrs.get("kind") != KIND:
-        raise StoreError(f"{where} is a {ds.attrs.get('kind')!r} file; accepted: a "
-                         f"{KIND!r} surrogate (fit_generating_function)")
+        raise StoreError(
+            f"{where} is a {ds.attrs.get('kind')!r} file; accepted: a "
+            f"{KIND!r} surrogate (fit_generating_function)"
+        )
     if ds.attrs.get("checksum") != content_checksum(ds):
         raise StoreError(f"{where}: content checksum does not match (file altered or corrupted)")
     for name, want in (("e", e), ("sigma", sigma)):
         if want is not None and not math.isclose(float(ds.attrs[name]), want, rel_tol=1e-12):
-            raise StoreError(f"{where} was built for {name}={ds.attrs[name]!r}, not the "
-                             f"requested {name}={want!r}")
+            raise StoreError(
+                f"{where} was built for {name}={ds.attrs[name]!r}, not the "
+                f"requested {name}={want!r}"
+            )
     return ds
 
 
@@ -886,8 +999,10 @@ class SymplecticSurrogate:
         if not isinstance(ds, xr.Dataset):
             ds = open_symplectic(Path(ds))
         if ds.attrs.get("kind") != KIND or "V_coef" not in ds:
-            raise ParameterError(f"dataset kind={ds.attrs.get('kind')!r} is not a symplectic "
-                                 "surrogate; accepted: the output of fit_generating_function")
+            raise ParameterError(
+                f"dataset kind={ds.attrs.get('kind')!r} is not a symplectic "
+                "surrogate; accepted: the output of fit_generating_function"
+            )
         self.ds = ds
         a = ds.attrs
         self.n_w = int(a["omega_prime_points"])
@@ -924,8 +1039,9 @@ class SymplecticSurrogate:
     def _inputs(self, theta, omega):
         theta, omega = np.broadcast_arrays(np.asarray(theta, float), np.asarray(omega, float))
         if not (np.all(np.isfinite(theta)) and np.all(np.isfinite(omega))):
-            raise ParameterError("theta and omega must be finite; accepted: finite numbers "
-                                 "(rad, units of n)")
+            raise ParameterError(
+                "theta and omega must be finite; accepted: finite numbers (rad, units of n)"
+            )
         return theta, omega
 
     def step(self, theta, omega, *, raise_outside: bool = True):
@@ -949,9 +1065,11 @@ class SymplecticSurrogate:
         _step_many(*self.kernel_args(), th, w, t1, w1, ok)
         if raise_outside and not ok.all():
             k = int(np.nonzero(~ok)[0][0])
-            raise ParameterError(f"step from theta={float(th[k])!r}, omega={float(w[k])!r} "
-                                 "leaves the symplectic surrogate; accepted: omega' in "
-                                 f"[{self.omega_min:g}, {self.omega_max:g}] n")
+            raise ParameterError(
+                f"step from theta={float(th[k])!r}, omega={float(w[k])!r} "
+                "leaves the symplectic surrogate; accepted: omega' in "
+                f"[{self.omega_min:g}, {self.omega_max:g}] n"
+            )
         return t1.reshape(shape), w1.reshape(shape), ok.reshape(shape)
 
     def jacobian(self, theta, omega):
@@ -978,10 +1096,15 @@ class SymplecticSurrogate:
 
     def derivatives(self, theta_star, omega_prime) -> np.ndarray:
         """(V, V_q, V_P, V_qq, V_qP, V_PP) at (theta*, omega'), shape (..., 6)."""
-        q, P = np.broadcast_arrays(np.asarray(theta_star, float) % math.pi,
-                                   np.asarray(omega_prime, float))
-        out = np.array([symplectic_derivatives(*self.kernel_args(), float(a), float(b))
-                        for a, b in zip(q.ravel(), P.ravel(), strict=True)])
+        q, P = np.broadcast_arrays(
+            np.asarray(theta_star, float) % math.pi, np.asarray(omega_prime, float)
+        )
+        out = np.array(
+            [
+                symplectic_derivatives(*self.kernel_args(), float(a), float(b))
+                for a, b in zip(q.ravel(), P.ravel(), strict=True)
+            ]
+        )
         return out.reshape(q.shape + (6,))
 
     def iterate(self, theta0: float, omega0: float, n_orbits: int):
@@ -990,9 +1113,15 @@ class SymplecticSurrogate:
         n = check_count("n_orbits", n_orbits, minimum=1)
         th = np.empty(n + 1)
         w = np.empty(n + 1)
-        done = _iterate(*self.kernel_args(), check_real("theta0", theta0),
-                        check_real("omega0", omega0), n, th, w)
-        return th[:done + 1], w[:done + 1]
+        done = _iterate(
+            *self.kernel_args(),
+            check_real("theta0", theta0),
+            check_real("omega0", omega0),
+            n,
+            th,
+            w,
+        )
+        return th[: done + 1], w[: done + 1]
 
 
 # ----------------------------------------------------------------------------- accuracy
@@ -1003,13 +1132,25 @@ def _wrap_pi(x):
 
 def _stats(x) -> dict:
     x = np.abs(np.asarray(x, float))
-    return {"max": float(x.max()), "p99": float(np.percentile(x, 99)),
-            "median": float(np.median(x))}
+    return {
+        "max": float(x.max()),
+        "p99": float(np.percentile(x, 99)),
+        "median": float(np.median(x)),
+    }
 
 
-def accuracy_report(sym: SymplecticSurrogate, store_ds: xr.Dataset, *, omega_min=None,
-                    omega_max=None, points: int = 2000, seed: int = 0, tol: float = 1e-10,
-                    timing_points: int = 20000, timing_reps: int = 20) -> dict:
+def accuracy_report(
+    sym: SymplecticSurrogate,
+    store_ds: xr.Dataset,
+    *,
+    omega_min=None,
+    omega_max=None,
+    points: int = 2000,
+    seed: int = 0,
+    tol: float = 1e-10,
+    timing_points: int = 20000,
+    timing_reps: int = 20,
+) -> dict:
     """One-step errors against the exact map, beside the bicubic theta-star surrogate.
 
     Parameters
@@ -1039,8 +1180,10 @@ def accuracy_report(sym: SymplecticSurrogate, store_ds: xr.Dataset, *, omega_min
     lo = sym.omega_min + 2.0 if omega_min is None else check_real("omega_min", omega_min)
     hi = sym.omega_max - 2.0 if omega_max is None else check_real("omega_max", omega_max)
     if not sym.omega_min <= lo < hi <= sym.omega_max:
-        raise ParameterError(f"band [{lo:g}, {hi:g}] n; accepted: within the surrogate's "
-                             f"[{sym.omega_min:g}, {sym.omega_max:g}] n")
+        raise ParameterError(
+            f"band [{lo:g}, {hi:g}] n; accepted: within the surrogate's "
+            f"[{sym.omega_min:g}, {sym.omega_max:g}] n"
+        )
     rng = np.random.default_rng(seed)
     th = rng.uniform(0, 2 * math.pi, points)
     w = rng.uniform(lo, hi, points)
@@ -1051,12 +1194,20 @@ def accuracy_report(sym: SymplecticSurrogate, store_ds: xr.Dataset, *, omega_min
     dm1_s = sym.det_minus_1(th, w)
     dm1_b = surrogate_det_minus_1(sur, th, w)
     rep = {
-        "band": (lo, hi), "points": points, "seed": seed, "failed_steps": int((~ok).sum()),
-        "symplectic": {"omega": _stats((w_s - w_ex)[ok]),
-                       "theta_mod_pi": _stats(_wrap_pi(t_s - t_ex)[ok]),
-                       "det_minus_1": _stats(dm1_s[ok])},
-        "bicubic": {"omega": _stats(w_b - w_ex), "theta_mod_pi": _stats(_wrap_pi(t_b - t_ex)),
-                    "det_minus_1": _stats(dm1_b)},
+        "band": (lo, hi),
+        "points": points,
+        "seed": seed,
+        "failed_steps": int((~ok).sum()),
+        "symplectic": {
+            "omega": _stats((w_s - w_ex)[ok]),
+            "theta_mod_pi": _stats(_wrap_pi(t_s - t_ex)[ok]),
+            "det_minus_1": _stats(dm1_s[ok]),
+        },
+        "bicubic": {
+            "omega": _stats(w_b - w_ex),
+            "theta_mod_pi": _stats(_wrap_pi(t_b - t_ex)),
+            "det_minus_1": _stats(dm1_b),
+        },
     }
     # cost: the same random states, many passes, both compiled steps
     tp = rng.uniform(0, 2 * math.pi, timing_points)
@@ -1073,26 +1224,37 @@ def accuracy_report(sym: SymplecticSurrogate, store_ds: xr.Dataset, *, omega_min
     t0 = time.perf_counter()
     _time_theta_star(*args_b, tp, wp, timing_reps)
     t_ts = (time.perf_counter() - t0) / (timing_points * timing_reps)
-    rep["cost"] = {"symplectic_s_per_orbit": t_sym, "theta_star_s_per_orbit": t_ts,
-                   "ratio": t_sym / t_ts}
+    rep["cost"] = {
+        "symplectic_s_per_orbit": t_sym,
+        "theta_star_s_per_orbit": t_ts,
+        "ratio": t_sym / t_ts,
+    }
     return rep
 
 
 def format_report(rep: dict) -> str:
     """The accuracy report as a short plain-text table."""
-    lines = [f"band {rep['band'][0]:g}..{rep['band'][1]:g} n, {rep['points']} random starts "
-             f"(seed {rep['seed']}), failed symplectic steps: {rep['failed_steps']}",
-             f"{'':12s}{'quantity':>16s}{'max':>11s}{'p99':>11s}{'median':>11s}"]
+    lines = [
+        f"band {rep['band'][0]:g}..{rep['band'][1]:g} n, {rep['points']} random starts "
+        f"(seed {rep['seed']}), failed symplectic steps: {rep['failed_steps']}",
+        f"{'':12s}{'quantity':>16s}{'max':>11s}{'p99':>11s}{'median':>11s}",
+    ]
     for name in ("symplectic", "bicubic"):
-        for q, label in (("omega", "|omega' err| n"), ("theta_mod_pi", "|theta' err| rad"),
-                         ("det_minus_1", "|det J - 1|")):
+        for q, label in (
+            ("omega", "|omega' err| n"),
+            ("theta_mod_pi", "|theta' err| rad"),
+            ("det_minus_1", "|det J - 1|"),
+        ):
             s = rep[name][q]
-            lines.append(f"{name:12s}{label:>16s}{s['max']:11.3e}{s['p99']:11.3e}"
-                         f"{s['median']:11.3e}")
+            lines.append(
+                f"{name:12s}{label:>16s}{s['max']:11.3e}{s['p99']:11.3e}{s['median']:11.3e}"
+            )
     c = rep["cost"]
-    lines.append(f"cost per orbit: symplectic {c['symplectic_s_per_orbit'] * 1e9:.1f} ns, "
-                 f"theta-star bicubic {c['theta_star_s_per_orbit'] * 1e9:.1f} ns "
-                 f"(ratio {c['ratio']:.2f})")
+    lines.append(
+        f"cost per orbit: symplectic {c['symplectic_s_per_orbit'] * 1e9:.1f} ns, "
+        f"theta-star bicubic {c['theta_star_s_per_orbit'] * 1e9:.1f} ns "
+        f"(ratio {c['ratio']:.2f})"
+    )
     return "\n".join(lines)
 
 

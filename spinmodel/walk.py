@@ -43,8 +43,14 @@ MAX_RECORDS = 5e8
 MAX_CHAINS = 1e5
 #: Layout of the checkpoint pieces: keyed by their first chain, each holding its chains.
 PARTS_LAYOUT = 2
-STOP_REASONS = ("completed", "captured", "fission", "left surrogate below",
-                "left surrogate above", "integration failure")
+STOP_REASONS = (
+    "completed",
+    "captured",
+    "fission",
+    "left surrogate below",
+    "left surrogate above",
+    "integration failure",
+)
 (COMPLETED, CAPTURED, FISSION, LEFT_BELOW, LEFT_ABOVE, FAILED) = range(6)
 RUNNING = -1
 
@@ -215,8 +221,29 @@ def _obs_finish(code, orbit, theta, wmin, wmax, track, count, reset, above, fs, 
 
 # ----------------------------------------------------------------------------- surrogate kernels
 @nb.njit(cache=True)
-def _walk_kernel(kind, P1, P2, n_w, n_p, w0, dw, method, chains, seed, n_orbits, start_lo,
-                 start_hi, given, pf, pi_, out_f, out_i, rec, hist, starts):
+def _walk_kernel(
+    kind,
+    P1,
+    P2,
+    n_w,
+    n_p,
+    w0,
+    dw,
+    method,
+    chains,
+    seed,
+    n_orbits,
+    start_lo,
+    start_hi,
+    given,
+    pf,
+    pi_,
+    out_f,
+    out_i,
+    rec,
+    hist,
+    starts,
+):
     s = np.empty(4, np.uint64)
     n_stuck = pi_[0]
     rec_every = pi_[1]
@@ -278,13 +305,13 @@ def _walk_kernel(kind, P1, P2, n_w, n_p, w0, dw, method, chains, seed, n_orbits,
                 r[slot] = omega
                 countdown = rec_every
             wmin, wmax, track, count, reset, above, code = _obs(
-                omega, orbit, wmin, wmax, track, count, reset, above, h, pt, n_stuck)
+                omega, orbit, wmin, wmax, track, count, reset, above, h, pt, n_stuck
+            )
             if code != RUNNING:
                 break
         if code == RUNNING:
             code = COMPLETED
-        _obs_finish(code, orbit, theta, wmin, wmax, track, count, reset, above,
-                    out_f[c], out_i[c])
+        _obs_finish(code, orbit, theta, wmin, wmax, track, count, reset, above, out_f[c], out_i[c])
         starts[c, 2] = omega
 
 
@@ -304,12 +331,24 @@ def _observe_seq(omegas, thetas, first_orbit, fs, is_, rec, hist, pf, pi_):
         if orbit % pi_[1] == 0:
             rec[orbit // pi_[1]] = omegas[k]
         wmin, wmax, track, count, reset, above, code = _obs(
-            omegas[k], orbit, wmin, wmax, track, count, reset, above, hist, pf, pi_[0])
+            omegas[k], orbit, wmin, wmax, track, count, reset, above, hist, pf, pi_[0]
+        )
         used = k + 1
         if code != RUNNING:
             break
-    _obs_finish(code, orbit, thetas[used - 1] if used else fs[_F_LAST_THETA], wmin, wmax,
-                track, count, reset, above, fs, is_)
+    _obs_finish(
+        code,
+        orbit,
+        thetas[used - 1] if used else fs[_F_LAST_THETA],
+        wmin,
+        wmax,
+        track,
+        count,
+        reset,
+        above,
+        fs,
+        is_,
+    )
     return code, used
 
 
@@ -368,8 +407,10 @@ class WalkSpec:
 
     def __post_init__(self) -> None:
         if self.method not in METHODS:
-            raise ParameterError(f"method={self.method!r} is unknown; accepted: "
-                                 + ", ".join(repr(m) for m in METHODS))
+            raise ParameterError(
+                f"method={self.method!r} is unknown; accepted: "
+                + ", ".join(repr(m) for m in METHODS)
+            )
         check_count("chains", self.chains, minimum=1)
         check_count("orbits", self.orbits, minimum=1)
         check_count("record_every", self.record_every, minimum=1)
@@ -380,19 +421,26 @@ class WalkSpec:
         if not (self.fission_omega == math.inf or math.isfinite(self.fission_omega)):
             check_real("fission_omega", self.fission_omega)
         check_real("tol", self.tol, lo=0.0)
-        check_size("stored records (chains x records per chain)",
-                   self.chains * (self.orbits // self.record_every + 1), MAX_RECORDS,
-                   "fewer --chains or a larger --record-every")
+        check_size(
+            "stored records (chains x records per chain)",
+            self.chains * (self.orbits // self.record_every + 1),
+            MAX_RECORDS,
+            "fewer --chains or a larger --record-every",
+        )
         check_size("chains", self.chains, MAX_CHAINS, "fewer --chains")
         if self.omega0_max < self.omega0_min:
-            raise ParameterError(f"omega0_max={self.omega0_max!r} is below "
-                                 f"omega0_min={self.omega0_min!r}")
+            raise ParameterError(
+                f"omega0_max={self.omega0_max!r} is below omega0_min={self.omega0_min!r}"
+            )
         if self.starts and len(self.starts) != self.chains:
-            raise ParameterError(f"starts has {len(self.starts)} states for "
-                                 f"chains={self.chains}; accepted: one (theta, omega) per chain")
+            raise ParameterError(
+                f"starts has {len(self.starts)} states for "
+                f"chains={self.chains}; accepted: one (theta, omega) per chain"
+            )
         if self.interpolation not in ("bicubic", "linear"):
-            raise ParameterError(f"interpolation={self.interpolation!r} is unknown; accepted: "
-                                 "'bicubic', 'linear'")
+            raise ParameterError(
+                f"interpolation={self.interpolation!r} is unknown; accepted: 'bicubic', 'linear'"
+            )
 
     @property
     def n_records(self) -> int:
@@ -404,8 +452,9 @@ class WalkSpec:
 
     def params(self):
         d = self.detector
-        pf = np.array([d.width, d.delta, self.fission_omega, self.threshold, self.hist_min,
-                       self.hist_bin])
+        pf = np.array(
+            [d.width, d.delta, self.fission_omega, self.threshold, self.hist_min, self.hist_bin]
+        )
         pi_ = np.array([d.n_stuck, self.record_every], dtype=np.int64)
         return pf, pi_
 
@@ -425,9 +474,11 @@ class WalkSpec:
 
 def _alloc(spec: WalkSpec, n: int):
     return {
-        "f": np.zeros((n, NF)), "i": np.zeros((n, NI), np.int64),
+        "f": np.zeros((n, NF)),
+        "i": np.zeros((n, NI), np.int64),
         "rec": np.full((n, spec.n_records), np.nan),
-        "hist": np.zeros((n, spec.n_bins), np.int64), "starts": np.zeros((n, 3)),
+        "hist": np.zeros((n, spec.n_bins), np.int64),
+        "starts": np.zeros((n, 3)),
     }
 
 
@@ -441,10 +492,29 @@ def walk_chunk(spec: WalkSpec, tables: tuple | None, chains: np.ndarray) -> dict
     else:
         kind = {"fast": 0, "theta-star": 1, "symplectic": 2}[spec.method]
         P1, P2, n_w, n_p, w0, dw, method = tables
-        _walk_kernel(kind, P1, P2, n_w, n_p, w0, dw, method, chains, np.uint64(spec.seed),
-                     spec.orbits, spec.omega0_min, spec.omega0_max, spec.given_starts(chains),
-                     pf, pi_, out["f"], out["i"],
-                     out["rec"], out["hist"], out["starts"])
+        _walk_kernel(
+            kind,
+            P1,
+            P2,
+            n_w,
+            n_p,
+            w0,
+            dw,
+            method,
+            chains,
+            np.uint64(spec.seed),
+            spec.orbits,
+            spec.omega0_min,
+            spec.omega0_max,
+            spec.given_starts(chains),
+            pf,
+            pi_,
+            out["f"],
+            out["i"],
+            out["rec"],
+            out["hist"],
+            out["starts"],
+        )
     out["chains"] = chains
     return out
 
@@ -485,22 +555,33 @@ def surrogate_tables(surrogate, method: str):
     (or the coefficients of a `SymplecticSurrogate`)."""
     if method == "symplectic":
         if not hasattr(surrogate, "kernel_args"):
-            raise StoreError("method 'symplectic' needs a symplectic surrogate "
-                             "(`spinmodel grid --kind symplectic`)")
+            raise StoreError(
+                "method 'symplectic' needs a symplectic surrogate "
+                "(`spinmodel grid --kind symplectic`)"
+            )
         C, n_w, n_p, w0, dw = surrogate.kernel_args()
         return (C, C, n_w, n_p, w0, dw, 0)
     if hasattr(surrogate, "kernel_args"):
-        raise StoreError(f"method {method!r} needs a store of kind "
-                         f"{'random-theta' if method == 'fast' else 'theta-star'}, not a "
-                         "symplectic surrogate")
+        raise StoreError(
+            f"method {method!r} needs a store of kind "
+            f"{'random-theta' if method == 'fast' else 'theta-star'}, not a "
+            "symplectic surrogate"
+        )
     need = "random-theta" if method == "fast" else "theta-star"
     if surrogate.kind != need:
         raise StoreError(f"method {method!r} needs a {need!r} surrogate, not {surrogate.kind!r}")
     t1 = surrogate.tables["d_omega"]
     t2 = surrogate.tables.get("d_phi", t1)
     n_w, n_p = t1.shape
-    return (pad_table(t1), pad_table(t2), n_w, n_p, surrogate.omega0, surrogate.d_omega_step,
-            surrogate.method_code)
+    return (
+        pad_table(t1),
+        pad_table(t2),
+        n_w,
+        n_p,
+        surrogate.omega0,
+        surrogate.d_omega_step,
+        surrogate.method_code,
+    )
 
 
 def check_start_range(spec: WalkSpec, surrogate) -> None:
@@ -511,20 +592,29 @@ def check_start_range(spec: WalkSpec, surrogate) -> None:
     hi = surrogate.omega_max
     for _theta, omega in spec.starts:
         if not lo <= omega <= hi:
-            raise ParameterError(f"start omega={omega!r} is outside the surrogate; accepted: "
-                                 f"within [{lo:g}, {hi:g}] n")
+            raise ParameterError(
+                f"start omega={omega!r} is outside the surrogate; accepted: "
+                f"within [{lo:g}, {hi:g}] n"
+            )
     if not spec.starts and (spec.omega0_min < lo or spec.omega0_max > hi):
         raise ParameterError(
             f"start range [{spec.omega0_min:g}, {spec.omega0_max:g}] n is outside the "
-            f"surrogate; accepted: within [{lo:g}, {hi:g}] n")
+            f"surrogate; accepted: within [{lo:g}, {hi:g}] n"
+        )
 
 
-def run_ensemble(spec: WalkSpec, surrogate=None, executor=None, *, output=None,
-                 chunk_chains: int | None = None,
-                 progress: Callable[[int], None] | None = None,
-                 on_start: Callable[[int, int], None] | None = None,
-                 notice: Callable[[str], None] | None = None,
-                 overwrite: bool = False) -> xr.Dataset:
+def run_ensemble(
+    spec: WalkSpec,
+    surrogate=None,
+    executor=None,
+    *,
+    output=None,
+    chunk_chains: int | None = None,
+    progress: Callable[[int], None] | None = None,
+    on_start: Callable[[int, int], None] | None = None,
+    notice: Callable[[str], None] | None = None,
+    overwrite: bool = False,
+) -> xr.Dataset:
     """Run an ensemble of chains; checkpointed when ``output`` is given.
 
     Parameters
@@ -562,8 +652,10 @@ def run_ensemble(spec: WalkSpec, surrogate=None, executor=None, *, output=None,
             raise ParameterError(f"method {spec.method!r} needs a surrogate store")
         for name in ("e", "sigma"):
             if not math.isclose(getattr(surrogate, name), getattr(spec, name), rel_tol=1e-12):
-                raise StoreError(f"surrogate was built for {name}={getattr(surrogate, name)!r}, "
-                                 f"not the requested {name}={getattr(spec, name)!r}")
+                raise StoreError(
+                    f"surrogate was built for {name}={getattr(surrogate, name)!r}, "
+                    f"not the requested {name}={getattr(spec, name)!r}"
+                )
         check_start_range(spec, surrogate)
         tables = surrogate_tables(surrogate, spec.method)
     per = chunk_chains or max(1, math.ceil(spec.chains / (4 * max(1, executor.workers))))
@@ -587,9 +679,15 @@ def run_ensemble(spec: WalkSpec, surrogate=None, executor=None, *, output=None,
         on_start(spec.chains, int(done.sum()))
     chunks = []
     for lo in range(0, todo.size, per):
-        ch = todo[lo:lo + per]
-        chunks.append(Chunk(key=int(ch[0]), func=walk_chunk, args=(spec, tables, ch),
-                            label=f"chains {ch[0]}..{ch[-1]}"))
+        ch = todo[lo : lo + per]
+        chunks.append(
+            Chunk(
+                key=int(ch[0]),
+                func=walk_chunk,
+                args=(spec, tables, ch),
+                label=f"chains {ch[0]}..{ch[-1]}",
+            )
+        )
 
     def on_result(k, res):
         if store is not None:
@@ -604,8 +702,12 @@ def run_ensemble(spec: WalkSpec, surrogate=None, executor=None, *, output=None,
         if store is not None:
             store.discard_if_empty()
     keys = sorted(results)
-    ds = _assemble(spec, [results[k] for k in keys], surrogate,
-                   meta=store.meta() if store is not None else None)
+    ds = _assemble(
+        spec,
+        [results[k] for k in keys],
+        surrogate,
+        meta=store.meta() if store is not None else None,
+    )
     if output is not None:
         from .io import write_netcdf_atomic
 
@@ -616,8 +718,13 @@ def run_ensemble(spec: WalkSpec, surrogate=None, executor=None, *, output=None,
 
 def _valid_piece(spec: WalkSpec, key: int, a: dict) -> bool:
     """A walk piece holds its chains (first = key) with arrays of the spec's shapes."""
-    need = {"f": (NF,), "i": (NI,), "rec": (spec.n_records,), "hist": (spec.n_bins,),
-            "starts": (3,)}
+    need = {
+        "f": (NF,),
+        "i": (NI,),
+        "rec": (spec.n_records,),
+        "hist": (spec.n_bins,),
+        "starts": (3,),
+    }
     ch = a.get("chains")
     if ch is None or ch.ndim != 1 or ch.size == 0 or int(ch[0]) != key:
         return False
@@ -652,13 +759,30 @@ def _assemble(spec: WalkSpec, parts: list[dict], surrogate, meta=None) -> xr.Dat
     med = _hist_median(hist, spec.hist_min, spec.hist_bin)
     captured = i[:, _I_CAPT].astype(bool)
     orbit = np.arange(spec.n_records) * spec.record_every
-    n_ = xr.Dataset(coords={
-        "chain": ("chain", chain, {"units": "1", "long_name": "chain index (its random stream)"}),
-        "orbit": ("orbit", orbit, {"units": "1", "long_name": "orbit number of the recorded "
-                                   "aphelion (one record every record_every orbits)"}),
-        "omega_bin": ("omega_bin", spec.hist_min + spec.hist_bin * (np.arange(spec.n_bins) + 0.5),
-                      {"units": "n", "long_name": "centre of omega histogram bin"}),
-    })
+    n_ = xr.Dataset(
+        coords={
+            "chain": (
+                "chain",
+                chain,
+                {"units": "1", "long_name": "chain index (its random stream)"},
+            ),
+            "orbit": (
+                "orbit",
+                orbit,
+                {
+                    "units": "1",
+                    "long_name": "orbit number of the recorded "
+                    "aphelion (one record every record_every orbits)",
+                },
+            ),
+            "omega_bin": (
+                "omega_bin",
+                spec.hist_min + spec.hist_bin * (np.arange(spec.n_bins) + 0.5),
+                {"units": "n", "long_name": "centre of omega histogram bin"},
+            ),
+        }
+    )
+
     def var(dims, data, units, long):
         return (dims, data, {"units": units or "1", "long_name": long})
 
@@ -666,18 +790,35 @@ def _assemble(spec: WalkSpec, parts: list[dict], surrogate, meta=None) -> xr.Dat
         omega_start=var("chain", starts[:, 0], "n", "start spin"),
         theta_start=var("chain", starts[:, 1], "rad", "start aphelion angle"),
         omega_final=var("chain", starts[:, 2], "n", "final aphelion spin"),
-        theta_final=var("chain", f[:, _F_LAST_THETA], "rad",
-                        "final aphelion angle (theta_ap; for the fast method the last drawn angle)"),
+        theta_final=var(
+            "chain",
+            f[:, _F_LAST_THETA],
+            "rad",
+            "final aphelion angle (theta_ap; for the fast method the last drawn angle)",
+        ),
         omega_min=var("chain", f[:, _F_MIN], "n", "lowest aphelion spin"),
         omega_max=var("chain", f[:, _F_MAX], "n", "highest aphelion spin"),
         omega_median=var("chain", med, "n", f"median aphelion spin ({spec.hist_bin:g} n bins)"),
         orbits_run=var("chain", i[:, _I_DONE], "", "orbits run"),
-        first_above=var("chain", i[:, _I_ABOVE], "",
-                        f"first orbit with omega > {spec.threshold:g} n (-1: never)"),
+        first_above=var(
+            "chain",
+            i[:, _I_ABOVE],
+            "",
+            f"first orbit with omega > {spec.threshold:g} n (-1: never)",
+        ),
         captured=var("chain", captured, "", "captured in resonance (authors' detector)"),
-        capture_orbit=var("chain", i[:, _I_CAPT_ORBIT], "",
-                          "orbit where the captured stretch began (-1: not captured)"),
-        fission_orbit=var("chain", i[:, _I_FISSION], "", "first orbit with |omega| above the fission spin (-1: none)"),
+        capture_orbit=var(
+            "chain",
+            i[:, _I_CAPT_ORBIT],
+            "",
+            "orbit where the captured stretch began (-1: not captured)",
+        ),
+        fission_orbit=var(
+            "chain",
+            i[:, _I_FISSION],
+            "",
+            "first orbit with |omega| above the fission spin (-1: none)",
+        ),
         stop_reason=var("chain", i[:, _I_STOP].astype(np.int8), "", "why the chain stopped"),
         omega=var(("chain", "orbit"), rec, "n", "aphelion spin, every record_every-th orbit"),
         omega_hist=var("omega_bin", hist.sum(axis=0), "", "aphelion states per bin, all chains"),
@@ -686,32 +827,51 @@ def _assemble(spec: WalkSpec, parts: list[dict], surrogate, meta=None) -> xr.Dat
     ds["stop_reason"].attrs["flag_values"] = np.arange(len(STOP_REASONS), dtype=np.int8)
     ds["stop_reason"].attrs["flag_meanings"] = " ".join(r.replace(" ", "_") for r in STOP_REASONS)
     ds["captured"] = ds.captured.astype(np.int8)
-    ds["captured"].attrs = {"long_name": "captured in resonance (authors' detector)", "units": "1",
-                            "flag_values": np.array([0, 1], np.int8),
-                            "flag_meanings": "free captured"}
+    ds["captured"].attrs = {
+        "long_name": "captured in resonance (authors' detector)",
+        "units": "1",
+        "flag_values": np.array([0, 1], np.int8),
+        "flag_meanings": "free captured",
+    }
     stats = ensemble_statistics(ds, hist, spec)
     attrs = provenance(
-        kind="walk", method=spec.method, body=spec.body or None, e=spec.e, sigma=spec.sigma,
-        chains=spec.chains, orbits=spec.orbits, seed=spec.seed, record_every=spec.record_every,
+        kind="walk",
+        method=spec.method,
+        body=spec.body or None,
+        e=spec.e,
+        sigma=spec.sigma,
+        chains=spec.chains,
+        orbits=spec.orbits,
+        seed=spec.seed,
+        record_every=spec.record_every,
         interpolation=spec.interpolation if spec.method != "exact" else None,
         tol=spec.tol if spec.method == "exact" else None,
-        capture_width=spec.detector.width, capture_delta=spec.detector.delta,
-        n_stuck=spec.detector.n_stuck, fission_omega=spec.fission_omega,
-        threshold=spec.threshold, omega0_min=spec.omega0_min, omega0_max=spec.omega0_max,
+        capture_width=spec.detector.width,
+        capture_delta=spec.detector.delta,
+        n_stuck=spec.detector.n_stuck,
+        fission_omega=spec.fission_omega,
+        threshold=spec.threshold,
+        omega0_min=spec.omega0_min,
+        omega0_max=spec.omega0_max,
         surrogate=surrogate.ds.attrs.get("source_path") if surrogate is not None else None,
         surrogate_checksum=surrogate.ds.attrs.get("checksum") if surrogate is not None else None,
-        surrogate_grid=surrogate.ds.attrs.get("grid_spec") if surrogate is not None else None)
+        surrogate_grid=surrogate.ds.attrs.get("grid_spec") if surrogate is not None else None,
+    )
     if meta is not None:
         set_history(attrs, meta)
     ds.attrs = attrs
     for k, v in stats.items():
-        ds[k] = ((), v[0], {"long_name": v[2], "units": v[3],
-                            "ci95_low": v[1][0], "ci95_high": v[1][1]})
+        ds[k] = (
+            (),
+            v[0],
+            {"long_name": v[2], "units": v[3], "ci95_low": v[1][0], "ci95_high": v[1][1]},
+        )
     return ds
 
 
-def ensemble_statistics(ds: xr.Dataset, hist: np.ndarray, spec: WalkSpec, n_boot: int = 1000,
-                        seed: int = 12345) -> dict:
+def ensemble_statistics(
+    ds: xr.Dataset, hist: np.ndarray, spec: WalkSpec, n_boot: int = 1000, seed: int = 12345
+) -> dict:
     """Pooled median, maximum, capture and fission figures with bootstrap 95 % intervals.
 
     Intervals resample chains with replacement (``n_boot`` times, fixed seed). The fission
@@ -732,31 +892,57 @@ def ensemble_statistics(ds: xr.Dataset, hist: np.ndarray, spec: WalkSpec, n_boot
     def ci(samples):
         s = np.asarray(samples, float)
         s = s[np.isfinite(s)]
-        return (float(np.percentile(s, 2.5)), float(np.percentile(s, 97.5))) if s.size else (
-            math.nan, math.nan)
+        return (
+            (float(np.percentile(s, 2.5)), float(np.percentile(s, 97.5)))
+            if s.size
+            else (math.nan, math.nan)
+        )
 
     def q(x, p):
         v = np.quantile(x, p, method="inverted_cdf") if x.size else math.inf
         return float(v) if np.isfinite(v) else math.nan
 
     out = {
-        "stat_median_omega": (float(_hist_median(hist.sum(0), spec.hist_min, spec.hist_bin)[0]),
-                              ci(med_b), "median aphelion spin over all orbits of all chains", "n"),
-        "stat_max_omega": (float(omax.max()), ci(omax[idx].max(axis=1)),
-                           "highest aphelion spin of the ensemble", "n"),
-        "stat_fraction_captured": (float(capt.mean()), ci(capt[idx].mean(axis=1)),
-                                   "fraction of chains captured", "1"),
-        "stat_capture_q25": (q(corb, 0.25), ci([q(r, 0.25) for r in corb[idx]]),
-                             "orbits by which 25 % of chains were captured", "1"),
-        "stat_capture_q50": (q(corb, 0.5), ci([q(r, 0.5) for r in corb[idx]]),
-                             "orbits by which 50 % of chains were captured", "1"),
+        "stat_median_omega": (
+            float(_hist_median(hist.sum(0), spec.hist_min, spec.hist_bin)[0]),
+            ci(med_b),
+            "median aphelion spin over all orbits of all chains",
+            "n",
+        ),
+        "stat_max_omega": (
+            float(omax.max()),
+            ci(omax[idx].max(axis=1)),
+            "highest aphelion spin of the ensemble",
+            "n",
+        ),
+        "stat_fraction_captured": (
+            float(capt.mean()),
+            ci(capt[idx].mean(axis=1)),
+            "fraction of chains captured",
+            "1",
+        ),
+        "stat_capture_q25": (
+            q(corb, 0.25),
+            ci([q(r, 0.25) for r in corb[idx]]),
+            "orbits by which 25 % of chains were captured",
+            "1",
+        ),
+        "stat_capture_q50": (
+            q(corb, 0.5),
+            ci([q(r, 0.5) for r in corb[idx]]),
+            "orbits by which 50 % of chains were captured",
+            "1",
+        ),
     }
     k = int((ds.fission_orbit.values >= 0).sum())
     upper = float(beta.ppf(0.95, k + 1, n - k)) if k < n else 1.0
-    out["stat_fission_probability"] = (k / n, (0.0 if k == 0 else float(beta.ppf(0.025, k, n - k + 1)),
-                                               upper),
-                                       "fraction of chains reaching fission (ci95_high: one-sided "
-                                       "95 % Clopper-Pearson upper bound)", "1")
+    out["stat_fission_probability"] = (
+        k / n,
+        (0.0 if k == 0 else float(beta.ppf(0.025, k, n - k + 1)), upper),
+        "fraction of chains reaching fission (ci95_high: one-sided "
+        "95 % Clopper-Pearson upper bound)",
+        "1",
+    )
     return out
 
 
@@ -767,11 +953,24 @@ def spec_from_walk(ds: xr.Dataset) -> WalkSpec:
         raise ParameterError(f"not a walk dataset (kind={a.get('kind')!r})")
     starts = tuple(zip(ds.theta_start.values.tolist(), ds.omega_start.values.tolist(), strict=True))
     return WalkSpec(
-        method=a["method"], e=float(a["e"]), sigma=float(a["sigma"]), chains=int(a["chains"]),
-        orbits=int(a["orbits"]), seed=int(a["seed"]), record_every=int(a["record_every"]),
-        omega0_min=float(a["omega0_min"]), omega0_max=float(a["omega0_max"]),
-        threshold=float(a["threshold"]), fission_omega=float(a["fission_omega"]),
-        detector=CaptureDetector(width=float(a["capture_width"]), delta=float(a["capture_delta"]),
-                                 n_stuck=int(a["n_stuck"])),
-        interpolation=str(a.get("interpolation", "bicubic")), body=str(a.get("body", "")),
-        tol=float(a.get("tol", 1e-10)), starts=starts)
+        method=a["method"],
+        e=float(a["e"]),
+        sigma=float(a["sigma"]),
+        chains=int(a["chains"]),
+        orbits=int(a["orbits"]),
+        seed=int(a["seed"]),
+        record_every=int(a["record_every"]),
+        omega0_min=float(a["omega0_min"]),
+        omega0_max=float(a["omega0_max"]),
+        threshold=float(a["threshold"]),
+        fission_omega=float(a["fission_omega"]),
+        detector=CaptureDetector(
+            width=float(a["capture_width"]),
+            delta=float(a["capture_delta"]),
+            n_stuck=int(a["n_stuck"]),
+        ),
+        interpolation=str(a.get("interpolation", "bicubic")),
+        body=str(a.get("body", "")),
+        tol=float(a.get("tol", 1e-10)),
+        starts=starts,
+    )

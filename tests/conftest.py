@@ -19,8 +19,9 @@ def dop853_reference(theta, omega, e, sigma, tol=1e-13):
         return [y[1] * q, -1.5 * sigma * np.sin(2 * (y[0] - f)) / q**2]
 
     with np.errstate(all="raise"):
-        sol = solve_ivp(rhs, (-np.pi, np.pi), [theta, omega], method="DOP853",
-                        rtol=max(tol, 2.3e-14), atol=tol)
+        sol = solve_ivp(
+            rhs, (-np.pi, np.pi), [theta, omega], method="DOP853", rtol=max(tol, 2.3e-14), atol=tol
+        )
     assert sol.success
     return sol.y[0, -1], sol.y[1, -1]
 

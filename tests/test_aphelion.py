@@ -27,9 +27,18 @@ def test_cvodes_and_idas_agree_to_1e8_relative(e, omega):
     assert abs(t_c - t_i) <= 1e-8 * scale(t_c)
 
 
-@pytest.mark.parametrize(("e", "omega"), [(0.9684, -300.0), (0.9684, 20.0), (0.9684, 200.0),
-                                          (0.9684, 1000.0), (0.9, 200.0), (0.99, 20.0),
-                                          (0.99, 200.0)])
+@pytest.mark.parametrize(
+    ("e", "omega"),
+    [
+        (0.9684, -300.0),
+        (0.9684, 20.0),
+        (0.9684, 200.0),
+        (0.9684, 1000.0),
+        (0.9, 200.0),
+        (0.99, 20.0),
+        (0.99, 200.0),
+    ],
+)
 def test_cvodes_and_idas_agree_with_scipy_dop853(e, omega):
     model = SpinModel(e, HY51_SIGMA)
     t_ref, w_ref = dop853_reference(0.3, omega, e, HY51_SIGMA)
@@ -40,9 +49,17 @@ def test_cvodes_and_idas_agree_with_scipy_dop853(e, omega):
 
 
 # det J = 1 is limited by rounding at ||J||^2 * eps: these nodes have ||J|| < 2e3.
-@pytest.mark.parametrize(("e", "omega", "theta"), [(0.9684, 20.0, 0.3), (0.9684, 200.0, 0.3),
-                                                   (0.9684, 1000.0, 1.1), (0.9, -300.0, 2.0),
-                                                   (0.99, 200.0, 0.3), (0.99, 20.0, 2.5)])
+@pytest.mark.parametrize(
+    ("e", "omega", "theta"),
+    [
+        (0.9684, 20.0, 0.3),
+        (0.9684, 200.0, 0.3),
+        (0.9684, 1000.0, 1.1),
+        (0.9, -300.0, 2.0),
+        (0.99, 200.0, 0.3),
+        (0.99, 20.0, 2.5),
+    ],
+)
 def test_map_is_area_preserving(e, omega, theta):
     J = AphelionMap(SpinModel(e, HY51_SIGMA)).jacobian(theta, omega)
     assert abs(np.linalg.det(J) - 1.0) < 1e-8
@@ -134,11 +151,17 @@ def test_trace_dataset_layout(hy51):
     np.testing.assert_allclose(ds.d_omega.values[1:], np.diff(ds.omega.values))
 
 
-@pytest.mark.parametrize(("kwargs", "match"), [
-    ({"e": 1.0, "sigma": 0.2}, "e=1.0"), ({"e": 0.0, "sigma": 0.2}, "e=0.0"),
-    ({"e": 0.9, "sigma": 0.0}, "sigma=0.0"), ({"e": 0.9, "sigma": 1.2}, "sigma=1.2"),
-    ({"e": float("inf"), "sigma": 0.2}, "not finite"), ({"e": "abc", "sigma": 0.2}, "not a number"),
-])
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"e": 1.0, "sigma": 0.2}, "e=1.0"),
+        ({"e": 0.0, "sigma": 0.2}, "e=0.0"),
+        ({"e": 0.9, "sigma": 0.0}, "sigma=0.0"),
+        ({"e": 0.9, "sigma": 1.2}, "sigma=1.2"),
+        ({"e": float("inf"), "sigma": 0.2}, "not finite"),
+        ({"e": "abc", "sigma": 0.2}, "not a number"),
+    ],
+)
 def test_bad_model_parameters(kwargs, match):
     with pytest.raises(ParameterError, match=match):
         SpinModel(**kwargs)
@@ -173,12 +196,26 @@ def test_long_trace_resumes_after_interruption_bit_for_bit(tmp_path, hy51):
             raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
-        run_trace(amap, 0.2, 300.0, 2000, output=tmp_path / "t.nc", checkpoint_every=300,
-                  progress=interrupt)
+        run_trace(
+            amap,
+            0.2,
+            300.0,
+            2000,
+            output=tmp_path / "t.nc",
+            checkpoint_every=300,
+            progress=interrupt,
+        )
     assert not (tmp_path / "t.nc").exists()
     starts = []
-    again = run_trace(amap, 0.2, 300.0, 2000, output=tmp_path / "t.nc", checkpoint_every=300,
-                      on_start=lambda total, done: starts.append(done))
+    again = run_trace(
+        amap,
+        0.2,
+        300.0,
+        2000,
+        output=tmp_path / "t.nc",
+        checkpoint_every=300,
+        on_start=lambda total, done: starts.append(done),
+    )
     assert starts == [900]
     assert np.array_equal(full.omega.values, again.omega.values)
     assert np.array_equal(full.theta.values, again.theta.values)

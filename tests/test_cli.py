@@ -54,16 +54,35 @@ def test_trace_bad_inputs_one_line_exit_2_no_file(tmp_path):
         _assert_user_error(run("trace", *args, "-o", str(out)), text, out)
     # click's own usage errors are one line too
     _assert_user_error(run("trace", "--orbits", "abc", "-o", str(out)), "'abc' is not a valid", out)
-    _assert_user_error(run("trace", "--integrator", "rk4", "-o", str(out)), "'rk4' is not one of",
-                       out)
-    _assert_user_error(run("trace", "--orbits", "1", "-o", str(tmp_path / "no" / "t.nc")),
-                       "does not exist", tmp_path / "no" / "t.nc")
+    _assert_user_error(
+        run("trace", "--integrator", "rk4", "-o", str(out)), "'rk4' is not one of", out
+    )
+    _assert_user_error(
+        run("trace", "--orbits", "1", "-o", str(tmp_path / "no" / "t.nc")),
+        "does not exist",
+        tmp_path / "no" / "t.nc",
+    )
 
 
 def _small_store(tmp_path, sigma=0.2):
     out = tmp_path / f"rt{sigma}.nc"
-    res = run("grid", "--sigma", str(sigma), "--omega-min", "0", "--omega-max", "400",
-              "--omega-step", "20", "--theta-points", "5", "--workers", "1", "-o", str(out))
+    res = run(
+        "grid",
+        "--sigma",
+        str(sigma),
+        "--omega-min",
+        "0",
+        "--omega-max",
+        "400",
+        "--omega-step",
+        "20",
+        "--theta-points",
+        "5",
+        "--workers",
+        "1",
+        "-o",
+        str(out),
+    )
     assert res.exit_code == 0, res.output
     return out
 
@@ -71,8 +90,23 @@ def _small_store(tmp_path, sigma=0.2):
 def test_grid_then_walk_and_check(tmp_path):
     store = _small_store(tmp_path)
     out = tmp_path / "w.nc"
-    res = run("walk", "--surrogate", str(store), "--chains", "3", "--orbits", "2000",
-              "--omega0-min", "50", "--omega0-max", "300", "--workers", "1", "-o", str(out))
+    res = run(
+        "walk",
+        "--surrogate",
+        str(store),
+        "--chains",
+        "3",
+        "--orbits",
+        "2000",
+        "--omega0-min",
+        "50",
+        "--omega0-max",
+        "300",
+        "--workers",
+        "1",
+        "-o",
+        str(out),
+    )
     assert res.exit_code == 0, res.output
     assert "median spin" in res.output and "fission probability" in res.output
     with xr.open_dataset(out) as ds:
@@ -83,16 +117,38 @@ def test_grid_then_walk_and_check(tmp_path):
 
 def test_walk_explicit_model_uses_the_matching_bundled_store(tmp_path):
     out = tmp_path / "w.nc"
-    res = run("walk", "--e", "0.9684", "--sigma", "0.2", "--method", "theta-star", "--chains",
-              "2", "--orbits", "500", "-o", str(out))
+    res = run(
+        "walk",
+        "--e",
+        "0.9684",
+        "--sigma",
+        "0.2",
+        "--method",
+        "theta-star",
+        "--chains",
+        "2",
+        "--orbits",
+        "500",
+        "-o",
+        str(out),
+    )
     assert res.exit_code == 0, res.output
     with xr.open_dataset(out) as ds:
         assert ds.attrs["e"] == 0.9684 and not ds.attrs.get("body")
         assert "theta-star_0.26n" in ds.attrs["surrogate"]
     # no body, so no fission spin: the summary says so instead of printing a probability
     assert "fission probability" in res.output and "no fission spin" in res.output
-    res = run("walk", "--e", "0.9684", "--sigma", "0.2", "--fission-hours", "3", "-o",
-              str(tmp_path / "f.nc"))
+    res = run(
+        "walk",
+        "--e",
+        "0.9684",
+        "--sigma",
+        "0.2",
+        "--fission-hours",
+        "3",
+        "-o",
+        str(tmp_path / "f.nc"),
+    )
     assert res.exit_code == 2 and "--fission-hours=3.0 needs a body" in res.output
     assert len(res.output.strip().splitlines()) == 1 and not (tmp_path / "f.nc").exists()
 
@@ -107,13 +163,27 @@ def test_grid_and_walk_bad_inputs(tmp_path):
         (["walk", "--surrogate", str(store), "--orbits", "-3"], "orbits=-3"),
         (["walk", "--surrogate", str(tmp_path / "none.nc")], "does not exist"),
         (["walk", "--method", "theta-star", "--surrogate", str(store)], "needs 'theta-star'"),
-        (["walk", "--e", "0.9684", "--sigma", "0.2", "--capture-delta", "1e-4"],
-         "--capture-delta=0.0001 is in rad/day"),
+        (
+            ["walk", "--e", "0.9684", "--sigma", "0.2", "--capture-delta", "1e-4"],
+            "--capture-delta=0.0001 is in rad/day",
+        ),
         (["walk", "--e", "0.95", "--sigma", "0.2"], "no bundled random-theta store"),
         (["grid", "--omega-step", "7", "--omega-max", "100"], "does not divide"),
         (["grid", "--theta-points", "1"], "theta_points=1"),
-        (["grid", "--omega-max", "600", "--omega-min", "0", "--omega-step", "20",
-          "--theta-points", "5"], "already holds another grid"),
+        (
+            [
+                "grid",
+                "--omega-max",
+                "600",
+                "--omega-min",
+                "0",
+                "--omega-step",
+                "20",
+                "--theta-points",
+                "5",
+            ],
+            "already holds another grid",
+        ),
     ]
     for args, text in cases:
         target = store if "already" in text else out
@@ -134,19 +204,39 @@ def test_area_command_reports_departure_and_writes(tmp_path):
     with xr.open_dataset(out) as ds:
         assert ds.det_minus_1.dims == ("omega", "theta")
     bad = tmp_path / "b.nc"
-    _assert_user_error(run("area", "--omega-min", "5", "--omega-max", "1", "-o", str(bad)),
-                       "omega_max=1.0 must exceed", bad)
+    _assert_user_error(
+        run("area", "--omega-min", "5", "--omega-max", "1", "-o", str(bad)),
+        "omega_max=1.0 must exceed",
+        bad,
+    )
 
 
 def test_symplectic_grid_and_walk(tmp_path):
     sym = tmp_path / "sym.nc"
-    res = run("grid", "--kind", "symplectic", "--omega-min", "960", "--omega-max", "980",
-              "-o", str(sym))
+    res = run(
+        "grid", "--kind", "symplectic", "--omega-min", "960", "--omega-max", "980", "-o", str(sym)
+    )
     assert res.exit_code == 0, res.output
     out = tmp_path / "w.nc"
-    res = run("walk", "--method", "symplectic", "--surrogate", str(sym), "--chains", "2",
-              "--orbits", "500", "--omega0-min", "965", "--omega0-max", "975", "--workers", "1",
-              "-o", str(out))
+    res = run(
+        "walk",
+        "--method",
+        "symplectic",
+        "--surrogate",
+        str(sym),
+        "--chains",
+        "2",
+        "--orbits",
+        "500",
+        "--omega0-min",
+        "965",
+        "--omega0-max",
+        "975",
+        "--workers",
+        "1",
+        "-o",
+        str(out),
+    )
     assert res.exit_code == 0, res.output
     with xr.open_dataset(out) as ds:
         assert ds.attrs["method"] == "symplectic"
@@ -155,19 +245,45 @@ def test_symplectic_grid_and_walk(tmp_path):
     assert res.exit_code == 0, res.output
     assert "|det J - 1|" in res.output and "cost per orbit" in res.output
     other = _small_store(tmp_path)
-    _assert_user_error(run("grid", "--check", str(sym), "--from", str(other)),
-                       "this method needs 'theta-star'", tmp_path / "none.nc")
+    _assert_user_error(
+        run("grid", "--check", str(sym), "--from", str(other)),
+        "this method needs 'theta-star'",
+        tmp_path / "none.nc",
+    )
     # without --surrogate: the bundled store, starts from its lower edge
     out2 = tmp_path / "w2.nc"
-    res = run("walk", "--method", "symplectic", "--chains", "2", "--orbits", "200",
-              "--workers", "1", "-o", str(out2))
+    res = run(
+        "walk",
+        "--method",
+        "symplectic",
+        "--chains",
+        "2",
+        "--orbits",
+        "200",
+        "--workers",
+        "1",
+        "-o",
+        str(out2),
+    )
     assert res.exit_code == 0, res.output
     with xr.open_dataset(out2) as ds:
         assert "hy51_sigma0.2_symplectic.nc" in ds.attrs["surrogate"]
         assert ds.omega_start.min() > 438.0
-    _assert_user_error(run("walk", "--method", "symplectic", "--sigma", "0.4", "--workers", "1",
-                           "-o", str(tmp_path / "w3.nc")),
-                       "no bundled symplectic store", tmp_path / "w3.nc")
+    _assert_user_error(
+        run(
+            "walk",
+            "--method",
+            "symplectic",
+            "--sigma",
+            "0.4",
+            "--workers",
+            "1",
+            "-o",
+            str(tmp_path / "w3.nc"),
+        ),
+        "no bundled symplectic store",
+        tmp_path / "w3.nc",
+    )
 
 
 def test_every_option_of_every_command_has_help():

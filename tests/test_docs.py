@@ -41,14 +41,20 @@ def test_reference_figures_are_listed_and_small():
 
 
 @pytest.mark.slow
-@pytest.mark.skipif(shutil.which("mkdocs") is None and importlib.util.find_spec("mkdocs") is None,
-                    reason="mkdocs is the docs extra")
+@pytest.mark.skipif(
+    shutil.which("mkdocs") is None and importlib.util.find_spec("mkdocs") is None,
+    reason="mkdocs is the docs extra",
+)
 def test_site_builds_in_strict_mode(tmp_path):
     pytest.importorskip("mkdocstrings")
     pytest.importorskip("mkdocs_jupyter")
-    out = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir",
-                          str(tmp_path / "site")], cwd=ROOT, capture_output=True, text=True,
-                         timeout=600)
+    out = subprocess.run(
+        [sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(tmp_path / "site")],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert out.returncode == 0, out.stderr[-3000:]
     assert (tmp_path / "site" / "cli" / "index.html").read_text().count("spinmodel walk") > 0
     assert (tmp_path / "site" / "api" / "index.html").exists()

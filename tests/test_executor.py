@@ -19,9 +19,15 @@ from spinmodel.grid import compute_block
 def _blocks():
     omegas = np.array([20.0, 200.0, 1000.0, -300.0])
     thetas = np.linspace(0, np.pi, 4)
-    return [Chunk(key=k, func=compute_block,
-                  args=("theta-star", 0.9684, 0.2, omegas[k:k + 1], thetas, "fast", 1e-10),
-                  label=f"block {k}") for k in range(4)]
+    return [
+        Chunk(
+            key=k,
+            func=compute_block,
+            args=("theta-star", 0.9684, 0.2, omegas[k : k + 1], thetas, "fast", 1e-10),
+            label=f"block {k}",
+        )
+        for k in range(4)
+    ]
 
 
 def _collect(ex):
@@ -61,14 +67,19 @@ def test_dask_local_cluster_bit_identical_to_local():
     from distributed import Client, LocalCluster
 
     serial = _collect(SerialExecutor())
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                      dashboard_address=None) as cluster, Client(cluster) as client:
+    with (
+        LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as cluster,
+        Client(cluster) as client,
+    ):
         _same(serial, _collect(DaskExecutor(client=client)))
 
 
 def test_a_failing_chunk_is_reported_by_label_and_others_are_delivered():
-    chunks = [Chunk(key=k, func=_fails_on_two, args=(k,), label=f"omega block {k}")
-              for k in range(4)]
+    chunks = [
+        Chunk(key=k, func=_fails_on_two, args=(k,), label=f"omega block {k}") for k in range(4)
+    ]
     got = {}
     with ProcessExecutor(2) as ex, pytest.raises(ChunkFailure, match="omega block 2"):
         ex.run(chunks, lambda k, r: got.__setitem__(k, r))
@@ -77,8 +88,7 @@ def test_a_failing_chunk_is_reported_by_label_and_others_are_delivered():
 
 def test_a_dead_worker_loses_no_finished_chunk(tmp_path):
     flag = str(tmp_path / "died")
-    chunks = [Chunk(key=k, func=_dies_on_one, args=(k, flag), label=f"block {k}")
-              for k in range(4)]
+    chunks = [Chunk(key=k, func=_dies_on_one, args=(k, flag), label=f"block {k}") for k in range(4)]
     got = {}
     with ProcessExecutor(2) as ex:
         ex.run(chunks, lambda k, r: got.__setitem__(k, r))

@@ -21,8 +21,18 @@ from spinmodel.surrogate import open_store
 
 
 def small_spec(**kw):
-    base = dict(kind="random-theta", e=0.9684, sigma=0.2, omega_min=20.0, omega_max=100.0,
-                omega_step=20.0, theta_points=5, integrator="fast", tol=1e-10, body="2006 HY51")
+    base = dict(
+        kind="random-theta",
+        e=0.9684,
+        sigma=0.2,
+        omega_min=20.0,
+        omega_max=100.0,
+        omega_step=20.0,
+        theta_points=5,
+        integrator="fast",
+        tol=1e-10,
+        body="2006 HY51",
+    )
     base.update(kw)
     return GridSpec(**base)
 
@@ -32,8 +42,19 @@ def test_build_layout_and_values_match_the_exact_map(tmp_path):
     ds = GridBuild(spec, tmp_path / "s.nc", block_rows=2).run(SerialExecutor())
     assert ds.d_omega.dims == ("omega", "theta_star") and "d_phi" in ds
     assert ds.omega.attrs["units"] == "n" and ds.theta_star.attrs["units"] == "rad"
-    for key in ("e", "sigma", "body", "kind", "grid_spec", "integrator", "tol",
-                "spinmodel_version", "casadi_version", "created", "checksum"):
+    for key in (
+        "e",
+        "sigma",
+        "body",
+        "kind",
+        "grid_spec",
+        "integrator",
+        "tol",
+        "spinmodel_version",
+        "casadi_version",
+        "created",
+        "checksum",
+    ):
         assert key in ds.attrs, key
     # Node (omega=5, theta*=pi/4) against the CasADi reference, recomputed here.
     from spinmodel import AphelionMap, SpinModel
@@ -60,18 +81,32 @@ def test_round_trip_is_bit_for_bit(tmp_path):
         assert np.array_equal(back[v].values, ds[v].values)
 
 
-@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
-@given(kind=st.sampled_from(["random-theta", "theta-star"]),
-       n_omega=st.integers(2, 9), theta_points=st.integers(3, 12),
-       omega_min=st.floats(-2000, 2000, allow_nan=False).map(lambda x: round(x, 3)),
-       step=st.floats(0.01, 50).map(lambda x: round(x, 4)), seed=st.integers(0, 2**32 - 1))
-def test_property_round_trip_odd_shapes(tmp_path, kind, n_omega, theta_points, omega_min, step,
-                                        seed):
-    spec = small_spec(kind=kind, omega_min=omega_min, omega_max=omega_min + step * (n_omega - 1),
-                      omega_step=step, theta_points=theta_points)
+@settings(
+    max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(
+    kind=st.sampled_from(["random-theta", "theta-star"]),
+    n_omega=st.integers(2, 9),
+    theta_points=st.integers(3, 12),
+    omega_min=st.floats(-2000, 2000, allow_nan=False).map(lambda x: round(x, 3)),
+    step=st.floats(0.01, 50).map(lambda x: round(x, 4)),
+    seed=st.integers(0, 2**32 - 1),
+)
+def test_property_round_trip_odd_shapes(
+    tmp_path, kind, n_omega, theta_points, omega_min, step, seed
+):
+    spec = small_spec(
+        kind=kind,
+        omega_min=omega_min,
+        omega_max=omega_min + step * (n_omega - 1),
+        omega_step=step,
+        theta_points=theta_points,
+    )
     rng = np.random.default_rng(seed)
-    data = {v: rng.normal(size=(spec.n_omega, theta_points)) * 10.0 ** rng.integers(-8, 4)
-            for v in ("d_omega", "d_phi")}
+    data = {
+        v: rng.normal(size=(spec.n_omega, theta_points)) * 10.0 ** rng.integers(-8, 4)
+        for v in ("d_omega", "d_phi")
+    }
     ds = make_dataset(spec, data, integrator_description="synthetic")
     path = tmp_path / f"p{seed}.nc"
     write_netcdf_atomic(ds, path)
@@ -83,9 +118,28 @@ def test_property_round_trip_odd_shapes(tmp_path, kind, n_omega, theta_points, o
 
 
 def _grid_cmd(out):
-    return [sys.executable, "-m", "spinmodel.cli", "grid", "--integrator", "cvodes",
-            "--workers", "1", "--block-rows", "1", "--omega-min", "100", "--omega-max", "500",
-            "--omega-step", "20", "--theta-points", "5", "-o", out]
+    return [
+        sys.executable,
+        "-m",
+        "spinmodel.cli",
+        "grid",
+        "--integrator",
+        "cvodes",
+        "--workers",
+        "1",
+        "--block-rows",
+        "1",
+        "--omega-min",
+        "100",
+        "--omega-max",
+        "500",
+        "--omega-step",
+        "20",
+        "--theta-points",
+        "5",
+        "-o",
+        out,
+    ]
 
 
 @pytest.mark.slow
@@ -94,8 +148,9 @@ def test_resume_after_kill_gives_the_uninterrupted_file(tmp_path):
     a.mkdir()
     b.mkdir()
     subprocess.run(_grid_cmd("store.nc"), cwd=a, check=True, capture_output=True)
-    proc = subprocess.Popen(_grid_cmd("store.nc"), cwd=b, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        _grid_cmd("store.nc"), cwd=b, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
     parts = b / "store.nc.parts"
     deadline = time.time() + 120
     while time.time() < deadline:
@@ -113,8 +168,9 @@ def test_resume_after_kill_gives_the_uninterrupted_file(tmp_path):
     for v in ref.variables:
         assert np.array_equal(ref[v].values, got[v].values), v
     # everything but the times agrees; the resumed file's history names both runs
-    assert {k: v for k, v in ref.attrs.items() if k not in ("created", "history")} == \
-           {k: v for k, v in got.attrs.items() if k not in ("created", "history")}
+    assert {k: v for k, v in ref.attrs.items() if k not in ("created", "history")} == {
+        k: v for k, v in got.attrs.items() if k not in ("created", "history")
+    }
     cmd = ref.attrs["command"]
     assert [ln.split(": ", 1)[1] for ln in got.attrs["history"].splitlines()] == [cmd, cmd]
     assert [ln.split(": ", 1)[1] for ln in ref.attrs["history"].splitlines()] == [cmd]
@@ -181,18 +237,24 @@ def test_atomic_write_leaves_no_file_on_failure(tmp_path):
     assert os.listdir(tmp_path) == []
 
 
-@pytest.mark.parametrize(("kw", "match"), [
-    ({"omega_step": 30.0}, "does not divide"), ({"theta_points": 2}, "theta_points=2"),
-    ({"omega_max": 10.0}, "must exceed"), ({"kind": "fancy"}, "kind='fancy'"),
-])
+@pytest.mark.parametrize(
+    ("kw", "match"),
+    [
+        ({"omega_step": 30.0}, "does not divide"),
+        ({"theta_points": 2}, "theta_points=2"),
+        ({"omega_max": 10.0}, "must exceed"),
+        ({"kind": "fancy"}, "kind='fancy'"),
+    ],
+)
 def test_bad_grid_specs(kw, match):
     with pytest.raises(ParameterError, match=match):
         small_spec(**kw)
 
 
 def test_compute_block_random_theta_is_the_map_update():
-    out = compute_block("random-theta", 0.9684, 0.2, np.array([200.0]), np.array([0.3]),
-                        "cvodes", 1e-10)
+    out = compute_block(
+        "random-theta", 0.9684, 0.2, np.array([200.0]), np.array([0.3]), "cvodes", 1e-10
+    )
     from spinmodel import AphelionMap, SpinModel
 
     _, w1 = AphelionMap(SpinModel(0.9684, 0.2))(0.3, 200.0)

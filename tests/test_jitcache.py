@@ -23,8 +23,9 @@ def test_an_unwritable_folder_falls_back_to_the_temporary_folder(monkeypatch, tm
     try:
         monkeypatch.setenv("NUMBA_CACHE_DIR", str(blocked))
         monkeypatch.setattr(_jitcache.tempfile, "gettempdir", lambda: str(tmp_path / "tmp"))
-        monkeypatch.setattr(_jitcache, "_writable",
-                            lambda f: not str(f).startswith(str(blocked)) and real(f))
+        monkeypatch.setattr(
+            _jitcache, "_writable", lambda f: not str(f).startswith(str(blocked)) and real(f)
+        )
         folder = _jitcache.configure()
         assert folder == tmp_path / "tmp" / "numba" / f"spinmodel-{_jitcache.source_hash()}"
         assert numba.config.CACHE_DIR == str(folder)
@@ -42,8 +43,11 @@ def test_the_package_uses_it():
 
 def test_hash_follows_every_kernel_module_in_subpackages_too(monkeypatch, tmp_path):
     (tmp_path / "sub").mkdir()
-    files = {"a.py": "import numba\n", "sub/k.py": "from numba import njit\n",
-             "plain.py": "x = 1\n"}
+    files = {
+        "a.py": "import numba\n",
+        "sub/k.py": "from numba import njit\n",
+        "plain.py": "x = 1\n",
+    }
     for name, text in files.items():
         (tmp_path / name).write_text(text)
     monkeypatch.setattr(_jitcache, "__file__", str(tmp_path / "a.py"))

@@ -31,8 +31,9 @@ def test_radius_closed_form_from_true_anomaly():
     e = 0.9684
     ecc = np.linspace(-np.pi, np.pi, 1001)
     f = orbit.true_anomaly(ecc, e)
-    np.testing.assert_allclose(orbit.r_over_a(ecc, e), (1 - e * e) / (1 + e * np.cos(f)),
-                               rtol=1e-12)
+    np.testing.assert_allclose(
+        orbit.r_over_a(ecc, e), (1 - e * e) / (1 + e * np.cos(f)), rtol=1e-12
+    )
 
 
 def test_casadi_expressions_equal_numpy():
@@ -42,8 +43,11 @@ def test_casadi_expressions_equal_numpy():
     fn = ca.Function("f", [E, e], [cf, sf, orbit.r_over_a(E, e), orbit.mean_anomaly(E, e)])
     for x in (-3.0, -0.1, 0.0, 0.7, 2.9):
         got = [float(v) for v in fn(x, 0.97)]
-        want = [*orbit.cos_sin_true_anomaly(x, 0.97), orbit.r_over_a(x, 0.97),
-                orbit.mean_anomaly(x, 0.97)]
+        want = [
+            *orbit.cos_sin_true_anomaly(x, 0.97),
+            orbit.r_over_a(x, 0.97),
+            orbit.mean_anomaly(x, 0.97),
+        ]
         np.testing.assert_allclose(got, want, rtol=1e-14, atol=1e-15)
 
 

@@ -64,8 +64,17 @@ def walk():
 @pytest.fixture(scope="module")
 def captured_walk():
     try:
-        return plot._walk("theta-star", HY51, HY51.e, 0.2, 8, 200_000, record_every=1000,
-                          n_stuck=2_000, omega0=(940.0, 975.0))
+        return plot._walk(
+            "theta-star",
+            HY51,
+            HY51.e,
+            0.2,
+            8,
+            200_000,
+            record_every=1000,
+            n_stuck=2_000,
+            omega0=(940.0, 975.0),
+        )
     except StoreError as exc:  # the bundled store is being rebuilt
         pytest.skip(str(exc))
 
@@ -122,11 +131,17 @@ def test_figures_from_saved_datasets(tmp_path, trace, walk, store, scan):
     for name, ds in (("trace", trace), ("walk", walk), ("store", store), ("scan", scan)):
         files[name] = tmp_path / f"{name}.nc"
         write_netcdf_atomic(ds, files[name])
-    cases = [("fig1", [files["trace"]]), ("fig2", [files["trace"], files["trace"]]),
-             ("fig3", [files["store"]]), ("fig4", [files["store"]]),
-             ("fig5", [files["walk"]]), ("fig6", [files["trace"]]),
-             ("stationary", [files["walk"], files["walk"]]), ("capture", [files["walk"]]),
-             ("section", [files["scan"], files["trace"]])]
+    cases = [
+        ("fig1", [files["trace"]]),
+        ("fig2", [files["trace"], files["trace"]]),
+        ("fig3", [files["store"]]),
+        ("fig4", [files["store"]]),
+        ("fig5", [files["walk"]]),
+        ("fig6", [files["trace"]]),
+        ("stationary", [files["walk"], files["walk"]]),
+        ("capture", [files["walk"]]),
+        ("section", [files["scan"], files["trace"]]),
+    ]
     for figure, paths in cases:
         out = tmp_path / f"{figure}_from_file.png"
         result = run([figure, *paths, "-o", out, "--dpi", "60"])
@@ -143,13 +158,16 @@ def test_section_from_a_scan_alone_adds_traces(tmp_path, scan):
     assert_image(out)
 
 
-@pytest.mark.parametrize(("args", "message"), [
-    (["fig1", "--quick", "-o", "{tmp}/x.jpg"], "accepted: .png, .pdf, .svg"),
-    (["fig1", "--quick", "-o", "{tmp}/missing/x.png"], "does not exist"),
-    (["fig5", "{tmp}/trace.nc", "-o", "{tmp}/x.png"], "needs a walk dataset"),
-    (["fig1", "{tmp}/nothing.nc", "-o", "{tmp}/x.png"], "does not exist"),
-    (["fig1", "--quick", "--orbits", "0", "-o", "{tmp}/x.png"], "orbits"),
-])
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["fig1", "--quick", "-o", "{tmp}/x.jpg"], "accepted: .png, .pdf, .svg"),
+        (["fig1", "--quick", "-o", "{tmp}/missing/x.png"], "does not exist"),
+        (["fig5", "{tmp}/trace.nc", "-o", "{tmp}/x.png"], "needs a walk dataset"),
+        (["fig1", "{tmp}/nothing.nc", "-o", "{tmp}/x.png"], "does not exist"),
+        (["fig1", "--quick", "--orbits", "0", "-o", "{tmp}/x.png"], "orbits"),
+    ],
+)
 def test_bad_input_is_one_line_exit_2_and_no_file(args, message, tmp_path, trace):
     write_netcdf_atomic(trace, tmp_path / "trace.nc")
     result = run([a.format(tmp=tmp_path) for a in args])
@@ -221,8 +239,7 @@ def test_capture_cdf_ends_at_the_captured_fraction(captured_walk):
 
 def test_section_marks_fixed_points_by_class(scan, model):
     ell = scan.stability.values.astype(str) == "elliptic"
-    traces = plot.section_traces(model, scan.theta.values[ell], scan.omega.values[ell] + 0.05,
-                                 50)
+    traces = plot.section_traces(model, scan.theta.values[ell], scan.omega.values[ell] + 0.05, 50)
     ax = plot.plot_section(scan, traces)
     labels = {t.get_text() for t in ax.get_legend().get_texts()}
     assert {"elliptic", "hyperbolic"} <= labels

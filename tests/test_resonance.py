@@ -40,7 +40,8 @@ def test_standard_map_fixed_points_and_traces(K):
     assert ell.stability.trace == pytest.approx(2 - K, abs=1e-10)
     assert ell.stability.residue == pytest.approx(K / 4, abs=1e-10)
     assert ell.stability.rotation_number == pytest.approx(
-        math.acos(1 - K / 2) / (2 * math.pi), abs=1e-10)
+        math.acos(1 - K / 2) / (2 * math.pi), abs=1e-10
+    )
     assert abs(ell.stability.eigenvalues[0]) == pytest.approx(1.0, abs=1e-10)
     lam = (2 + K + math.sqrt((2 + K) ** 2 - 4)) / 2
     assert hyp.stability.eigenvalues[0].real == pytest.approx(lam, rel=1e-10)
@@ -52,8 +53,9 @@ def test_standard_map_fixed_points_and_traces(K):
 @pytest.mark.parametrize(("K", "kind"), [(1.5, "elliptic"), (2.5, "hyperbolic")])
 def test_standard_map_period_two_orbit(K, kind):
     """The orbit (0, pi) -> (pi, pi) -> (2 pi, pi) has trace 2 - K^2 over its two steps."""
-    pp = res.solve_periodic_point(STD, (0.1, 3.0), period=2, shift=(2 * math.pi, 0.0),
-                                  params=(K,), abstol=1e-12)
+    pp = res.solve_periodic_point(
+        STD, (0.1, 3.0), period=2, shift=(2 * math.pi, 0.0), params=(K,), abstol=1e-12
+    )
     np.testing.assert_allclose(pp.x, (0.0, math.pi), atol=1e-10)
     assert pp.stability.trace == pytest.approx(2 - K * K, abs=1e-10)
     assert pp.stability.kind == kind
@@ -121,8 +123,9 @@ def test_paper_endpoint_converges_to_elliptic_fixed_point(paper_point):
 def test_paper_monodromy_matches_fast_variational_equations(hy51, paper_point):
     """CasADi/CVODES sensitivities against the compiled engine's variational equations."""
     fast = pytest.importorskip("spinmodel.fast")
-    jac = fast.map_nodes_jacobian([paper_point.theta], [paper_point.omega], hy51.e, hy51.sigma,
-                                  tol=1e-12)[2][0]
+    jac = fast.map_nodes_jacobian(
+        [paper_point.theta], [paper_point.omega], hy51.e, hy51.sigma, tol=1e-12
+    )[2][0]
     np.testing.assert_allclose(paper_point.monodromy, jac, atol=2e-5)
 
 
@@ -179,13 +182,16 @@ def test_scan_small_band_finds_both_partners(hy51, tmp_path):
 
 
 # ---------------------------------------------------------------- bad input
-@pytest.mark.parametrize(("kwargs", "text"), [
-    ({"period": 0}, "period=0"),
-    ({"period": 13}, "period=13"),
-    ({"omega0": math.nan}, "omega0=nan"),
-    ({"omega0": 1e6}, "omega0=1000000.0"),
-    ({"half_turns": 100}, "half_turns=100"),
-])
+@pytest.mark.parametrize(
+    ("kwargs", "text"),
+    [
+        ({"period": 0}, "period=0"),
+        ({"period": 13}, "period=13"),
+        ({"omega0": math.nan}, "omega0=nan"),
+        ({"omega0": 1e6}, "omega0=1000000.0"),
+        ({"half_turns": 100}, "half_turns=100"),
+    ],
+)
 def test_bad_guesses_raise_parameter_error(hy51, kwargs, text):
     args = {"theta0": PAPER[0], "omega0": PAPER[1], **kwargs}
     with pytest.raises(ParameterError, match=text):
@@ -215,31 +221,38 @@ def test_cli_bad_input_one_line(tmp_path):
     out = tmp_path / "f.nc"
     _one_line_error(run("find", "--period", "0", "-o", str(out)), "period=0")
     _one_line_error(run("find", "--omega0", "1e6", "-o", str(out)), "omega0")
-    _one_line_error(run("scan", "--omega-min", "970", "--omega-max", "960", "-o", str(out)),
-                    "omega_max")
-    _one_line_error(run("find", "--abstol", "1e-16", "--max-iter", "2", "-o", str(out)),
-                    "last residual")
+    _one_line_error(
+        run("scan", "--omega-min", "970", "--omega-max", "960", "-o", str(out)), "omega_max"
+    )
+    _one_line_error(
+        run("find", "--abstol", "1e-16", "--max-iter", "2", "-o", str(out)), "last residual"
+    )
     assert not out.exists()
 
 
 def test_cli_find_from_walk(tmp_path):
-    walk = xr.Dataset({
-        "theta_final": ("chain", [PAPER[0], 1.0, 0.3]),
-        "omega_final": ("chain", [PAPER[1], 400.0, 12.0]),
-        "captured": ("chain", [True, False, False]),
-    })
+    walk = xr.Dataset(
+        {
+            "theta_final": ("chain", [PAPER[0], 1.0, 0.3]),
+            "omega_final": ("chain", [PAPER[1], 400.0, 12.0]),
+            "captured": ("chain", [True, False, False]),
+        }
+    )
     walk.to_netcdf(tmp_path / "walk.nc")
     out = tmp_path / "f.nc"
-    result = run("find", "--from-walk", str(tmp_path / "walk.nc"), "--island-orbits", "20",
-                 "-o", str(out))
+    result = run(
+        "find", "--from-walk", str(tmp_path / "walk.nc"), "--island-orbits", "20", "-o", str(out)
+    )
     assert result.exit_code == 0, result.output
     with xr.open_dataset(out) as ds:
         assert ds.sizes["point"] == 1 and int(ds.chain[0]) == 0
         assert ds.stability.values[0] == "elliptic"
     walk["captured"][:] = False
     walk.to_netcdf(tmp_path / "none.nc")
-    _one_line_error(run("find", "--from-walk", str(tmp_path / "none.nc"), "-o",
-                        str(tmp_path / "f2.nc")), "no captured")
+    _one_line_error(
+        run("find", "--from-walk", str(tmp_path / "none.nc"), "-o", str(tmp_path / "f2.nc")),
+        "no captured",
+    )
 
 
 def test_cli_verify_default_is_paper_fig6(tmp_path):
@@ -263,11 +276,17 @@ def test_find_on_idas_matches_cvodes_and_fast_at_the_12_9n_island(hy51):
     from spinmodel.portrait.islands import symmetric_orbits
     from spinmodel.settings import default_settings
 
-    pts = {m: res.find_fixed_point(hy51, 1.5708, 12.92, settings=default_settings(m),
-                                   amplitude=False, island=False) for m in ("cvodes", "idas")}
-    (fast,) = [o for o in symmetric_orbits(hy51, 12.8, 13.0, 1, lines=(math.pi / 2,),
-                                           jacobian="variational")
-               if o.stability.kind == "elliptic"]
+    pts = {
+        m: res.find_fixed_point(
+            hy51, 1.5708, 12.92, settings=default_settings(m), amplitude=False, island=False
+        )
+        for m in ("cvodes", "idas")
+    }
+    (fast,) = [
+        o
+        for o in symmetric_orbits(hy51, 12.8, 13.0, 1, lines=(math.pi / 2,), jacobian="variational")
+        if o.stability.kind == "elliptic"
+    ]
     for fp in pts.values():
         assert fp.kind == "elliptic"
         assert fp.theta == pytest.approx(math.pi / 2, abs=1e-7)

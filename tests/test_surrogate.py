@@ -15,8 +15,15 @@ def analytic(theta, omega):
 
 
 def analytic_store(step, theta_points, kind="random-theta"):
-    spec = GridSpec(kind=kind, e=0.9, sigma=0.1, omega_min=0.0, omega_max=400.0,
-                    omega_step=step, theta_points=theta_points)
+    spec = GridSpec(
+        kind=kind,
+        e=0.9,
+        sigma=0.1,
+        omega_min=0.0,
+        omega_max=400.0,
+        omega_step=step,
+        theta_points=theta_points,
+    )
     W, T = np.meshgrid(spec.omega_nodes(), spec.theta_nodes(), indexing="ij")
     data = {"d_omega": analytic(T, W), "d_phi": 2 * analytic(T, W)}
     return make_dataset(spec, data, integrator_description="analytic")
@@ -61,7 +68,9 @@ def test_theta_star_store_serves_d_phi():
 
 def test_outside_policy_is_explicit():
     ds = analytic_store(20.0, 13)
-    with pytest.raises(ParameterError, match=r"omega=401.0 is outside the surrogate; accepted: \[0, 400\]"):
+    with pytest.raises(
+        ParameterError, match=r"omega=401.0 is outside the surrogate; accepted: \[0, 400\]"
+    ):
         Surrogate(ds).d_omega(0.1, 401.0)
     assert np.isnan(Surrogate(ds, outside="nan").d_omega(0.1, -5.0))
     clamp = Surrogate(ds, outside="clamp")

@@ -16,8 +16,16 @@ HY51_E, HY51_SIGMA = 0.9684, 0.2
 
 def store_from_map(step, e, sigma, omega_min, omega_max, omega_step, theta_points):
     """A theta-star store of any one-orbit map ``step(theta, omega) -> (theta', omega')``."""
-    spec = GridSpec("theta-star", e, sigma, omega_min, omega_max, omega_step, theta_points,
-                    integrator="synthetic")
+    spec = GridSpec(
+        "theta-star",
+        e,
+        sigma,
+        omega_min,
+        omega_max,
+        omega_step,
+        theta_points,
+        integrator="synthetic",
+    )
     W, TS = np.meshgrid(spec.omega_nodes(), spec.theta_nodes(), indexing="ij")
     th = TS - math.pi * W
     t1, w1 = step(th.ravel(), W.ravel())
@@ -29,8 +37,11 @@ def store_from_map(step, e, sigma, omega_min, omega_max, omega_step, theta_point
 def closed_form_derivs(q, P):
     """V = 0.05 sin 2q cos(P/7) + 0.02 cos(4q + P/11) + 0.3 sin(P/13): (V_q, V_P, V_qP)."""
     vq = 0.1 * np.cos(2 * q) * np.cos(P / 7) - 0.08 * np.sin(4 * q + P / 11)
-    vp = (-0.05 / 7 * np.sin(2 * q) * np.sin(P / 7) - 0.02 / 11 * np.sin(4 * q + P / 11)
-          + 0.3 / 13 * np.cos(P / 13))
+    vp = (
+        -0.05 / 7 * np.sin(2 * q) * np.sin(P / 7)
+        - 0.02 / 11 * np.sin(4 * q + P / 11)
+        + 0.3 / 13 * np.cos(P / 13)
+    )
     vqp = -0.1 / 7 * np.cos(2 * q) * np.sin(P / 7) - 0.08 / 11 * np.cos(4 * q + P / 11)
     return vq, vp, vqp
 
@@ -69,8 +80,10 @@ def closed_form():
 
 def random_states(sym, n, seed, margin=1.0):
     rng = np.random.default_rng(seed)
-    return (rng.uniform(0, 2 * math.pi, n),
-            rng.uniform(sym.omega_min + margin, sym.omega_max - margin, n))
+    return (
+        rng.uniform(0, 2 * math.pi, n),
+        rng.uniform(sym.omega_min + margin, sym.omega_max - margin, n),
+    )
 
 
 # ----------------------------------------------------------------------------- area preservation
@@ -137,13 +150,17 @@ def test_recovers_a_map_whose_V_is_in_the_spline_space():
     # smooth random coefficients: low harmonics in theta*, slow in omega'
     P = w0 + dw * (np.arange(n_w + 3) - 1.0)
     q = np.arange(n_p) * math.pi / n_p
-    coef = sum(rng.normal(0, 0.01) * np.cos(2 * k * q[None, :] + rng.uniform(0, 6))
-               * np.cos(P[:, None] / rng.uniform(2, 5) + rng.uniform(0, 6)) for k in range(4))
+    coef = sum(
+        rng.normal(0, 0.01)
+        * np.cos(2 * k * q[None, :] + rng.uniform(0, 6))
+        * np.cos(P[:, None] / rng.uniform(2, 5) + rng.uniform(0, 6))
+        for k in range(4)
+    )
     coef = coef + 0.02 * np.sin(P / 3.0)[:, None]
-    true = S.SymplecticSurrogate(S.make_symplectic_dataset(coef, w0=w0, dw=dw, n_w=n_w,
-                                                           e=0.5, sigma=0.1))
-    store = store_from_map(lambda t, w: true.step(t, w)[:2], 0.5, 0.1, 52.0, 68.0, 0.5,
-                           n_p + 1)
+    true = S.SymplecticSurrogate(
+        S.make_symplectic_dataset(coef, w0=w0, dw=dw, n_w=n_w, e=0.5, sigma=0.1)
+    )
+    store = store_from_map(lambda t, w: true.step(t, w)[:2], 0.5, 0.1, 52.0, 68.0, 0.5, n_p + 1)
     fit = S.fit_generating_function(store, upsample=1)
     sym = S.SymplecticSurrogate(fit)
     # measured: residuals 4.7e-11 n, 1.7e-9 rad; off-node 8.9e-10 n, 3.2e-9 rad (the
@@ -186,8 +203,16 @@ def test_dataset_describes_itself(hy51_fit, hy51_store):
     assert a["kind"] == "symplectic"
     assert a["e"] == HY51_E and a["sigma"] == HY51_SIGMA and a["body"] == "2006 HY51"
     assert a["source_checksum"] == hy51_store.attrs["checksum"]
-    for k in ("fit_d_omega_rms", "fit_d_omega_max", "fit_d_phi_rms", "fit_d_phi_max",
-              "omega_prime_min", "omega_prime_max", "omega_prime_step", "theta_points"):
+    for k in (
+        "fit_d_omega_rms",
+        "fit_d_omega_max",
+        "fit_d_phi_rms",
+        "fit_d_phi_max",
+        "omega_prime_min",
+        "omega_prime_max",
+        "omega_prime_step",
+        "theta_points",
+    ):
         assert k in a
     assert hy51_fit.V_coef.dims == ("omega_prime", "theta_star")
     for name in ("V_coef", "omega_prime", "theta_star"):
@@ -227,8 +252,9 @@ def test_one_step_error_vs_exact_map_hy51_resonance_band(hy51_fit):
 
 
 def test_accuracy_report_runs(hy51_fit, hy51_store):
-    rep = S.accuracy_report(S.SymplecticSurrogate(hy51_fit), hy51_store, points=50,
-                            timing_points=200, timing_reps=2)
+    rep = S.accuracy_report(
+        S.SymplecticSurrogate(hy51_fit), hy51_store, points=50, timing_points=200, timing_reps=2
+    )
     assert rep["symplectic"]["det_minus_1"]["max"] < 1e-12
     assert rep["bicubic"]["omega"]["max"] > 0
     assert rep["cost"]["ratio"] > 0
@@ -280,15 +306,18 @@ def test_refuses_a_band_without_twist(hy51_store):
     assert 380.0 < lo < 450.0 and hi == 1600.0
 
 
-@pytest.mark.parametrize(("kwargs", "match"), [
-    ({"omega_min": -1000.0, "omega_max": 1000.0}, r"omega_min=-1000.0 is out of range"),
-    ({"omega_min": 1000.0, "omega_max": 990.0}, r"omega_max=990.0 must exceed"),
-    ({"omega_min": 990.0, "omega_max": 1000.0, "theta_points": 2}, r"theta_points=2.*>= 4"),
-    ({"omega_min": 990.0, "omega_max": 1000.0, "omega_step": 0.3}, r"omega_step=0.3.*multiple"),
-    ({"omega_min": 990.0, "omega_max": 1000.0, "upsample": 0}, r"upsample=0.*>= 1"),
-    ({"omega_min": 990.0, "omega_max": 990.5}, r"accepted: at least 8"),
-    ({"omega_min": 990.0, "omega_max": 1000.0, "smoothing": 0.0}, r"smoothing=0.0.*> 0"),
-])
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"omega_min": -1000.0, "omega_max": 1000.0}, r"omega_min=-1000.0 is out of range"),
+        ({"omega_min": 1000.0, "omega_max": 990.0}, r"omega_max=990.0 must exceed"),
+        ({"omega_min": 990.0, "omega_max": 1000.0, "theta_points": 2}, r"theta_points=2.*>= 4"),
+        ({"omega_min": 990.0, "omega_max": 1000.0, "omega_step": 0.3}, r"omega_step=0.3.*multiple"),
+        ({"omega_min": 990.0, "omega_max": 1000.0, "upsample": 0}, r"upsample=0.*>= 1"),
+        ({"omega_min": 990.0, "omega_max": 990.5}, r"accepted: at least 8"),
+        ({"omega_min": 990.0, "omega_max": 1000.0, "smoothing": 0.0}, r"smoothing=0.0.*> 0"),
+    ],
+)
 def test_bad_fit_parameters(hy51_store, kwargs, match):
     with pytest.raises(ParameterError, match=match):
         S.fit_generating_function(hy51_store, **kwargs)

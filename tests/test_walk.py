@@ -12,10 +12,25 @@ from spinmodel.surrogate import Surrogate
 from spinmodel.walk import STOP_REASONS, CaptureDetector, WalkSpec, chain_uniforms, run_ensemble
 
 
-def closed_form_store(fn, kind="random-theta", omega_min=0.0, omega_max=2000.0, step=10.0,
-                      theta_points=41, e=0.9, sigma=0.1):
-    spec = GridSpec(kind=kind, e=e, sigma=sigma, omega_min=omega_min, omega_max=omega_max,
-                    omega_step=step, theta_points=theta_points)
+def closed_form_store(
+    fn,
+    kind="random-theta",
+    omega_min=0.0,
+    omega_max=2000.0,
+    step=10.0,
+    theta_points=41,
+    e=0.9,
+    sigma=0.1,
+):
+    spec = GridSpec(
+        kind=kind,
+        e=e,
+        sigma=sigma,
+        omega_min=omega_min,
+        omega_max=omega_max,
+        omega_step=step,
+        theta_points=theta_points,
+    )
     W, T = np.meshgrid(spec.omega_nodes(), spec.theta_nodes(), indexing="ij")
     data = {"d_omega": fn(T, W), "d_phi": 0.1 * np.cos(2 * T) + 0 * W}
     return make_dataset(spec, data, integrator_description="closed form")
@@ -28,9 +43,20 @@ def triangle(theta, a):
 
 
 def spec(**kw):
-    base = dict(method="fast", e=0.9, sigma=0.1, chains=6, orbits=20_000, seed=7,
-                record_every=100, omega0_min=900.0, omega0_max=1100.0, hist_min=0.0,
-                hist_max=2000.0, detector=CaptureDetector(width=2.0, delta=0.02, n_stuck=10**9))
+    base = dict(
+        method="fast",
+        e=0.9,
+        sigma=0.1,
+        chains=6,
+        orbits=20_000,
+        seed=7,
+        record_every=100,
+        omega0_min=900.0,
+        omega0_max=1100.0,
+        hist_min=0.0,
+        hist_max=2000.0,
+        detector=CaptureDetector(width=2.0, delta=0.02, n_stuck=10**9),
+    )
     base.update(kw)
     return WalkSpec(**base)
 
@@ -71,8 +97,11 @@ def test_history_independent_of_workers_and_chunking():
 
 def test_theta_star_kernel_follows_the_notebook_iteration():
     # weak updates, so that the map is not chaotic and rounding does not grow
-    store = closed_form_store(lambda T, W: 0.01 * np.sin(2 * T) + 0.002 * np.cos(4 * T) + 0 * W,
-                              kind="theta-star", step=0.5)
+    store = closed_form_store(
+        lambda T, W: 0.01 * np.sin(2 * T) + 0.002 * np.cos(4 * T) + 0 * W,
+        kind="theta-star",
+        step=0.5,
+    )
     sur = Surrogate(store)
     ds = run_ensemble(spec(method="theta-star", chains=1, orbits=50, record_every=1), sur)
     th, w = float(ds.theta_start[0]), float(ds.omega_start[0])
@@ -89,25 +118,38 @@ def test_theta_star_kernel_follows_the_notebook_iteration():
 def test_exact_method_equals_the_fast_engine_trace():
     from spinmodel import fast
 
-    ds = run_ensemble(WalkSpec(method="exact", e=0.9684, sigma=0.2, chains=2, orbits=30,
-                               record_every=1, seed=1), None)
+    ds = run_ensemble(
+        WalkSpec(method="exact", e=0.9684, sigma=0.2, chains=2, orbits=30, record_every=1, seed=1),
+        None,
+    )
     for c in range(2):
-        th, om, _ = fast.iterate(float(ds.theta_start[c]), float(ds.omega_start[c]), 0.9684,
-                                 0.2, 30)
+        th, om, _ = fast.iterate(
+            float(ds.theta_start[c]), float(ds.omega_start[c]), 0.9684, 0.2, 30
+        )
         assert np.array_equal(ds.omega.values[c], om)
 
 
 def test_capture_detector_and_its_orbit():
     sur = Surrogate(closed_form_store(lambda T, W: 0 * W))
-    ds = run_ensemble(spec(chains=2, orbits=1000,
-                           detector=CaptureDetector(width=2.0, delta=0.02, n_stuck=100)), sur)
+    ds = run_ensemble(
+        spec(chains=2, orbits=1000, detector=CaptureDetector(width=2.0, delta=0.02, n_stuck=100)),
+        sur,
+    )
     assert ds.captured.values.tolist() == [1, 1]
     assert ds.capture_orbit.values.tolist() == [0, 0]
     assert ds.orbits_run.values.tolist() == [101, 101]
     assert STOP_REASONS[int(ds.stop_reason[0])] == "captured"
     drift = Surrogate(closed_form_store(lambda T, W: 3.0 + 0 * W))
-    ds = run_ensemble(spec(chains=1, orbits=200, omega0_min=100, omega0_max=100,
-                           detector=CaptureDetector(width=2.0, delta=0.02, n_stuck=10)), drift)
+    ds = run_ensemble(
+        spec(
+            chains=1,
+            orbits=200,
+            omega0_min=100,
+            omega0_max=100,
+            detector=CaptureDetector(width=2.0, delta=0.02, n_stuck=10),
+        ),
+        drift,
+    )
     assert ds.captured.values.tolist() == [0]
 
 
@@ -123,8 +165,17 @@ def test_leaving_the_surrogate_stops_the_chain_with_its_reason():
 
 def test_fission_is_a_first_passage():
     sur = Surrogate(closed_form_store(lambda T, W: 5.0 + 0 * W))
-    ds = run_ensemble(spec(chains=1, orbits=10_000, omega0_min=1000, omega0_max=1000,
-                           fission_omega=1500.0, threshold=1200.0), sur)
+    ds = run_ensemble(
+        spec(
+            chains=1,
+            orbits=10_000,
+            omega0_min=1000,
+            omega0_max=1000,
+            fission_omega=1500.0,
+            threshold=1200.0,
+        ),
+        sur,
+    )
     assert int(ds.fission_orbit[0]) == 101 and int(ds.first_above[0]) == 41
     assert STOP_REASONS[int(ds.stop_reason[0])] == "fission"
     assert float(ds.stat_fission_probability) == 1.0
@@ -132,8 +183,9 @@ def test_fission_is_a_first_passage():
 
 def test_retrograde_fission_counts_too():
     sur = Surrogate(closed_form_store(lambda T, W: -5.0 + 0 * W, omega_min=-1000.0))
-    ds = run_ensemble(spec(chains=1, orbits=10_000, omega0_min=-200, omega0_max=-200,
-                           fission_omega=500.0), sur)
+    ds = run_ensemble(
+        spec(chains=1, orbits=10_000, omega0_min=-200, omega0_max=-200, fission_omega=500.0), sur
+    )
     # -200 - 5 k passes -500 first at k = 61
     assert int(ds.fission_orbit[0]) == 61
     assert STOP_REASONS[int(ds.stop_reason[0])] == "fission"
@@ -144,7 +196,7 @@ def test_no_fission_gives_the_clopper_pearson_bound():
     sur = Surrogate(closed_form_store(lambda T, W: triangle(T, 5.0) - 0.01 * (W - 1000)))
     ds = run_ensemble(spec(chains=10, orbits=100), sur)
     assert float(ds.stat_fission_probability) == 0.0
-    assert ds.stat_fission_probability.attrs["ci95_high"] == pytest.approx(1 - 0.05 ** 0.1)
+    assert ds.stat_fission_probability.attrs["ci95_high"] == pytest.approx(1 - 0.05**0.1)
 
 
 def test_interrupted_ensemble_resumes_without_losing_finished_chains(tmp_path):
@@ -162,8 +214,13 @@ def test_interrupted_ensemble_resumes_without_losing_finished_chains(tmp_path):
     assert not (tmp_path / "w.nc").exists()
     assert len(list((tmp_path / "w.nc.parts").glob("part_*.npz"))) == 1
     seen = []
-    again = run_ensemble(s, sur, output=tmp_path / "w.nc", chunk_chains=2,
-                         on_start=lambda total, done: seen.append(done))
+    again = run_ensemble(
+        s,
+        sur,
+        output=tmp_path / "w.nc",
+        chunk_chains=2,
+        on_start=lambda total, done: seen.append(done),
+    )
     assert seen == [2]
     for v in full.data_vars:
         assert np.array_equal(full[v].values, again[v].values, equal_nan=True), v
@@ -192,8 +249,12 @@ def test_dask_walk_is_bit_identical_to_serial():
     sur = Surrogate(closed_form_store(lambda T, W: triangle(T, 20.0) - 0.001 * (W - 1000)))
     s = spec(chains=5, orbits=4000, record_every=40)
     a = run_ensemble(s, sur, SerialExecutor())
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                      dashboard_address=None) as cluster, Client(cluster) as client:
+    with (
+        LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as cluster,
+        Client(cluster) as client,
+    ):
         b = run_ensemble(s, sur, DaskExecutor(client=client), chunk_chains=2)
     for v in a.data_vars:
         assert np.array_equal(a[v].values, b[v].values, equal_nan=True), v
@@ -222,14 +283,33 @@ def test_theta_star_walk_follows_the_exact_map_over_a_short_horizon(tmp_path):
     from spinmodel.executor import SerialExecutor
     from spinmodel.grid import GridBuild, GridSpec
 
-    spec_g = GridSpec(kind="theta-star", e=0.9684, sigma=0.2, omega_min=60.0,
-                      omega_max=340.0, omega_step=0.2, theta_points=41, integrator="fast")
+    spec_g = GridSpec(
+        kind="theta-star",
+        e=0.9684,
+        sigma=0.2,
+        omega_min=60.0,
+        omega_max=340.0,
+        omega_step=0.2,
+        theta_points=41,
+        integrator="fast",
+    )
     store = GridBuild(spec_g, tmp_path / "ts.nc", block_rows=200).run(SerialExecutor())
     sur = Surrogate(store)
     starts = ((0.4, 200.0), (2.2, 201.3), (1.1, 199.7))
-    ds = run_ensemble(WalkSpec(method="theta-star", e=0.9684, sigma=0.2, chains=3, orbits=2,
-                               record_every=1, starts=starts, hist_min=0.0, hist_max=400.0),
-                      sur)
+    ds = run_ensemble(
+        WalkSpec(
+            method="theta-star",
+            e=0.9684,
+            sigma=0.2,
+            chains=3,
+            orbits=2,
+            record_every=1,
+            starts=starts,
+            hist_min=0.0,
+            hist_max=400.0,
+        ),
+        sur,
+    )
     for c, (th, om) in enumerate(starts):
         _, w_exact, _ = fast.iterate(th, om, 0.9684, 0.2, 2)
         assert abs(ds.omega.values[c, 1] - w_exact[1]) < 1e-3

@@ -28,7 +28,14 @@ from spinmodel.bundled import bundled_path
 from spinmodel.executor import ProcessExecutor
 from spinmodel.surrogate import Surrogate, open_store
 from spinmodel.symplectic import SymplecticSurrogate, open_symplectic
-from spinmodel.walk import CaptureDetector, WalkSpec, run_ensemble, spec_from_walk, surrogate_tables, walk_chunk
+from spinmodel.walk import (
+    CaptureDetector,
+    WalkSpec,
+    run_ensemble,
+    spec_from_walk,
+    surrogate_tables,
+    walk_chunk,
+)
 
 #: Orbits a captured chain is continued with the detector off, to see whether it escapes.
 CONTINUE = 20_000_000
@@ -42,8 +49,9 @@ def continue_after_capture(ds, sur, c):
     chain = int(ds.chain.values[c])
     t0 = int(ds.orbits_run.values[c])
     w_res = float(ds.omega_final.values[c])
-    q = replace(spec, orbits=t0 + CONTINUE, record_every=10,
-                detector=CaptureDetector(n_stuck=10**15))
+    q = replace(
+        spec, orbits=t0 + CONTINUE, record_every=10, detector=CaptureDetector(n_stuck=10**15)
+    )
     out = walk_chunk(q, surrogate_tables(sur, spec.method), np.array([chain]))
     rec = out["rec"][0]
     orb = np.arange(rec.size) * 10
@@ -68,24 +76,45 @@ if __name__ == "__main__":
     store = open_store(bundled_path("2006 HY51", 0.2, "theta-star"))
     lo, hi = sym.omega_min, sym.omega_max
     band = store.isel(omega=(store.omega.values >= lo) & (store.omega.values <= hi))
-    print(f"band {lo:.2f}..{hi:.2f} n (the symplectic surrogate's valid omega' range); "
-          f"theta-star store cut to {float(band.omega[0]):.2f}..{float(band.omega[-1]):.2f} n")
-    maps = {"symplectic": ("symplectic", "bicubic", sym),
-            "theta-star bicubic": ("theta-star", "bicubic",
-                                   Surrogate(band, method="bicubic", outside="nan")),
-            "theta-star linear": ("theta-star", "linear",
-                                  Surrogate(band, method="linear", outside="nan"))}
+    print(
+        f"band {lo:.2f}..{hi:.2f} n (the symplectic surrogate's valid omega' range); "
+        f"theta-star store cut to {float(band.omega[0]):.2f}..{float(band.omega[-1]):.2f} n"
+    )
+    maps = {
+        "symplectic": ("symplectic", "bicubic", sym),
+        "theta-star bicubic": (
+            "theta-star",
+            "bicubic",
+            Surrogate(band, method="bicubic", outside="nan"),
+        ),
+        "theta-star linear": (
+            "theta-star",
+            "linear",
+            Surrogate(band, method="linear", outside="nan"),
+        ),
+    }
     with ProcessExecutor(2) as ex:
         for label, (method, interp, sur) in maps.items():
             path = out / f"band_{label.replace(' ', '_')}.nc"
             if path.exists():
                 ds = xr.open_dataset(path).load()
             else:
-                spec = WalkSpec(method=method, e=0.9684, sigma=0.2, chains=chains,
-                                orbits=orbits, seed=11, record_every=orbits,
-                                omega0_min=600.0, omega0_max=970.0, interpolation=interp,
-                                body="2006 HY51", hist_min=400.0, hist_max=1700.0,
-                                hist_bin=5.0)
+                spec = WalkSpec(
+                    method=method,
+                    e=0.9684,
+                    sigma=0.2,
+                    chains=chains,
+                    orbits=orbits,
+                    seed=11,
+                    record_every=orbits,
+                    omega0_min=600.0,
+                    omega0_max=970.0,
+                    interpolation=interp,
+                    body="2006 HY51",
+                    hist_min=400.0,
+                    hist_max=1700.0,
+                    hist_bin=5.0,
+                )
                 t = time.perf_counter()
                 ds = run_ensemble(spec, sur, ex)
                 print(f"{label}: {time.perf_counter() - t:.0f} s")
@@ -98,21 +127,27 @@ if __name__ == "__main__":
             clo, chi = poisson_ci(k)
             left = int((ds.stop_reason.values == 3).sum() + (ds.stop_reason.values == 4).sum())
             spins = np.round(np.sort(ds.omega_final.values[late]), 1).tolist()
-            print(f"{label}: {n_orb:.3g} orbits in the band; captured after the start: {k} "
-                  f"(rate {k / n_orb * 1e9:.2f} per 1e9 orbits, 95 % [{clo / n_orb * 1e9:.2f}, "
-                  f"{chi / n_orb * 1e9:.2f}]); at the start: {int(at0.sum())}; left the band: "
-                  f"{left}; completed: {int((ds.stop_reason.values == 0).sum())}")
+            print(
+                f"{label}: {n_orb:.3g} orbits in the band; captured after the start: {k} "
+                f"(rate {k / n_orb * 1e9:.2f} per 1e9 orbits, 95 % [{clo / n_orb * 1e9:.2f}, "
+                f"{chi / n_orb * 1e9:.2f}]); at the start: {int(at0.sum())}; left the band: "
+                f"{left}; completed: {int((ds.stop_reason.values == 0).sum())}"
+            )
             h = ds.omega_hist.values.astype(float)
             c = np.cumsum(h) / h.sum()
             b = ds.omega_bin.values
-            print(f"    in-band occupation: median {np.interp(0.5, c, b):.0f} n, fraction above "
-                  f"900 n {h[b > 900].sum() / h.sum():.3f}")
+            print(
+                f"    in-band occupation: median {np.interp(0.5, c, b):.0f} n, fraction above "
+                f"900 n {h[b > 900].sum() / h.sum():.3f}"
+            )
             if k:
                 orb = np.sort(ds.capture_orbit.values[late])
                 print(f"    capture spins {spins}\n    capture orbits {orb.tolist()}")
                 stays = [continue_after_capture(ds, sur, c) for c in np.flatnonzero(late)]
                 held = sum(1 for s_, _ in stays if s_ is None)
                 esc = sorted(s_ for s_, _ in stays if s_ is not None)
-                print(f"    continued {CONTINUE:.0e} orbits past capture, detector off: "
-                      f"{held} never move 2 widths from their capture spin; {len(esc)} do, "
-                      f"{esc} orbits after the capture was declared")
+                print(
+                    f"    continued {CONTINUE:.0e} orbits past capture, detector off: "
+                    f"{held} never move 2 widths from their capture spin; {len(esc)} do, "
+                    f"{esc} orbits after the capture was declared"
+                )

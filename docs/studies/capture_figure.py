@@ -23,22 +23,35 @@ from spinmodel.plot import plot_capture_cdf, plot_stationary  # noqa: E402
 if __name__ == "__main__":
     out, evs, tsres, cv = (Path(a) for a in sys.argv[1:5])
     fig, axes = plt.subplots(1, 3, figsize=(18, 5))
-    same = [("exact_vs_exact.nc", "exact"), ("exact_vs_fast_fine_linear.nc", "fast 5 n linear"),
-            ("exact_vs_theta-star_bicubic.nc", "theta-star 0.26x31 bicubic")]
-    plot_stationary([xr.open_dataset(evs / f) for f, _ in same], ax=axes[0],
-                    labels=[lab + " (16 x 1e5)" for _, lab in same], period_axis=False)
+    same = [
+        ("exact_vs_exact.nc", "exact"),
+        ("exact_vs_fast_fine_linear.nc", "fast 5 n linear"),
+        ("exact_vs_theta-star_bicubic.nc", "theta-star 0.26x31 bicubic"),
+    ]
+    plot_stationary(
+        [xr.open_dataset(evs / f) for f, _ in same],
+        ax=axes[0],
+        labels=[lab + " (16 x 1e5)" for _, lab in same],
+        period_axis=False,
+    )
     axes[0].set_title("same starts, 16 chains x 1e5 orbits")
     res = [r for r in ("0.52x16", "0.26x31", "0.26x61") if (tsres / f"hf128_{r}.nc").exists()]
     walks = [xr.open_dataset(tsres / f"hf128_{r}.nc") for r in res]
     plot_capture_cdf(walks, ax=axes[1], labels=[f"theta-star {r}" for r in res])
     axes[1].set_title("theta-star walks, 128 chains x 2.5e7 orbits, N_stuck = 2e5")
-    near = [("near_resonance_exact_bicubic.nc", "exact"),
-            ("near_resonance_theta-star_bicubic.nc", "theta-star bicubic"),
-            ("near_resonance_theta-star_linear.nc", "theta-star linear"),
-            ("near_resonance_symplectic.nc", "symplectic (900-1100 n fit)")]
+    near = [
+        ("near_resonance_exact_bicubic.nc", "exact"),
+        ("near_resonance_theta-star_bicubic.nc", "theta-star bicubic"),
+        ("near_resonance_theta-star_linear.nc", "theta-star linear"),
+        ("near_resonance_symplectic.nc", "symplectic (900-1100 n fit)"),
+    ]
     near = [(f, lab) for f, lab in near if (cv / f).exists()]
-    plot_capture_cdf([xr.open_dataset(cv / f) for f, _ in near], ax=axes[2], paper=False,
-                     labels=[lab for _, lab in near])
+    plot_capture_cdf(
+        [xr.open_dataset(cv / f) for f, _ in near],
+        ax=axes[2],
+        paper=False,
+        labels=[lab for _, lab in near],
+    )
     axes[2].set_xlim(0.5, 1e5)
     axes[2].set_title("starts 955-1000 n, 32 chains x 1e5 orbits, N_stuck = 1e4")
     fig.tight_layout()

@@ -28,39 +28,82 @@ if __name__ == "__main__":
     max_chains = int(sys.argv[2]) if len(sys.argv) > 2 else 12
     orbits = int(sys.argv[3]) if len(sys.argv) > 3 else 100_000
     spec = spec_from_walk(walk)
-    sur = Surrogate(bundled_path("2006 HY51", spec.sigma, "theta-star"),
-                    method=spec.interpolation, outside="nan")
+    sur = Surrogate(
+        bundled_path("2006 HY51", spec.sigma, "theta-star"),
+        method=spec.interpolation,
+        outside="nan",
+    )
     cap = walk.captured.values.astype(bool)
-    print(f"walk: {int(cap.sum())} of {cap.size} chains captured; resonance spins of the "
-          f"captured: {np.round(np.sort(walk.omega_final.values[cap]), 3).tolist()}")
+    print(
+        f"walk: {int(cap.sum())} of {cap.size} chains captured; resonance spins of the "
+        f"captured: {np.round(np.sort(walk.omega_final.values[cap]), 3).tolist()}"
+    )
     with ProcessExecutor(2) as ex:
         t = time.perf_counter()
         w = walk.omega_final.values
-        groups = [np.flatnonzero(cap & (w < 0)), np.flatnonzero(cap & (w >= 0) & (w < 100)),
-                  np.flatnonzero(cap & (w >= 100))]
+        groups = [
+            np.flatnonzero(cap & (w < 0)),
+            np.flatnonzero(cap & (w >= 0) & (w < 100)),
+            np.flatnonzero(cap & (w >= 100)),
+        ]
         pick = np.concatenate([g[: max_chains // 3] for g in groups])
-        v = exact_verdict(walk, spec, sur, leads=(1000, 20_000), orbits=orbits, executor=ex,
-                          chains=pick)
-        print(f"exact verdict on {v.sizes['case']} cases x {orbits:.3g} orbits: "
-              f"{time.perf_counter() - t:.0f} s")
-        print(v[["chain", "lead", "omega_start", "omega_resonance", "outcome",
-                 "sticking_orbits", "orbits_near", "exact_omega_final"]].to_dataframe()
-              .to_string())
+        v = exact_verdict(
+            walk, spec, sur, leads=(1000, 20_000), orbits=orbits, executor=ex, chains=pick
+        )
+        print(
+            f"exact verdict on {v.sizes['case']} cases x {orbits:.3g} orbits: "
+            f"{time.perf_counter() - t:.0f} s"
+        )
+        print(
+            v[
+                [
+                    "chain",
+                    "lead",
+                    "omega_start",
+                    "omega_resonance",
+                    "outcome",
+                    "sticking_orbits",
+                    "orbits_near",
+                    "exact_omega_final",
+                ]
+            ]
+            .to_dataframe()
+            .to_string()
+        )
         v.to_netcdf("capture_verdict.nc")
         det = CaptureDetector(width=2.0, delta=CaptureDetector.delta, n_stuck=10_000)
         print("\nstarts uniform in 955..1000 n, 32 chains x 1e5 orbits, N_stuck = 1e4")
-        for method, interp in (("exact", "bicubic"), ("theta-star", "bicubic"),
-                               ("theta-star", "linear")):
-            s = WalkSpec(method=method, e=spec.e, sigma=spec.sigma, chains=32, orbits=100_000,
-                         seed=5, record_every=100, omega0_min=955.0, omega0_max=1000.0,
-                         detector=det, interpolation=interp, body="2006 HY51")
+        for method, interp in (
+            ("exact", "bicubic"),
+            ("theta-star", "bicubic"),
+            ("theta-star", "linear"),
+        ):
+            s = WalkSpec(
+                method=method,
+                e=spec.e,
+                sigma=spec.sigma,
+                chains=32,
+                orbits=100_000,
+                seed=5,
+                record_every=100,
+                omega0_min=955.0,
+                omega0_max=1000.0,
+                detector=det,
+                interpolation=interp,
+                body="2006 HY51",
+            )
             t = time.perf_counter()
-            ds = run_ensemble(s, None if method == "exact" else
-                              Surrogate(sur.ds, method=interp, outside="nan"), ex,
-                              chunk_chains=2)
+            ds = run_ensemble(
+                s,
+                None if method == "exact" else Surrogate(sur.ds, method=interp, outside="nan"),
+                ex,
+                chunk_chains=2,
+            )
             capt = ds.captured.values.astype(bool)
-            print(f"{method:<11} {interp:<8} captured {int(capt.sum()):>2}/32 "
-                  f"(at {np.round(ds.omega_final.values[capt], 2).tolist()}); "
-                  f"max spin {float(ds.stat_max_omega):.1f} n; {time.perf_counter() - t:.0f} s",
-                  flush=True)
+            print(
+                f"{method:<11} {interp:<8} captured {int(capt.sum()):>2}/32 "
+                f"(at {np.round(ds.omega_final.values[capt], 2).tolist()}); "
+                f"max spin {float(ds.stat_max_omega):.1f} n; {time.perf_counter() - t:.0f} s",
+                flush=True,
+            )
             ds.to_netcdf(f"near_resonance_{method}_{interp}.nc")

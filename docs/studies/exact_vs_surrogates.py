@@ -24,22 +24,38 @@ if __name__ == "__main__":
     n_stuck = int(sys.argv[3]) if len(sys.argv) > 3 else 10_000
     det = CaptureDetector(width=2.0, delta=CaptureDetector.delta, n_stuck=n_stuck)
     runs = [("exact", None, None)]
-    for res, interp in (("paper", "linear"), ("paper", "bicubic"), ("fine", "linear"),
-                        ("fine", "bicubic")):
-        runs.append((f"fast {res} {interp}", bundled_path("2006 HY51", 0.2, "random-theta", res),
-                     interp))
+    for res, interp in (
+        ("paper", "linear"),
+        ("paper", "bicubic"),
+        ("fine", "linear"),
+        ("fine", "bicubic"),
+    ):
+        runs.append(
+            (f"fast {res} {interp}", bundled_path("2006 HY51", 0.2, "random-theta", res), interp)
+        )
     for interp in ("bicubic", "linear"):
         runs.append((f"theta-star {interp}", bundled_path("2006 HY51", 0.2, "theta-star"), interp))
     print(f"{chains} chains x {orbits:.3g} orbits, seed 0, N_stuck={n_stuck}")
-    print(f"{'method':<22} {'median':>7} {'max':>7} {'<20n':>6} {'<0n':>6} "
-          f"{'final q25/q50/q75':>22} {'capt':>4} {'s':>7}")
+    print(
+        f"{'method':<22} {'median':>7} {'max':>7} {'<20n':>6} {'<0n':>6} "
+        f"{'final q25/q50/q75':>22} {'capt':>4} {'s':>7}"
+    )
     with ProcessExecutor(2) as ex:
         for name, path, interp in runs:
             method = name.split()[0]
             sur = Surrogate(path, method=interp, outside="nan") if path else None
-            spec = WalkSpec(method=method, e=0.9684, sigma=0.2, chains=chains, orbits=orbits,
-                            seed=0, record_every=max(1, orbits // 1000), detector=det,
-                            interpolation=interp or "bicubic", body="2006 HY51")
+            spec = WalkSpec(
+                method=method,
+                e=0.9684,
+                sigma=0.2,
+                chains=chains,
+                orbits=orbits,
+                seed=0,
+                record_every=max(1, orbits // 1000),
+                detector=det,
+                interpolation=interp or "bicubic",
+                body="2006 HY51",
+            )
             t = time.perf_counter()
             ds = run_ensemble(spec, sur, ex, chunk_chains=1)
             dt = time.perf_counter() - t
@@ -47,7 +63,10 @@ if __name__ == "__main__":
             b20 = h[ds.omega_bin.values < 20].sum() / h.sum()
             b0 = h[ds.omega_bin.values < 0].sum() / h.sum()
             q = np.percentile(ds.omega_final.values, [25, 50, 75])
-            print(f"{name:<22} {float(ds.stat_median_omega):7.1f} {float(ds.stat_max_omega):7.1f} "
-                  f"{b20:6.3f} {b0:6.3f} {q[0]:7.1f}/{q[1]:6.1f}/{q[2]:6.1f} "
-                  f"{int(ds.captured.sum()):>4} {dt:7.1f}", flush=True)
+            print(
+                f"{name:<22} {float(ds.stat_median_omega):7.1f} {float(ds.stat_max_omega):7.1f} "
+                f"{b20:6.3f} {b0:6.3f} {q[0]:7.1f}/{q[1]:6.1f}/{q[2]:6.1f} "
+                f"{int(ds.captured.sum()):>4} {dt:7.1f}",
+                flush=True,
+            )
             ds.to_netcdf(f"exact_vs_{name.replace(' ', '_')}.nc")

@@ -34,13 +34,18 @@ def kick_quantities(omega, theta_star):
 if __name__ == "__main__":
     for w, q in ((0.606, 2.847), (77.2, 1.37), (966.5, 1.0)):
         k22, tr, det = kick_quantities([w], [q])
-        print(f"omega = {w:7.3f} n, theta* = {q:.3f}: K22 = {k22[0]:+.3f}, tr DK = {tr[0]:+.3f}"
-              f" (det J = {det[0]:.12f})")
+        print(
+            f"omega = {w:7.3f} n, theta* = {q:.3f}: K22 = {k22[0]:+.3f}, tr DK = {tr[0]:+.3f}"
+            f" (det J = {det[0]:.12f})"
+        )
     for lo, hi, step in ((0.3, 1.5, 0.05), (60.0, 95.0, 0.25)):
-        W, Q = np.meshgrid(np.arange(lo, hi + 1e-9, step), np.arange(16) * math.pi / 16,
-                           indexing="ij")
+        W, Q = np.meshgrid(
+            np.arange(lo, hi + 1e-9, step), np.arange(16) * math.pi / 16, indexing="ij"
+        )
         k22, tr, _ = kick_quantities(W, Q)
         i, k = np.argmin(k22), np.argmin(tr)
-        print(f"scan {lo:g}..{hi:g} n: min K22 = {k22[i]:+.3f} at {W.ravel()[i]:.2f} n; "
-              f"min tr DK = {tr[k]:+.3f} at {W.ravel()[k]:.2f} n; K22 < 0 at "
-              f"{(k22 < 0).mean():.1%}, tr DK < -2 at {(tr < -2).mean():.1%} of the points")
+        print(
+            f"scan {lo:g}..{hi:g} n: min K22 = {k22[i]:+.3f} at {W.ravel()[i]:.2f} n; "
+            f"min tr DK = {tr[k]:+.3f} at {W.ravel()[k]:.2f} n; K22 < 0 at "
+            f"{(k22 < 0).mean():.1%}, tr DK < -2 at {(tr < -2).mean():.1%} of the points"
+        )

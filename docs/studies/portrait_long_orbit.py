@@ -1,8 +1,9 @@
 """Long exact orbit, resumable: chunks of 2e4 orbits, state and running extremes in JSON.
 
-    python docs/studies/portrait_long_orbit.py SIGMA OMEGA0 ORBITS STATE.json
+    python docs/studies/portrait_long_orbit.py SIGMA OMEGA0 ORBITS STATE.json [THETA0]
 
-Start (theta = 1.0 rad, OMEGA0 n), fast engine tol 1e-10; rerun the same command to resume.
+Start (theta = THETA0 rad, default 1.0, OMEGA0 n), fast engine tol 1e-10; rerun the same
+command to resume.
 """
 
 import json
@@ -18,11 +19,12 @@ sig = float(sys.argv[1])
 w0 = float(sys.argv[2])
 total = int(float(sys.argv[3]))
 out = sys.argv[4]
+th0 = float(sys.argv[5]) if len(sys.argv) > 5 else 1.0
 st = {
     "sigma": sig,
-    "theta0": 1.0,
+    "theta0": th0,
     "omega0": w0,
-    "theta": 1.0,
+    "theta": th0,
     "omega": w0,
     "done": 0,
     "max": w0,

@@ -72,9 +72,19 @@ def episodes(omega, width, delta):
 
 
 def run(method, sur, chains, orbits, ex):
-    spec = WalkSpec(method=method, e=0.9684, sigma=0.2, chains=chains, orbits=orbits, seed=5,
-                    record_every=1, omega0_min=955.0, omega0_max=1000.0,
-                    detector=CaptureDetector(n_stuck=10**12), body="2006 HY51")
+    spec = WalkSpec(
+        method=method,
+        e=0.9684,
+        sigma=0.2,
+        chains=chains,
+        orbits=orbits,
+        seed=5,
+        record_every=1,
+        omega0_min=955.0,
+        omega0_max=1000.0,
+        detector=CaptureDetector(n_stuck=10**12),
+        body="2006 HY51",
+    )
     t = time.perf_counter()
     ds = run_ensemble(spec, sur, ex, chunk_chains=1 if method == "exact" else None)
     print(f"{method}: {chains} x {orbits:.3g} orbits in {time.perf_counter() - t:.0f} s")
@@ -86,9 +96,10 @@ if __name__ == "__main__":
     out.mkdir(parents=True, exist_ok=True)
     chains = int(sys.argv[2]) if len(sys.argv) > 2 else 32
     orbits = int(float(sys.argv[3])) if len(sys.argv) > 3 else 200_000
-    maps = {"exact": None,
-            "theta-star": Surrogate(bundled_path("2006 HY51", 0.2, "theta-star"),
-                                    outside="nan")}
+    maps = {
+        "exact": None,
+        "theta-star": Surrogate(bundled_path("2006 HY51", 0.2, "theta-star"), outside="nan"),
+    }
     if len(sys.argv) > 4:
         from spinmodel.symplectic import SymplecticSurrogate, open_symplectic
 
@@ -107,17 +118,28 @@ if __name__ == "__main__":
                 for s, length, wm, cens in episodes(hist[c], WIDTH, DELTA):
                     rows.append((method, c, int(s), int(length), wm, bool(cens)))
     ep = xr.Dataset(
-        {"method": ("episode", [r[0] for r in rows]),
-         "chain": ("episode", np.array([r[1] for r in rows])),
-         "start": ("episode", np.array([r[2] for r in rows]), {"units": "orbit"}),
-         "length": ("episode", np.array([r[3] for r in rows]), {"units": "orbit"}),
-         "omega_mean": ("episode", np.array([r[4] for r in rows]), {"units": "n"}),
-         "censored": ("episode", np.array([r[5] for r in rows]))},
-        attrs={"width": WIDTH, "delta": DELTA, "chains": chains, "orbits": orbits, "seed": 5,
-               "starts": "uniform 955..1000 n"})
+        {
+            "method": ("episode", [r[0] for r in rows]),
+            "chain": ("episode", np.array([r[1] for r in rows])),
+            "start": ("episode", np.array([r[2] for r in rows]), {"units": "orbit"}),
+            "length": ("episode", np.array([r[3] for r in rows]), {"units": "orbit"}),
+            "omega_mean": ("episode", np.array([r[4] for r in rows]), {"units": "n"}),
+            "censored": ("episode", np.array([r[5] for r in rows])),
+        },
+        attrs={
+            "width": WIDTH,
+            "delta": DELTA,
+            "chains": chains,
+            "orbits": orbits,
+            "seed": 5,
+            "starts": "uniform 955..1000 n",
+        },
+    )
     ep.to_netcdf(out / "episodes.nc")
-    print(f"{'map':<12}{'> 1e3':>8}{'> 3e3':>8}{'> 1e4':>8}{'> 1e5':>8}{'longest ended':>15}"
-          f"{'held':>6}  censored (spin)")
+    print(
+        f"{'map':<12}{'> 1e3':>8}{'> 3e3':>8}{'> 1e4':>8}{'> 1e5':>8}{'longest ended':>15}"
+        f"{'held':>6}  censored (spin)"
+    )
     for method in maps:
         sel = ep.method.values == method
         L = ep.length.values[sel]
@@ -126,7 +148,11 @@ if __name__ == "__main__":
         # held for the whole run: a censored stretch that began at orbit 0
         held = int((cens_all & (ep.start.values[sel] == 0)).sum())
         cens = cens_all & (L > 1000)
-        cs = ", ".join(f"{w:.1f} n ({int(n)})" for w, n in
-                       zip(ep.omega_mean.values[sel][cens], L[cens], strict=True))
-        print(f"{method:<12}{(L > 1e3).sum():8d}{(L > 3e3).sum():8d}{(L > 1e4).sum():8d}"
-              f"{(L > 1e5).sum():8d}{(ended.max() if ended.size else 0):15d}{held:6d}  {cs}")
+        cs = ", ".join(
+            f"{w:.1f} n ({int(n)})"
+            for w, n in zip(ep.omega_mean.values[sel][cens], L[cens], strict=True)
+        )
+        print(
+            f"{method:<12}{(L > 1e3).sum():8d}{(L > 3e3).sum():8d}{(L > 1e4).sum():8d}"
+            f"{(L > 1e5).sum():8d}{(ended.max() if ended.size else 0):15d}{held:6d}  {cs}"
+        )

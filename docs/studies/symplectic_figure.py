@@ -19,8 +19,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
-LABELS = {"symplectic": "symplectic", "theta-star_bicubic": "theta-star bicubic",
-          "theta-star_linear": "theta-star linear"}
+LABELS = {
+    "symplectic": "symplectic",
+    "theta-star_bicubic": "theta-star bicubic",
+    "theta-star_linear": "theta-star linear",
+}
 
 if __name__ == "__main__":
     out, band, stick = (Path(a) for a in sys.argv[1:4])
@@ -33,9 +36,12 @@ if __name__ == "__main__":
         ds = xr.open_dataset(path)
         h = ds.omega_hist.values.astype(float)
         cap = ds.captured.values.astype(bool) & (ds.capture_orbit.values > 0)
-        ax.step(ds.omega_bin.values, h / h.sum() / 5.0, where="mid",
-                label=f"{label}: {int(cap.sum())} captures in {float(ds.orbits_run.sum()):.2g} "
-                      "orbits")
+        ax.step(
+            ds.omega_bin.values,
+            h / h.sum() / 5.0,
+            where="mid",
+            label=f"{label}: {int(cap.sum())} captures in {float(ds.orbits_run.sum()):.2g} orbits",
+        )
     ax.set_xlim(450, 1400)
     ax.set_xlabel("aphelion spin omega (n)")
     ax.set_ylabel("fraction of in-band orbits per n")
@@ -51,12 +57,17 @@ if __name__ == "__main__":
             continue
         surv = 1.0 - np.arange(L.size) / L.size
         ncens = int((ep.censored.values[sel] & (ep.length.values[sel] > 100)).sum())
-        ax.loglog(L, surv, drawstyle="steps-post",
-                  label=f"{method} ({L.size} episodes, {ncens} still running at the end)")
+        ax.loglog(
+            L,
+            surv,
+            drawstyle="steps-post",
+            label=f"{method} ({L.size} episodes, {ncens} still running at the end)",
+        )
     ax.set_xlabel("sticking episode length (orbits, authors' detector, 2 n band)")
     ax.set_ylabel("fraction of episodes longer")
-    ax.set_title(f"{ep.attrs['chains']} chains x {ep.attrs['orbits']:.0e} orbits from "
-                 f"{ep.attrs['starts']}")
+    ax.set_title(
+        f"{ep.attrs['chains']} chains x {ep.attrs['orbits']:.0e} orbits from {ep.attrs['starts']}"
+    )
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(out, dpi=110)
