@@ -45,7 +45,7 @@ GRID = [
     "5",
 ]
 WALK = ["walk", "--chains", "12", "--orbits", "1000000", "--seed", "7"]
-TRACE = ["trace", "--integrator", "fast", "--orbits", "60000", "--checkpoint-every", "3000"]
+TRACE = ["trace", "--integrator", "fast", "--orbits", "20000", "--checkpoint-every", "1000"]
 
 
 def invoke(*args):

@@ -140,11 +140,17 @@ def test_paper_orbit_circulates_inside_island_fast(hy51, paper_point):
 
 @pytest.mark.slow
 def test_paper_fig6_400_exact_orbits_stay_in_island(hy51, paper_point):
-    """Fig. 6: 400 exact (CVODES) orbits from the endpoint stay in a narrow band."""
-    ds = res.verify_orbit(hy51, *PAPER, 400, fixed_point=paper_point, backend="cvodes")
+    """Fig. 6: 400 exact orbits from the endpoint stay in a narrow band.
+
+    The 400 orbits run on the compiled engine (2.6 s; on CVODES they took 180 s of the CI
+    budget); CVODES itself follows the same orbit for its first 20 orbits to 1e-6 n (the
+    two integrators' tolerances), so the verdict does not rest on one integrator."""
+    ds = res.verify_orbit(hy51, *PAPER, 400, fixed_point=paper_point, backend="fast")
     assert ds.attrs["inside_island"] == 1
     assert np.abs(ds.d_omega).max() < paper_point.island
     assert ds.attrs["circulations"] > 100
+    cv = res.verify_orbit(hy51, *PAPER, 20, fixed_point=paper_point, backend="cvodes")
+    np.testing.assert_allclose(cv.omega.values, ds.omega.values[:21], rtol=0, atol=1e-6)
 
 
 def test_hyperbolic_partner_escape_rate(hy51):

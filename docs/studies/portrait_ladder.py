@@ -1,0 +1,76 @@
+"""Transport ladder below and above the barrier: many exact orbits on one line, resumable.
+
+    python docs/studies/portrait_ladder.py SIGMA WMIN WMAX STEP THETA0 ORBITS STATE.npz
+
+Starts at omega = WMIN, WMIN + STEP, ..., <= WMAX (units n) and theta = THETA0 rad
+(e = 0.9684, the compiled exact engine at tol 1e-10, all starts advanced together one orbit
+per `spinmodel.fast.map_nodes` call, serial kernel).  Every 2,000 orbits the states and
+each orbit's running minimum and maximum spin are saved to STATE.npz (rerun the same command
+to resume).  Printed at the end: each start's [min, max] range, and the connected
+components of the union of the ranges, which is how the ladder reads: orbits whose ranges
+overlap share a chaotic zone (over this horizon); a gap between the ranges of neighbouring
+starts is a barrier that no orbit crossed in ORBITS orbits (an invariant circle, or a
+cantorus that none leaked through), and the top of the component holding the lowest start
+is the highest spin reached from there.
+"""
+
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from spinmodel import fast
+
+E = 0.9684
+CHUNK = 2000
+
+
+def components(lo, hi):
+    """Connected components of the union of the intervals [lo_i, hi_i]: (lo, hi, members)."""
+    order = np.argsort(lo)
+    comps = []
+    for i in order:
+        if comps and lo[i] <= comps[-1][1]:
+            comps[-1][1] = max(comps[-1][1], hi[i])
+            comps[-1][2].append(int(i))
+        else:
+            comps.append([lo[i], hi[i], [int(i)]])
+    return comps
+
+
+def main(argv):
+    sigma, wmin, wmax, step, th0 = (float(a) for a in argv[1:6])
+    total = int(float(argv[6]))
+    out = Path(argv[7])
+    w0 = np.arange(wmin, wmax + 1e-9, step)
+    if out.exists():
+        z = np.load(out)
+        th, w, lo, hi, done = z["theta"], z["omega"], z["lo"], z["hi"], int(z["done"])
+        assert np.array_equal(z["omega0"], w0), "STATE.npz was written for other starts"
+    else:
+        th, w = np.full(w0.size, th0), w0.copy()
+        lo, hi, done = w0.copy(), w0.copy(), 0
+    t0 = time.time()
+    while done < total:
+        for _ in range(min(CHUNK, total - done)):
+            th, w, _ = fast.map_nodes(th, w, E, sigma)
+            th = np.mod(th, 2 * np.pi)
+            np.minimum(lo, w, out=lo)
+            np.maximum(hi, w, out=hi)
+        done += min(CHUNK, total - done)
+        tmp = out.with_suffix(".tmp.npz")
+        np.savez(tmp, theta=th, omega=w, lo=lo, hi=hi, done=done, omega0=w0)
+        tmp.replace(out)
+        rate = done / max(time.time() - t0, 1e-9)
+        print(f"{done} orbits, {rate * w0.size:.0f} node-orbits/s", flush=True)
+    print(f"sigma {sigma}, theta0 {th0}, {done} orbits per start")
+    for a, b, c in zip(w0, lo, hi, strict=True):
+        print(f"  start {a:9.3f} n: [{b:9.3f}, {c:9.3f}]  width {c - b:8.3f}")
+    print("components of the union of the ranges (lo, hi, starts):")
+    for a, b, m in components(lo, hi):
+        print(f"  [{a:9.3f}, {b:9.3f}] n  starts {', '.join(f'{w0[i]:.2f}' for i in sorted(m))}")
+
+
+if __name__ == "__main__":
+    main(sys.argv)
