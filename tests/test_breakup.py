@@ -206,3 +206,62 @@ def test_cli_refuses_existing_output(tmp_path):
 def test_body_options_reject_bad_orbit_in_library_too():
     with pytest.raises(ParameterError, match="under-determined"):
         bodies.body_from(None, a_au=1.0)
+
+
+# ---------------------------------------------------------------- two methods for fission times
+def test_fission_time_theta_star_walks_agree_with_exact_walks_and_the_test_has_power(tmp_path):
+    # e = 0.9, sigma = 0.4, started at 20 n above the slow layer, fission at 69.52 n (0.4 x
+    # the barrier 173.8 n; docs/breakup.md section 4). Method 1: exact walks (fast.iterate).
+    # Method 2: walks on a theta-star store built here from the exact map at nodes only
+    # (a coarse one: 0.5 n x 17 angles), which keep the phase correlations. Their first-
+    # passage distributions must agree (two-sample KS; each quartile of the surrogate inside
+    # the exact walks' order-statistic 95 % interval). Power: the same KS test rejects the
+    # Fokker-Planck distribution (reflecting at 0, D from the store's exact nodes), which
+    # section 4 finds ~35 % too fast.
+    from scipy.stats import binom, ks_2samp, kstest
+
+    from spinmodel.executor import SerialExecutor
+    from spinmodel.grid import GridBuild, GridSpec
+    from spinmodel.surrogate import Surrogate
+    from spinmodel.walk import CaptureDetector, WalkSpec, run_ensemble
+
+    e, sigma, w0, wf, cap = 0.9, 0.4, 20.0, 69.52, 2000
+    spec = GridSpec(
+        kind="theta-star",
+        e=e,
+        sigma=sigma,
+        omega_min=-45.0,
+        omega_max=72.0,
+        omega_step=0.5,
+        theta_points=17,
+    )
+    store = GridBuild(spec, tmp_path / "ts.nc", block_rows=64).run(SerialExecutor())
+    walk = WalkSpec(
+        method="theta-star",
+        e=e,
+        sigma=sigma,
+        chains=1000,
+        orbits=cap,
+        seed=3,
+        record_every=cap,
+        omega0_min=w0,
+        omega0_max=w0,
+        threshold=1e9,
+        fission_omega=wf,
+        detector=CaptureDetector(n_stuck=cap + 1),
+    )
+    fo = run_ensemble(walk, Surrogate(store)).fission_orbit.values.astype(float)
+    ts = np.where(fo >= 0, fo, np.inf)
+    ex = breakup.walk_times(e, sigma, wf, omega0=w0, n_chains=150, n_max=cap, seed=5).times
+    assert np.mean(np.isfinite(ts)) > 0.99 and np.mean(np.isfinite(ex)) > 0.98
+    assert ks_2samp(ts, ex).pvalue > 0.01
+    srt = np.sort(ex)
+    for q in (0.25, 0.5, 0.75):
+        lo = srt[int(binom.ppf(0.025, srt.size, q)) - 1]
+        hi = srt[int(binom.ppf(0.975, srt.size, q))]
+        assert lo <= np.quantile(ts, q) <= hi
+    # power: the diffusion from the same exact kicks is rejected by the same data
+    w = store.omega.values
+    msq = np.mean(store.d_omega.values[:, :-1] ** 2, axis=1)
+    fp = diffusion_survival(w, msq, w0, wf, 0.0)
+    assert kstest(ex, lambda t: 1.0 - fp.survival(t)).pvalue < 1e-3
