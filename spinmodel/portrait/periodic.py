@@ -454,6 +454,49 @@ def _illinois(f, a, b, fa, fb, iterations: int = 60, xtol: float = 1e-14):
     return np.where(np.abs(fa) < np.abs(fb), a, b)
 
 
+#: A grid point whose |residual| is below this fraction of the increments beside it marks
+#: the intervals on either side for refinement (see `_brackets`).
+NEAR_ZERO = 0.05
+
+
+def _brackets(f, s, h, L, depth: int = 4, split: int = 8):
+    """Sign-change brackets of the reduced residual h = f(s) on the grid s.
+
+    A sign change across which h moves by more than L/4 is either a wrap of the reduced
+    residual (a jump of ~L, not a root) or a root where the residual is steep (a strongly
+    hyperbolic orbit: |d theta'/d omega| large).  Such intervals are split into ``split``
+    parts and re-examined, up to ``depth`` times, so a steep root is kept and a wrap is not
+    (its jump stays ~L however fine the grid).
+    """
+    sign = np.sign(h[:-1]) * np.sign(h[1:]) <= 0
+    dh = np.abs(h[1:] - h[:-1])
+    jump = dh > L / 4
+    # Near a bifurcation (e.g. the period doubling near 963 n) roots come in close pairs or
+    # triplets: an interval can hold two roots (no sign change at its ends) beside a grid
+    # point where |h| is tiny against the increments around it. Such intervals are split too.
+    near = np.zeros(h.size - 1, dtype=bool)
+    if h.size > 2:
+        inc = np.maximum(np.r_[dh[0], dh], np.r_[dh, dh[-1]])
+        tiny = np.abs(h) < NEAR_ZERO * inc
+        near = (tiny[:-1] | tiny[1:]) & ~jump
+    if depth <= 0:
+        near[:] = False
+    idx = np.flatnonzero(sign & ~jump & ~near)
+    a, b, fa, fb = [s[idx]], [s[idx + 1]], [h[idx]], [h[idx + 1]]
+    amb = np.flatnonzero((sign & jump) | near)
+    if depth > 0 and amb.size:
+        t = np.linspace(0.0, 1.0, split + 1)
+        for i in amb:
+            sub = s[i] + (s[i + 1] - s[i]) * t
+            hs = np.concatenate([[h[i]], f(sub[1:-1]), [h[i + 1]]])
+            ra, rb, rfa, rfb = _brackets(f, sub, hs, L, depth - 1, split)
+            a.append(ra)
+            b.append(rb)
+            fa.append(rfa)
+            fb.append(rfb)
+    return tuple(np.concatenate(v) for v in (a, b, fa, fb))
+
+
 def find_symmetric_orbits(
     pm: ReversibleMap,
     line: Callable[[np.ndarray], np.ndarray],
@@ -503,12 +546,10 @@ def find_symmetric_orbits(
     def f(v):
         return _symmetric_residual(pm, line(np.asarray(v, dtype=float)), period)
 
-    h = f(s)
-    jump = np.abs(h[1:] - h[:-1]) > L / 4  # a wrap of the reduced residual, not a root
-    idx = np.flatnonzero((np.sign(h[:-1]) * np.sign(h[1:]) <= 0) & ~jump)
-    if idx.size == 0:
+    a, b, fa, fb = _brackets(f, s, f(s), L)
+    if a.size == 0:
         return []
-    roots = _illinois(f, s[idx], s[idx + 1], h[idx], h[idx + 1])
+    roots = _illinois(f, a, b, fa, fb)
     roots = np.unique(roots)
     X0 = line(roots)
     m, g = _closure(pm, X0, period)
