@@ -7,7 +7,10 @@ from pathlib import Path
 import click
 
 from spinmodel import SpinModel, bodies
+from spinmodel.area import det_map
+from spinmodel.bundled import bundled_path
 from spinmodel.io import write_netcdf_atomic
+from spinmodel.surrogates import Surrogate, open_store
 
 from .common import claim_output, model_options, output_option, user_errors
 
@@ -77,10 +80,6 @@ def area_cmd(
     A negative departure near an elliptic fixed point makes the surrogate map an attractor
     (spurious resonance capture). Prints where the departure is largest and its sign.
     """
-    from spinmodel.area import det_map
-    from spinmodel.bundled import bundled_path
-    from spinmodel.surrogate import Surrogate, open_store
-
     b, e, sigma = bodies.resolve(body, e, sigma)
     common = dict(
         omega_min=omega_min,
@@ -89,7 +88,9 @@ def area_cmd(
         theta_points=theta_points,
     )
     path = (
-        None if exact else (surrogate or bundled_path(b.name if b else None, sigma, "theta-star"))
+        None
+        if exact
+        else (surrogate or bundled_path(b.name if b else None, sigma, "theta-star", e=e))
     )
     with claim_output(output, inputs=[("--surrogate", path)], overwrite=overwrite):
         if exact:

@@ -2,12 +2,18 @@
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 
 import click
 
 from spinmodel import bodies
+from spinmodel.bundled import bundled_path
+from spinmodel.check import check_store, check_symplectic, format_check, is_symplectic_file
+from spinmodel.executor import make_executor
 from spinmodel.grid import DEFAULTS, GridBuild, GridSpec
+from spinmodel.surrogates import KINDS, open_store
+from spinmodel.symplectic import fit_generating_function, format_report, write_symplectic
 
 from .common import (
     claim_output,
@@ -25,7 +31,7 @@ from .progress import ResumableProgress
 @model_options
 @click.option(
     "--kind",
-    type=click.Choice(["random-theta", "theta-star", "symplectic"]),
+    type=click.Choice(KINDS),
     default="random-theta",
     show_default=True,
     help="Surrogate kind: the paper's fast or high-fidelity method, or the "
@@ -109,14 +115,8 @@ def grid_cmd(
     Rerunning the same command after an interruption resumes: finished omega-blocks are kept
     in OUTPUT.parts/ and only the rest is computed.
     """
-    from spinmodel.executor import make_executor
-
     if check_path is not None:
-        from spinmodel.check import check_store, check_symplectic, format_check, is_symplectic_file
-
         if is_symplectic_file(check_path):
-            from spinmodel.symplectic import format_report
-
             click.echo(
                 format_report(check_symplectic(check_path, from_store, samples=samples, seed=seed))
             )
@@ -164,14 +164,8 @@ def grid_cmd(
 
 def _symplectic(body, e, sigma, from_store, omega_min, omega_max, output, overwrite) -> None:
     """Fit the generating function of a theta-star store and write it."""
-    import time
-
-    from spinmodel.bundled import bundled_path
-    from spinmodel.surrogate import open_store
-    from spinmodel.symplectic import fit_generating_function, write_symplectic
-
     output = output or Path("symplectic.nc")
-    src = from_store or bundled_path(body.name if body else None, sigma, "theta-star")
+    src = from_store or bundled_path(body.name if body else None, sigma, "theta-star", e=e)
     with claim_output(output, inputs=[("--from", src)], overwrite=overwrite):
         store = open_store(src, e=e, sigma=sigma, kind="theta-star")
         t = time.perf_counter()

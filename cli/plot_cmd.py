@@ -7,10 +7,15 @@ from pathlib import Path
 
 import click
 
+from spinmodel import plot
+from spinmodel.errors import ParameterError, check_count, check_real
+from spinmodel.figures import FIGURES, by_kind
+from spinmodel.io import open_checked
+
 from .common import claim_output, model_options, overwrite_option, user_errors
 from .progress import progress_bar
 
-FIGURE_NAMES = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "stationary", "capture", "section")
+FIGURE_NAMES = tuple(FIGURES)
 
 
 @contextlib.contextmanager
@@ -73,8 +78,6 @@ def plot_cmd(figure, datasets, body, e, sigma, quick, orbits, chain, omega, dpi,
     compiled fast engine, walks on the bundled surrogate stores (capture: the theta-star
     store). For section a resonance scan alone is completed with fast-engine traces.
     """
-    from spinmodel.errors import ParameterError
-
     output = output or Path(f"{figure}.png")
     if output.suffix.lower() not in (".png", ".pdf", ".svg"):
         raise ParameterError(
@@ -86,10 +89,6 @@ def plot_cmd(figure, datasets, body, e, sigma, quick, orbits, chain, omega, dpi,
 
 
 def _plot(figure, datasets, body, e, sigma, quick, orbits, chain, omega, dpi, output):
-    from spinmodel import plot
-    from spinmodel.errors import check_count, check_real
-    from spinmodel.io import open_checked
-
     check_count("dpi", dpi, minimum=10)
     check_real("omega", omega)
     if orbits is not None:
@@ -102,7 +101,7 @@ def _plot(figure, datasets, body, e, sigma, quick, orbits, chain, omega, dpi, ou
         opts["omega"] = omega
     need_compute = not loaded or (
         figure == "section"
-        and not plot._by_kind(loaded, "section-traces", "trace", "resonance-verification")
+        and not by_kind(loaded, "section-traces", "trace", "resonance-verification")
     )
     if need_compute:
         size = None
@@ -117,15 +116,9 @@ def _plot(figure, datasets, body, e, sigma, quick, orbits, chain, omega, dpi, ou
             size=size,
             datasets=loaded,
             progress=_bar,
+            omega=omega,
         )
-        if figure == "fig3" and omega != plot.FIG3_OMEGA:
-            from spinmodel import SpinModel, bodies
-
-            b, e_, s_ = bodies.resolve(body, e, sigma)
-            data[0] = plot.exact_update_curve(
-                SpinModel(e_, s_), omega, data[0].sizes["theta"], body=b.name if b else None
-            )
         loaded = [d for d in loaded if d.attrs.get("kind") != "resonances"] + data
     fig = plot.make_figure(figure, loaded, **opts)
     plot.save_figure(fig, output, dpi=dpi)
-    click.echo(f"{figure}: {plot.FIGURES[figure]}; wrote {output}")
+    click.echo(f"{figure}: {FIGURES[figure]}; wrote {output}")

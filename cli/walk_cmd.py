@@ -8,6 +8,10 @@ from pathlib import Path
 import click
 
 from spinmodel import bodies
+from spinmodel.errors import check_count
+from spinmodel.executor import make_executor
+from spinmodel.surrogates import default_interpolation, surrogate_for
+from spinmodel.walk import METHOD_CHOICES, WalkSpec, capture_detector, run_ensemble, start_range
 
 from .common import (
     UserError,
@@ -20,19 +24,17 @@ from .common import (
 )
 from .progress import ResumableProgress
 
-KIND_OF = {"fast": "random-theta", "theta-star": "theta-star"}
-
 
 @click.command("walk")
 @model_options
 @click.option(
     "--method",
-    type=click.Choice(["fast", "theta-star", "symplectic", "exact"]),
+    type=click.Choice(METHOD_CHOICES),
     default="fast",
     show_default=True,
-    help="fast = random-theta surrogate; theta-star = high-fidelity map; symplectic = "
-    "area-preserving surrogate (bundled, or from `grid --kind symplectic`); "
-    "exact = compiled exact map.",
+    help="fast (= random-theta) = the paper's random-theta surrogate; theta-star = "
+    "high-fidelity map; symplectic = area-preserving surrogate (bundled, or from "
+    "`grid --kind symplectic`); exact = compiled exact map.",
 )
 @click.option(
     "--surrogate",
@@ -51,8 +53,8 @@ KIND_OF = {"fast": "random-theta", "theta-star": "theta-star"}
     "--interpolation",
     type=click.Choice(["bicubic", "linear"]),
     default=None,
-    help="Surrogate interpolation (default: linear for fast, which the convergence "
-    "study shows robust at low spin; bicubic for theta-star, as the authors).",
+    help="Surrogate interpolation (default: linear for random-theta, which the "
+    "convergence study shows robust at low spin; bicubic for theta-star, as the authors).",
 )
 @click.option(
     "--chains",
@@ -124,7 +126,9 @@ KIND_OF = {"fast": "random-theta", "theta-star": "theta-star"}
     type=int,
     default=200_000,
     show_default=True,
-    help="Orbits inside the band that count as capture.",
+    help="Orbits inside the band that count as capture. The detector runs on the "
+    "deterministic maps only: random-theta chains redraw their angle every orbit, so "
+    "it does not stop them (the summary and the dataset say so).",
 )
 @click.option(
     "--tol", type=float, default=1e-10, show_default=True, help="Tolerance of the exact method."
@@ -163,32 +167,19 @@ def walk_cmd(
     (100 chains x 5e6 orbits) on the bundled surrogate. An interrupted run resumes from the
     chains it finished (kept in OUTPUT.parts/).
     """
-    from spinmodel.bundled import bundled_path
-    from spinmodel.errors import check_count, check_real
-    from spinmodel.executor import make_executor
-    from spinmodel.surrogate import Surrogate, open_store
-    from spinmodel.walk import DEFAULT_DELTA_RAD_DAY, CaptureDetector, WalkSpec, run_ensemble
-
-    omega0_default = omega0_min is None
-    omega0_min = 20.0 if omega0_default else omega0_min
-    interpolation = interpolation or ("linear" if method == "fast" else "bicubic")
     b, e, sigma = bodies.resolve(body, e, sigma)
     chains = check_count("chains", chains, minimum=1)
     orbits = check_count("orbits", orbits, minimum=1)
     if record_every is None:
         record_every = max(1, orbits // 1000)
     record_every = check_count("record_every", record_every, minimum=1)
-    if capture_delta is None:
-        delta_n = (
-            DEFAULT_DELTA_RAD_DAY / b.n_rad_per_day if b is not None else CaptureDetector.delta
-        )
-    elif b is None:
-        raise UserError(
-            f"--capture-delta={capture_delta!r} is in rad/day and an explicit "
-            "model has no mean motion; accepted: --capture-delta with --body"
-        )
-    else:
-        delta_n = check_real("capture_delta", capture_delta, lo=0.0) / b.n_rad_per_day
+    detector = capture_detector(
+        b,
+        width=capture_width,
+        delta_rad_day=capture_delta,
+        n_stuck=n_stuck,
+        option="--capture-delta",
+    )
     if fission_hours is not None:
         if b is None:
             raise UserError(
@@ -196,26 +187,17 @@ def walk_cmd(
                 "sets the fission spin in n); accepted: --fission-hours with --body"
             )
         b = b.with_fission_period(fission_hours)
-    sur = None
-    path = None
-    if method == "symplectic":
-        from spinmodel.symplectic import SymplecticSurrogate, open_symplectic
-
-        path = surrogate or bundled_path(b.name if b else None, sigma, "symplectic", e=e)
-        sur = SymplecticSurrogate(open_symplectic(path, e=e, sigma=sigma))
-        sur.ds.attrs["source_path"] = str(path)
-        # its band starts at a few hundred n: by default, starts from its lower edge
-        omega0_min = max(omega0_min, sur.omega_min + 1.0) if omega0_default else omega0_min
-    elif method != "exact":
-        path = surrogate or bundled_path(
-            b.name if b else None, sigma, KIND_OF[method], resolution, e=e
-        )
-        sur = Surrogate(
-            open_store(path, e=e, sigma=sigma, kind=KIND_OF[method]),
-            method=interpolation,
-            outside="nan",
-        )
-        sur.ds.attrs["source_path"] = str(path)
+    sur = surrogate_for(
+        method,
+        body=b.name if b else None,
+        e=e,
+        sigma=sigma,
+        path=surrogate,
+        resolution=resolution,
+        interpolation=interpolation,
+    )
+    omega0_min, omega0_max = start_range(sur, omega0_min, omega0_max)
+    path = sur.ds.attrs["source_path"] if sur is not None else None
     spec = WalkSpec(
         method=method,
         e=e,
@@ -228,8 +210,8 @@ def walk_cmd(
         omega0_max=omega0_max,
         threshold=threshold,
         fission_omega=b.fission_omega if b is not None else math.inf,
-        detector=CaptureDetector(width=capture_width, delta=delta_n, n_stuck=n_stuck),
-        interpolation=interpolation,
+        detector=detector,
+        interpolation=sur.interpolation if sur is not None else default_interpolation(method),
         body=b.name if b else "",
         tol=tol,
     )
@@ -285,13 +267,20 @@ def format_summary(ds, body) -> str:
     stops = ", ".join(
         f"{r.replace('_', ' ')}: {c}" for r, c in zip(reasons, counts, strict=True) if c
     )
+    capture = (
+        [
+            row("fraction captured", "stat_fraction_captured", "", "{:10.3f}"),
+            row("25 % captured by orbit", "stat_capture_q25", "orb", "{:10.3g}"),
+            row("50 % captured by orbit", "stat_capture_q50", "orb", "{:10.3g}"),
+        ]
+        if a.get("capture_detector", "on") == "on"
+        else [f"  {'capture detector':<34} {'n/a':>10}        ({a['capture_detector']})"]
+    )
     lines = [
         head,
-        row("median spin (all orbits)", "stat_median_omega"),
+        row("median spin (recorded orbits)", "stat_median_omega"),
         row("maximum spin", "stat_max_omega"),
-        row("fraction captured", "stat_fraction_captured", "", "{:10.3f}"),
-        row("25 % captured by orbit", "stat_capture_q25", "orb", "{:10.3g}"),
-        row("50 % captured by orbit", "stat_capture_q50", "orb", "{:10.3g}"),
+        *capture,
         row("fission probability", "stat_fission_probability", "", "{:10.3g}")
         if body is not None
         else f"  {'fission probability':<34} {'n/a':>10}        (explicit model: no fission "

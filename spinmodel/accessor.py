@@ -5,7 +5,12 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from . import plot as _plot
+from .area import det_map
 from .errors import ParameterError
+from .grid import KINDS as GRID_KINDS
+from .grid import theta_dim
+from .surrogates import KINDS, load
 
 
 @xr.register_dataset_accessor("spin")
@@ -45,14 +50,15 @@ class SpinAccessor:
         return "\n".join(lines)
 
     def surrogate(self, method: str = "bicubic", outside: str = "raise"):
-        """A `Surrogate` interpolating this store."""
-        from .surrogate import Surrogate
-
+        """The surrogate of this store, of any kind (`spinmodel.surrogates.load`):
+        ``method`` and ``outside`` are the grid kinds' interpolation and outside policy."""
         self._need_store()
-        return Surrogate(self._ds, method=method, outside=outside)
+        return load(self._ds, interpolation=method, outside=outside)
 
     def evaluate(self, angle, omega, var: str = "d_omega", method: str = "bicubic"):
-        """Interpolate ``var`` at (angle, omega) (angle theta or theta*, rad; omega in n)."""
+        """Interpolate ``var`` at (angle, omega) (angle theta or theta*, rad; omega in n)
+        of a grid store."""
+        self._need_store(GRID_KINDS)
         return self.surrogate(method).evaluate(var, angle, omega)
 
     def compare(self, other: xr.Dataset) -> xr.Dataset:
@@ -60,8 +66,8 @@ class SpinAccessor:
 
         Both must hold the same kind and model; the result has the shared nodes only.
         """
-        self._need_store()
-        other.spin._need_store()
+        self._need_store(GRID_KINDS)
+        other.spin._need_store(GRID_KINDS)
         a, b = self._ds, other
         for key in ("kind", "e", "sigma"):
             if a.attrs.get(key) != b.attrs.get(key):
@@ -69,7 +75,7 @@ class SpinAccessor:
                     f"cannot compare stores with different {key}: "
                     f"{a.attrs.get(key)!r} vs {b.attrs.get(key)!r}"
                 )
-        tdim = "theta" if self.kind == "random-theta" else "theta_star"
+        tdim = theta_dim(self.kind)
         w = np.intersect1d(np.round(a.omega.values, 9), np.round(b.omega.values, 9))
         t = np.intersect1d(np.round(a[tdim].values, 12), np.round(b[tdim].values, 12))
         if w.size == 0 or t.size == 0:
@@ -104,8 +110,6 @@ class SpinAccessor:
         theta_points: int = 32,
     ) -> xr.Dataset:
         """det J - 1 of this theta-star store's map over an omega band (see `spinmodel.area`)."""
-        from .area import det_map
-
         return det_map(
             "surrogate",
             sur=self.surrogate(method),
@@ -117,10 +121,11 @@ class SpinAccessor:
 
     def plot(self, var: str | None = None, ax=None, **kwargs):
         """Draw the dataset: a surface for a store, omega against orbit for a trace."""
-        from . import plot as _plot
-
         return _plot.plot_dataset(self._ds, var=var, ax=ax, **kwargs)
 
-    def _need_store(self) -> None:
-        if self.kind not in ("random-theta", "theta-star"):
-            raise ParameterError(f"this is a {self.kind!r} dataset, not a surrogate store")
+    def _need_store(self, kinds=KINDS) -> None:
+        if self.kind not in kinds:
+            raise ParameterError(
+                f"this is a {self.kind!r} dataset, not a surrogate store of kind "
+                + " or ".join(repr(k) for k in kinds)
+            )

@@ -4,8 +4,7 @@ The equation of motion is Hamiltonian, so the exact aphelion map preserves area 
 (theta, omega): det J = 1. An interpolated map need not, and a small contraction near an
 elliptic fixed point makes it an attractor. This module measures det J
 
-* of the exact map, from the compiled engine's variational equations (or CasADi
-  sensitivities);
+* of the exact map, from the compiled engine's variational equations;
 * of a theta-star surrogate map, from its interpolant's partial derivatives (central
   differences of the interpolated update functions; bicubic interpolants are C^2, linear
   ones piecewise smooth);
@@ -20,16 +19,18 @@ import math
 import numpy as np
 import xarray as xr
 
+from . import fast
 from .errors import ParameterError, check_count, check_real
 from .provenance import provenance
 
 
 def theta_star_step(sur, theta, omega):
-    """One step of a theta-star surrogate map (the reference notes' iteration, unreduced)."""
-    ts = np.mod(theta + math.pi * omega, math.pi)
-    d = sur.d_omega(ts, omega)
-    w1 = omega + d
-    return theta + math.pi * (omega + w1) + sur.d_phi(ts, omega), w1
+    """One step of a theta-star surrogate map: (theta' unwrapped, omega').
+
+    The compiled step of the walks (`spinmodel.surrogates.theta_star.theta_star_update`).
+    """
+    _check_theta_star(sur, theta, omega)
+    return sur.update(theta, omega)
 
 
 def _partials(sur, ts, omega, h):
@@ -61,21 +62,6 @@ def surrogate_det_minus_1(sur, theta, omega, h: float = 1e-5):
     return Dw + Pt + Dw * Pt - Dt * Pw
 
 
-def surrogate_jacobian(sur, theta, omega, h: float = 1e-5) -> np.ndarray:
-    """Jacobian of the theta-star surrogate map (chain rule on the interpolant's partials).
-
-    Returns shape (..., 2, 2): rows (theta', omega'), columns (theta, omega).
-    """
-    theta, omega = _check_theta_star(sur, theta, omega)
-    ts = np.mod(theta + math.pi * omega, math.pi)
-    (Dt, Dw), (Pt, Pw) = _partials(sur, ts, omega, h)
-    dw_dth = Dt
-    dw_dw = 1 + Dw + math.pi * Dt
-    dt_dth = 1 + math.pi * Dt + Pt
-    dt_dw = math.pi + math.pi * dw_dw + Pw + math.pi * Pt
-    return np.stack([np.stack([dt_dth, dt_dw], -1), np.stack([dw_dth, dw_dw], -1)], -2)
-
-
 def _check_theta_star(sur, theta, omega):
     if sur.kind != "theta-star":
         raise ParameterError(
@@ -87,8 +73,6 @@ def _check_theta_star(sur, theta, omega):
 
 def exact_jacobian(model, theta, omega, tol: float = 1e-10) -> np.ndarray:
     """Jacobian of the exact map from the fast engine's variational equations."""
-    from . import fast
-
     theta, omega = np.broadcast_arrays(np.asarray(theta, float), np.asarray(omega, float))
     res = fast.map_nodes_jacobian(theta.ravel(), omega.ravel(), model.e, model.sigma, tol=tol)
     return np.asarray(res[2]).reshape(theta.shape + (2, 2))

@@ -6,6 +6,7 @@ import math
 from importlib import resources
 from pathlib import Path
 
+from . import bodies
 from .errors import StoreError
 
 #: (body, sigma, kind, resolution) -> file name in the package data.
@@ -36,8 +37,6 @@ def bundled_path(
     if kind in ("theta-star", "symplectic"):
         resolution = "paper"  # one resolution each
     if body is None and e is not None:
-        from . import bodies
-
         body = next((b for (b, *_rest) in BUNDLED if math.isclose(bodies.get(b).e, e)), None)
     for (b, s, k, r), name in BUNDLED.items():
         if b == body and math.isclose(s, sigma) and k == kind and r == resolution:

@@ -17,7 +17,7 @@ import xarray as xr
 
 from .errors import ParameterError, check_count
 from .provenance import provenance
-from .walk import CaptureDetector, WalkSpec, run_ensemble, surrogate_tables, walk_chunk
+from .walk import WalkSpec, run_ensemble, surrogate_tables, walk_chunk
 
 OUTCOMES = ("captured", "held for the whole run", "sticks then escapes", "never approaches")
 
@@ -29,25 +29,15 @@ def state_at(spec: WalkSpec, surrogate, chain: int, orbit: int) -> tuple[float, 
     deterministic, so this is the state the original run passed through.
     """
     orbit = check_count("orbit", orbit, minimum=0)
+    tables = surrogate_tables(surrogate, spec.method)
     if orbit == 0:
-        out = walk_chunk(
-            replace(spec, orbits=1, record_every=1),
-            surrogate_tables(surrogate, spec.method),
-            np.array([chain]),
-        )
-        return float(out["starts"][0, 1]), float(out["starts"][0, 0])
-    quiet = replace(
-        spec,
-        orbits=orbit,
-        record_every=orbit,
-        detector=CaptureDetector(
-            width=spec.detector.width, delta=spec.detector.delta, n_stuck=10**15
-        ),
-    )
-    out = walk_chunk(quiet, surrogate_tables(surrogate, spec.method), np.array([chain]))
-    if int(out["i"][0, 0]) != orbit:
+        out = walk_chunk(replace(spec, orbits=1, record_every=1), tables, np.array([chain]))
+        return float(out["theta_start"][0]), float(out["omega_start"][0])
+    quiet = replace(spec, orbits=orbit, record_every=orbit, capture="off")
+    out = walk_chunk(quiet, tables, np.array([chain]))
+    if int(out["orbits_run"][0]) != orbit:
         raise ParameterError(f"chain {chain} stopped before orbit {orbit}")
-    return float(out["f"][0, 3]), float(out["starts"][0, 2])
+    return float(out["theta_final"][0]), float(out["omega_final"][0])
 
 
 def exact_verdict(

@@ -25,13 +25,17 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from .aphelion import AphelionMap
 from .errors import ParameterError, StoreError, check_count, check_real, check_size
-from .io import write_netcdf_atomic
-from .model import check_sigma
+from .executor import Chunk
+from .io import open_checked, write_netcdf_atomic
+from .model import SpinModel, check_sigma
 from .orbit import check_eccentricity
 from .parts import PartStore, normalise, spec_diff
 from .provenance import provenance, set_history
 
+#: The kinds computed on a node grid of the exact map (the symplectic kind is fitted to a
+#: theta-star store; every kind is in `spinmodel.surrogates.REGISTRY`).
 KINDS = ("random-theta", "theta-star")
 LAYOUT_VERSION = 1
 #: Layout of the checkpoint pieces (each records the omega rows it holds).
@@ -60,6 +64,7 @@ DEFAULTS = {
 
 
 def check_kind(kind: str) -> str:
+    """``kind`` if it is a grid kind; otherwise a `ParameterError` listing them."""
     if kind not in KINDS:
         raise ParameterError(
             f"kind={kind!r} is unknown; accepted: " + ", ".join(repr(k) for k in KINDS)
@@ -73,6 +78,7 @@ def theta_dim(kind: str) -> str:
 
 
 def variables(kind: str) -> tuple[str, ...]:
+    """The update functions a store of this kind holds."""
     return ("d_omega",) if kind == "random-theta" else ("d_omega", "d_phi")
 
 
@@ -166,9 +172,6 @@ def compute_points(
     Returns 1-D arrays for each variable of the kind.
     """
     if amap is None:
-        from .aphelion import AphelionMap
-        from .model import SpinModel
-
         amap = AphelionMap(SpinModel(e, sigma), backend=integrator, tol=tol)
     W = np.asarray(omegas, float)
     TH = np.asarray(angles, float)
@@ -283,10 +286,38 @@ def spec_from_attrs(attrs: dict) -> GridSpec:
         raise StoreError(f"no valid grid_spec attribute ({exc})") from None
 
 
-def integrator_description(spec: GridSpec) -> str:
-    from .aphelion import AphelionMap
-    from .model import SpinModel
+def check_store(ds: xr.Dataset, where: str) -> GridSpec:
+    """Check a grid store's layout (kind, variables, grid spec, checksum); its GridSpec.
 
+    Raises
+    ------
+    StoreError
+        Naming ``where`` (the file) and the problem.
+    """
+    k = ds.attrs.get("kind")
+    if k not in KINDS:
+        raise StoreError(f"{where} is not a spinmodel surrogate store (kind={k!r})")
+    missing = [v for v in (*variables(k), "omega", theta_dim(k)) if v not in ds.variables]
+    if missing:
+        raise StoreError(f"{where} lacks variable(s) {', '.join(missing)}")
+    try:
+        spec = spec_from_attrs(ds.attrs)
+    except StoreError as exc:
+        raise StoreError(f"{where}: {exc}") from None
+    if ds.attrs.get("checksum") != content_checksum(ds):
+        raise StoreError(f"{where}: content checksum does not match (file altered or corrupted)")
+    return spec
+
+
+def open_grid_store(path) -> xr.Dataset:
+    """Open a grid store and check its layout (`check_store`)."""
+    ds = open_checked(path)
+    check_store(ds, repr(str(path)))
+    return ds
+
+
+def integrator_description(spec: GridSpec) -> str:
+    """The description of the exact-map backend a grid's nodes are computed with."""
     return AphelionMap(SpinModel(spec.e, spec.sigma), spec.integrator, tol=spec.tol).describe()
 
 
@@ -341,9 +372,7 @@ class GridBuild:
     def check_compatible(self) -> str:
         """'done', 'resume' or 'new'; refuse a store or partial build of another grid."""
         if self.output.exists() and not self.overwrite:
-            from .surrogate import open_store
-
-            ds = open_store(self.output)
+            ds = open_grid_store(self.output)
             old = spec_from_attrs(ds.attrs)
             if old != self.spec:
                 raise StoreError(
@@ -412,12 +441,8 @@ class GridBuild:
         on_start: Callable[[int, int], None] | None = None,
     ) -> xr.Dataset:
         """Compute missing blocks, then assemble and write the store; return it."""
-        from .executor import Chunk
-
         if self.check_compatible() == "done":
-            from .surrogate import open_store
-
-            return open_store(self.output)
+            return open_grid_store(self.output)
         self.store.open()
         done = self.done_blocks()
         omegas = self.spec.omega_nodes()

@@ -19,6 +19,7 @@ import math
 
 import numba as nb
 import numpy as np
+from scipy.ndimage import spline_filter1d
 
 LINEAR = 0
 BICUBIC = 1
@@ -36,13 +37,38 @@ def _mirror(k, n):
     return k if k < n else period - k
 
 
-@nb.njit(cache=True, inline="always")
-def _bspline_weights(t):
-    """Uniform cubic B-spline weights of the four nodes i-1 .. i+2 at fraction t."""
+def _cubic_bspline(t):
+    """Uniform cubic B-spline weights of the four nodes i-1 .. i+2 at fraction t in [0, 1).
+
+    Plain arithmetic, so the same definition serves numpy arrays (the symplectic fit) and,
+    compiled, the kernels.
+    """
     s = 1 - t
     t2 = t * t
     t3 = t2 * t
     return (s * s * s / 6, (3 * t3 - 6 * t2 + 4) / 6, (-3 * t3 + 3 * t2 + 3 * t + 1) / 6, t3 / 6)
+
+
+def _cubic_bspline_derivatives(t):
+    """First and second derivatives in t of the `_cubic_bspline` weights."""
+    s = 1 - t
+    t2 = t * t
+    d = (-0.5 * s * s, 0.5 * (3 * t2 - 4 * t), 0.5 * (-3 * t2 + 2 * t + 1), 0.5 * t2)
+    dd = (s, 3 * t - 2, 1 - 3 * t, t)
+    return d, dd
+
+
+#: Compiled weights (inlined into the kernels): `bspline_weights(t)` -> 4 weights and
+#: `bspline_derivatives(t)` -> (first, second) derivatives of them.
+bspline_weights = nb.njit(cache=True, inline="always")(_cubic_bspline)
+bspline_derivatives = nb.njit(cache=True, inline="always")(_cubic_bspline_derivatives)
+
+
+def bspline_basis(t: np.ndarray, order: int = 0) -> np.ndarray:
+    """Cubic B-spline weights (order 0) or their first derivatives (order 1) at the
+    fractions ``t``, shape (..., 4): the same arithmetic as the compiled weights."""
+    t = np.asarray(t, dtype=float)
+    return np.stack(_cubic_bspline(t) if order == 0 else _cubic_bspline_derivatives(t)[0], -1)
 
 
 @nb.njit(cache=True)
@@ -72,8 +98,8 @@ def interp2(table, omega0, d_omega, method, omega, phi):
     j = int(math.floor(v))
     tu = u - i
     tv = v - j
-    wu = _bspline_weights(tu)
-    wv = _bspline_weights(tv)
+    wu = bspline_weights(tu)
+    wv = bspline_weights(tv)
     total = 0.0
     for a in range(4):
         ia = _mirror(i - 1 + a, n_w)
@@ -102,68 +128,10 @@ def prepare_table(values: np.ndarray, method: int) -> np.ndarray:
     values = np.ascontiguousarray(values, dtype=np.float64)
     if method == LINEAR:
         return values
-    from scipy.ndimage import spline_filter1d
-
     c = spline_filter1d(values, order=3, axis=1, mode="grid-wrap")
     if values.shape[0] > 1:
         c = spline_filter1d(c, order=3, axis=0, mode="mirror")
     return np.ascontiguousarray(c)
-
-
-@nb.njit(cache=True)
-def interp2_pair(t1, t2, omega0, d_omega, method, omega, phi):
-    """Interpolate two tables on the same grid at one point (shared weights); NaN outside."""
-    n_w, n_p = t1.shape
-    u = (omega - omega0) / d_omega
-    if not (u >= -1e-9 and u <= (n_w - 1) + 1e-9):
-        return np.nan, np.nan
-    v = phi / (math.pi / n_p)
-    v = v - n_p * math.floor(v / n_p)
-    i = int(math.floor(u))
-    j = int(math.floor(v))
-    if method == LINEAR:
-        if i >= n_w - 1:
-            i = n_w - 2
-        if i < 0:
-            i = 0
-        fu = u - i
-        fv = v - j
-        j0 = j % n_p
-        j1 = (j + 1) % n_p
-        w00 = (1 - fu) * (1 - fv)
-        w01 = (1 - fu) * fv
-        w10 = fu * (1 - fv)
-        w11 = fu * fv
-        a = w00 * t1[i, j0] + w01 * t1[i, j1] + w10 * t1[i + 1, j0] + w11 * t1[i + 1, j1]
-        b = w00 * t2[i, j0] + w01 * t2[i, j1] + w10 * t2[i + 1, j0] + w11 * t2[i + 1, j1]
-        return a, b
-    tu = u - i
-    tv = v - j
-    wu = (
-        (1 - tu) ** 3 / 6,
-        (3 * tu**3 - 6 * tu**2 + 4) / 6,
-        (-3 * tu**3 + 3 * tu**2 + 3 * tu + 1) / 6,
-        tu**3 / 6,
-    )
-    wv = (
-        (1 - tv) ** 3 / 6,
-        (3 * tv**3 - 6 * tv**2 + 4) / 6,
-        (-3 * tv**3 + 3 * tv**2 + 3 * tv + 1) / 6,
-        tv**3 / 6,
-    )
-    a = 0.0
-    b = 0.0
-    for p in range(4):
-        ia = _mirror(i - 1 + p, n_w)
-        ra = 0.0
-        rb = 0.0
-        for q in range(4):
-            jb = (j - 1 + q) % n_p
-            ra += wv[q] * t1[ia, jb]
-            rb += wv[q] * t2[ia, jb]
-        a += wu[p] * ra
-        b += wu[p] * rb
-    return a, b
 
 
 def pad_table(table: np.ndarray) -> np.ndarray:
@@ -206,8 +174,8 @@ def padded_eval(P, n_w, n_p, omega0, d_omega, method, omega, phi):
         return (1 - tu) * ((1 - tv) * P[i + 1, j + 1] + tv * P[i + 1, j + 2]) + tu * (
             (1 - tv) * P[i + 2, j + 1] + tv * P[i + 2, j + 2]
         )
-    a0, a1, a2, a3 = _bspline_weights(tu)
-    b0, b1, b2, b3 = _bspline_weights(tv)
+    a0, a1, a2, a3 = bspline_weights(tu)
+    b0, b1, b2, b3 = bspline_weights(tv)
     r0 = b0 * P[i, j] + b1 * P[i, j + 1] + b2 * P[i, j + 2] + b3 * P[i, j + 3]
     r1 = b0 * P[i + 1, j] + b1 * P[i + 1, j + 1] + b2 * P[i + 1, j + 2] + b3 * P[i + 1, j + 3]
     r2 = b0 * P[i + 2, j] + b1 * P[i + 2, j + 1] + b2 * P[i + 2, j + 2] + b3 * P[i + 2, j + 3]
@@ -236,8 +204,8 @@ def padded_eval_pair(P1, P2, n_w, n_p, omega0, d_omega, method, omega, phi):
             + w10 * P2[i + 2, j + 1]
             + w11 * P2[i + 2, j + 2],
         )
-    a = _bspline_weights(tu)
-    b = _bspline_weights(tv)
+    a = bspline_weights(tu)
+    b = bspline_weights(tv)
     x = 0.0
     y = 0.0
     for p in range(4):

@@ -19,49 +19,30 @@ spin plots carry a secondary axis with the body's rotation period in days.
 
 from __future__ import annotations
 
-import contextlib
 import math
 import os
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
-from .errors import ParameterError, StoreError
-
-#: The figures `make_figure` draws, with what each shows.
-FIGURES = {
-    "fig1": "aphelion spin of 400 exact orbits (paper Fig. 1)",
-    "fig2": "spin update against aphelion spin for many exact orbits (paper Fig. 2)",
-    "fig3": "spin update against aphelion angle at omega = 200 n (paper Fig. 3)",
-    "fig4": "surrogate surface d_omega(theta, omega) (paper Fig. 4)",
-    "fig5": "a 50,000-orbit section of a Monte-Carlo walk (paper Fig. 5)",
-    "fig6": "exact orbits from the paper's resonance endpoint (paper Fig. 6)",
-    "stationary": "stationary distribution of the aphelion spin per walk method",
-    "capture": "cumulative distribution of the resonance-capture orbit",
-    "section": "Poincare section of the exact map around a resonance island",
-}
-
-#: Sizes of the computations behind each figure: (full, quick).
-SIZES = {
-    "fig1": (400, 100),  # exact orbits
-    "fig2": (20_000, 1_000),  # exact orbits
-    "fig3": (181, 37),  # exact-curve points
-    "fig5": (50_000, 5_000),  # walk orbits (record_every = 1)
-    "fig6": (400, 100),  # exact orbits
-    "stationary": ((16, 1_000_000), (4, 50_000)),  # (chains, orbits) per method
-    # chains, orbits, n_stuck, start spin range (n); quick starts next to the resonances
-    "capture": ((32, 4_000_000, 200_000, (20.0, 970.0)), (16, 500_000, 2_000, (940.0, 975.0))),
-    "section": ((400, 0.6), (150, 0.3)),  # orbits per start, half-band in n
-}
+from . import bodies
+from .errors import ParameterError
+from .figures import (
+    FIG3_OMEGA,
+    FIGURES,
+    SIZES,
+    by_kind,
+    exact_update_curve,
+    figure_data,
+    section_traces,
+)
+from .surrogates import KINDS, Surrogate, load
 
 #: Paper's capture quantiles (theta-star method, 512 chains): orbit, fraction captured.
 PAPER_CAPTURE = ((2.5e6, 0.25), (6.5e6, 0.5))
-#: Default omega of Fig. 3 (units of n).
-FIG3_OMEGA = 200.0
-#: Start of the Fig. 1 / Fig. 2 traces (rad, n): the `spinmodel trace` defaults.
-TRACE_START = (0.0, 200.0)
 
 _CLASS_STYLE = {
     "elliptic": dict(marker="o", color="tab:green", label="elliptic"),
@@ -127,8 +108,6 @@ def _title(ds: xr.Dataset, what: str) -> str:
 # ---------------------------------------------------------------- period axis
 def _mean_motion(ds: xr.Dataset | None, body: str | None) -> float | None:
     """The body's n in rad/day, or None for an explicit model without a catalogue body."""
-    from . import bodies
-
     name = body or (ds.attrs.get("body") if ds is not None else None)
     if not name or name in ("-", "None"):
         return None
@@ -262,66 +241,6 @@ def plot_update_scatter(
     return ax
 
 
-def exact_update_curve(
-    model,
-    omega: float = FIG3_OMEGA,
-    points: int = 181,
-    *,
-    backend: str = "fast",
-    body: str | None = None,
-) -> xr.Dataset:
-    """d_omega(theta) at fixed aphelion spin from the exact map (paper Fig. 3).
-
-    Parameters
-    ----------
-    model : SpinModel
-    omega : float
-        Aphelion spin, units of n.
-    points : int
-        Aphelion angles uniform on [0, pi] (rad, from the pericentre direction).
-    backend : {"fast", "cvodes", "idas"}
-        Exact-map backend.
-
-    Returns
-    -------
-    xarray.Dataset
-        ``d_omega`` (n) over ``theta`` (rad); attrs kind="update-curve", omega.
-    """
-    from .aphelion import AphelionMap
-    from .errors import check_count, check_real
-    from .provenance import provenance
-
-    omega = check_real("omega", omega)
-    points = check_count("points", points, minimum=2)
-    amap = AphelionMap(model, backend=backend)
-    theta = np.linspace(0.0, math.pi, points)
-    _, w1 = amap(theta, np.full(points, omega))
-    return xr.Dataset(
-        {
-            "d_omega": (
-                "theta",
-                w1 - omega,
-                {"units": "n", "long_name": "spin update omega' - omega after one orbit"},
-            )
-        },
-        coords={
-            "theta": (
-                "theta",
-                theta,
-                {"units": "rad", "long_name": "aphelion angle from pericentre"},
-            )
-        },
-        attrs=provenance(
-            kind="update-curve",
-            body=body,
-            e=model.e,
-            sigma=model.sigma,
-            omega=omega,
-            integrator=amap.describe(),
-        ),
-    )
-
-
 def plot_update_curve(
     ds: xr.Dataset | None = None,
     omega: float = FIG3_OMEGA,
@@ -342,8 +261,6 @@ def plot_update_curve(
     exact : xarray.Dataset, optional
         An `exact_update_curve` to draw as well (or alone when ``ds`` is None).
     """
-    from .surrogate import Surrogate
-
     if ds is None and exact is None:
         raise ParameterError("plot_update_curve needs a store, an exact curve or both")
     ax = _axes(ax, (6.5, 4.2))
@@ -407,7 +324,9 @@ def plot_surface(
     Parameters
     ----------
     ds : xarray.Dataset
-        A random-theta or theta-star store.
+        A surrogate store of any kind. A symplectic one is drawn through its map:
+        d_omega = omega' - omega and d_phi = theta' - theta - pi (omega + omega') over
+        (omega, theta*), as a theta-star store holds them.
     omega_range : (float, float), optional
         Spin range to show, n (None: the whole store).
     clip : float
@@ -418,8 +337,20 @@ def plot_surface(
         does; None draws the nodes themselves.
     """
     kind = ds.attrs.get("kind")
-    if kind not in ("random-theta", "theta-star"):
+    if kind not in KINDS:
         raise ParameterError(f"a surface needs a surrogate store, not a {kind!r} dataset")
+    if kind == "symplectic":
+        if var not in ("d_omega", "d_phi"):
+            raise ParameterError(
+                f"var={var!r} is not drawn for a symplectic store; accepted: 'd_omega', 'd_phi'"
+            )
+        ax = _axes(ax)
+        wgrid, tgrid, vals = _symplectic_surface(ds, var, omega_range, resolution)
+        units = "n" if var == "d_omega" else "rad"
+        tdim = "theta_star"
+        return _draw_surface(
+            ax, ds, kind, var, units, tdim, wgrid, tgrid, vals, clip, cmap, period_axis, kwargs
+        )
     if var not in ds:
         raise ParameterError(f"store has no variable {var!r}; it has {', '.join(ds.data_vars)}")
     ax = _axes(ax)
@@ -433,13 +364,35 @@ def plot_surface(
     wgrid, tgrid = da.omega.values, da[tdim].values
     vals = da.transpose(tdim, "omega").values
     if interpolation is not None:
-        from .surrogate import Surrogate
-
         sur = Surrogate(ds, method=interpolation)
         wgrid = np.linspace(wgrid.min(), wgrid.max(), resolution[0])
         tgrid = np.linspace(tgrid.min(), tgrid.max(), resolution[1])
         W, T = np.meshgrid(wgrid, tgrid)
         vals = np.asarray(sur.evaluate(var, T.ravel(), W.ravel())).reshape(T.shape)
+    units = ds[var].attrs.get("units", "")
+    return _draw_surface(
+        ax, ds, kind, var, units, tdim, wgrid, tgrid, vals, clip, cmap, period_axis, kwargs
+    )
+
+
+def _symplectic_surface(ds, var, omega_range, resolution):
+    """(omega grid, theta* grid, values) of a symplectic map's d_omega or d_phi."""
+    sur = load(ds)
+    lo, hi = sur.omega_min, sur.omega_max
+    if omega_range is not None and min(hi, omega_range[1]) > max(lo, omega_range[0]):
+        lo, hi = max(lo, omega_range[0]), min(hi, omega_range[1])
+    wgrid = np.linspace(lo, hi, resolution[0])
+    tgrid = np.linspace(0.0, math.pi, resolution[1])
+    W, T = np.meshgrid(wgrid, tgrid)
+    theta = T - math.pi * W
+    t1, w1 = sur.update(theta, W)
+    vals = w1 - W if var == "d_omega" else t1 - theta - math.pi * (W + w1)
+    return wgrid, tgrid, vals
+
+
+def _draw_surface(
+    ax, ds, kind, var, units, tdim, wgrid, tgrid, vals, clip, cmap, period_axis, kwargs
+):
     finite = vals[np.isfinite(vals)]
     lim = float(np.percentile(np.abs(finite), 100 - clip)) if finite.size else 1.0
     kw = {"cmap": cmap, "vmin": -lim, "vmax": lim, "shading": "auto"} | kwargs
@@ -449,7 +402,7 @@ def plot_surface(
         ax=ax,
         extend="both",
         pad=0.02,
-        label=f"{var} [{ds[var].attrs.get('units', '')}] (clipped)",
+        label=f"{var} [{units}] (clipped)",
     )
     ax.set_xlabel("aphelion spin rate omega [n]")
     ax.set_ylabel("aphelion angle theta [rad]" if tdim == "theta" else "theta* [rad]")
@@ -652,75 +605,6 @@ def _theta_x(theta):
     return np.mod(np.asarray(theta) + math.pi / 4, math.pi) - math.pi / 4
 
 
-def section_traces(
-    model,
-    theta0,
-    omega0,
-    orbits: int = 400,
-    *,
-    tol: float | None = None,
-    body: str | None = None,
-    callback: Callable[[int], None] | None = None,
-) -> xr.Dataset:
-    """Exact-map orbits of many starts at once with the fast engine, for a Poincare section.
-
-    Parameters
-    ----------
-    model : SpinModel
-    theta0, omega0 : array_like
-        Starts at aphelion (rad from pericentre, n).
-    orbits : int
-        Orbits per start.
-
-    Returns
-    -------
-    xarray.Dataset
-        ``theta`` (unwrapped, rad) and ``omega`` (n) over (``start``, ``orbit``);
-        attrs kind="section-traces".
-    """
-    from .aphelion import FAST_TOL, AphelionMap
-    from .errors import check_count
-    from .provenance import provenance
-
-    orbits = check_count("orbits", orbits, minimum=1)
-    th, om = np.broadcast_arrays(
-        np.atleast_1d(np.asarray(theta0, float)), np.atleast_1d(np.asarray(omega0, float))
-    )
-    amap = AphelionMap(model, backend="fast", tol=tol or FAST_TOL)
-    theta = np.empty((th.size, orbits + 1))
-    omega = np.empty_like(theta)
-    theta[:, 0], omega[:, 0] = th, om
-    for k in range(orbits):
-        theta[:, k + 1], omega[:, k + 1] = amap(theta[:, k], omega[:, k])
-        if callback is not None:
-            callback(1)
-    return xr.Dataset(
-        {
-            "theta": (
-                ("start", "orbit"),
-                theta,
-                {"units": "rad", "long_name": "aphelion angle from pericentre, unwrapped"},
-            ),
-            "omega": (("start", "orbit"), omega, {"units": "n", "long_name": "aphelion spin rate"}),
-        },
-        coords={
-            "start": ("start", np.arange(th.size), {"long_name": "start index"}),
-            "orbit": (
-                "orbit",
-                np.arange(orbits + 1),
-                {"long_name": "aphelion passage (0 = start)"},
-            ),
-        },
-        attrs=provenance(
-            kind="section-traces",
-            body=body,
-            e=model.e,
-            sigma=model.sigma,
-            integrator=amap.describe(),
-        ),
-    )
-
-
 def plot_section(
     points: xr.Dataset | None = None,
     traces=(),
@@ -801,7 +685,7 @@ def plot_section(
 def plot_dataset(ds, var=None, ax=None, *, figure: str | None = None, **kwargs):
     """Draw a dataset the toolkit wrote, choosing the plot from its ``kind`` attribute.
 
-    trace -> `plot_trace`; random-theta / theta-star store -> `plot_surface`; walk ->
+    trace -> `plot_trace`; surrogate store of any kind -> `plot_surface`; walk ->
     `plot_walk`; resonances -> `plot_section`; resonance-verification ->
     `plot_resonance_run`; section-traces -> `plot_section`; update-curve ->
     `plot_update_curve`; dense-orbit -> omega against eccentric anomaly. ``figure`` picks
@@ -813,7 +697,7 @@ def plot_dataset(ds, var=None, ax=None, *, figure: str | None = None, **kwargs):
         if figure not in FIGURES:
             raise ParameterError(f"figure={figure!r} is unknown; accepted: " + ", ".join(FIGURES))
         return _draw(figure, [ds], ax=ax, **({"var": var} if var else {}), **kwargs)
-    if kind in ("random-theta", "theta-star"):
+    if kind in KINDS:
         return plot_surface(ds, var or "d_omega", ax=ax, **kwargs)
     if kind == "walk":
         return plot_walk(ds, ax=ax, **kwargs)
@@ -836,10 +720,6 @@ def plot_dataset(ds, var=None, ax=None, *, figure: str | None = None, **kwargs):
     raise ParameterError(f"no default plot for a {kind!r} dataset")
 
 
-def _by_kind(datasets, *kinds):
-    return [d for d in datasets if d.attrs.get("kind") in kinds]
-
-
 def _draw(name: str, datasets: Sequence[xr.Dataset], ax=None, **opts):
     """Draw figure ``name`` from ``datasets`` on ``ax``; returns the Axes."""
     ds = list(datasets)
@@ -848,7 +728,7 @@ def _draw(name: str, datasets: Sequence[xr.Dataset], ax=None, **opts):
     kinds = ", ".join(sorted({str(d.attrs.get("kind")) for d in ds}))
 
     def one(*accepted):
-        sel = _by_kind(ds, *accepted)
+        sel = by_kind(ds, *accepted)
         if not sel:
             raise ParameterError(
                 f"figure {name!r} needs a {' or '.join(accepted)} dataset; got {kinds}"
@@ -860,28 +740,28 @@ def _draw(name: str, datasets: Sequence[xr.Dataset], ax=None, **opts):
     if name == "fig2":
         return plot_update_scatter(one("trace", "resonance-verification"), ax=ax, **opts)
     if name == "fig3":
-        stores = _by_kind(ds, "random-theta", "theta-star")
-        exact = _by_kind(ds, "update-curve")
+        stores = by_kind(ds, "random-theta", "theta-star")
+        exact = by_kind(ds, "update-curve")
         if not stores and not exact:
             one("random-theta", "theta-star", "update-curve")
         return plot_update_curve(
             stores[0] if stores else None, ax=ax, exact=exact[0] if exact else None, **opts
         )
     if name == "fig4":
-        return plot_surface(one("random-theta", "theta-star")[0], ax=ax, **opts)
+        return plot_surface(one(*KINDS)[0], ax=ax, **opts)
     if name == "fig5":
         return plot_walk(one("walk")[0], ax=ax, **opts)
     if name == "fig6":
         sel = one("resonance-verification", "trace")
-        ver = _by_kind(sel, "resonance-verification")
+        ver = by_kind(sel, "resonance-verification")
         return plot_resonance_run((ver or sel)[0], ax=ax, **opts)
     if name == "stationary":
         return plot_stationary(one("walk"), ax=ax, **opts)
     if name == "capture":
         return plot_capture_cdf(one("walk"), ax=ax, **opts)
     if name == "section":
-        pts = _by_kind(ds, "resonances")
-        tr = _by_kind(ds, "section-traces", "trace", "resonance-verification")
+        pts = by_kind(ds, "resonances")
+        tr = by_kind(ds, "section-traces", "trace", "resonance-verification")
         if not pts and not tr:
             one("resonances", "section-traces", "trace")
         return plot_section(pts[0] if pts else None, tr, ax=ax, **opts)
@@ -907,8 +787,6 @@ def make_figure(name: str, datasets, **opts):
 
 def save_figure(fig, path, *, dpi: int = 110) -> None:
     """Write a figure as PNG, PDF or SVG (chosen by the file extension) and close it."""
-    from pathlib import Path
-
     suffix = Path(path).suffix.lower()
     if suffix not in (".png", ".pdf", ".svg"):
         raise ParameterError(
@@ -916,252 +794,6 @@ def save_figure(fig, path, *, dpi: int = 110) -> None:
         )
     fig.savefig(path, dpi=dpi, metadata={"Software": None} if suffix == ".png" else None)
     _pyplot().close(fig)
-
-
-# ---------------------------------------------------------------- data for the figures
-@contextlib.contextmanager
-def _null_bar(total: int, unit: str, desc: str):
-    class _Bar:
-        def update(self, k: int = 1) -> None:
-            pass
-
-    yield _Bar()
-
-
-def _fast_trace(model, theta0, omega0, orbits, body, bar_factory, desc, chunk: int = 500):
-    from .aphelion import AphelionMap, trace_dataset
-
-    amap = AphelionMap(model, backend="fast")
-    theta = [np.array([theta0], float)]
-    omega = [np.array([omega0], float)]
-    done = 0
-    with bar_factory(orbits, "orbit", desc) as bar:
-        while done < orbits:
-            k = min(chunk, orbits - done)
-            th, om = amap.iterate(float(theta[-1][-1]), float(omega[-1][-1]), k)
-            theta.append(th[1:])
-            omega.append(om[1:])
-            done += k
-            bar.update(k)
-    return trace_dataset(np.concatenate(theta), np.concatenate(omega), amap, body=body)
-
-
-def _walk(
-    method,
-    body_obj,
-    e,
-    sigma,
-    chains,
-    orbits,
-    *,
-    record_every,
-    seed=0,
-    n_stuck=None,
-    omega0=(20.0, 970.0),
-    resolution="fine",
-    bar_factory=_null_bar,
-):
-    from .bundled import bundled_path
-    from .surrogate import Surrogate, open_store
-    from .walk import CaptureDetector, WalkSpec, run_ensemble
-
-    kind = {"fast": "random-theta", "theta-star": "theta-star"}[method]
-    path = bundled_path(body_obj.name if body_obj else None, sigma, kind, resolution)
-    sur = Surrogate(open_store(path, e=e, sigma=sigma, kind=kind), outside="nan")
-    det = (
-        CaptureDetector()
-        if body_obj is None
-        else CaptureDetector(delta=1e-4 / body_obj.n_rad_per_day)
-    )
-    if n_stuck is not None:
-        det = CaptureDetector(width=det.width, delta=det.delta, n_stuck=n_stuck)
-    spec = WalkSpec(
-        method=method,
-        e=e,
-        sigma=sigma,
-        chains=chains,
-        orbits=orbits,
-        seed=seed,
-        record_every=record_every,
-        omega0_min=omega0[0],
-        omega0_max=omega0[1],
-        fission_omega=body_obj.fission_omega if body_obj else math.inf,
-        detector=det,
-        body=body_obj.name if body_obj else "",
-    )
-    with bar_factory(chains, "chain", f"walk {method}") as bar:
-        return run_ensemble(spec, sur, progress=bar.update)
-
-
-def figure_data(
-    name: str,
-    *,
-    quick: bool = False,
-    body: str | None = None,
-    e: float | None = None,
-    sigma: float | None = None,
-    size=None,
-    datasets: Sequence[xr.Dataset] = (),
-    progress=None,
-) -> list[xr.Dataset]:
-    """Compute the datasets figure ``name`` needs, with the toolkit's defaults.
-
-    Exact orbits use the compiled fast engine; walks use the bundled surrogate stores.
-
-    Parameters
-    ----------
-    name : str
-        A key of `FIGURES`.
-    quick : bool
-        Reduced sizes (`SIZES`), for tests and previews.
-    body, e, sigma
-        The model, as for the CLI (`bodies.resolve`; default 2006 HY51, sigma = 0.2).
-    size : optional
-        Override of the figure's size entry in `SIZES` (orbits, or a tuple).
-    datasets : sequence of Dataset
-        Already given data: for ``section``, a resonance scan whose elliptic points seed
-        the traces.
-    progress : callable, optional
-        ``progress(total, unit, desc)`` returning a context manager with ``update(k)``
-        (e.g. a tqdm bar); default silent.
-
-    Returns
-    -------
-    list of xarray.Dataset
-
-    Raises
-    ------
-    StoreError
-        When a walk figure needs a bundled store that is not installed (``capture`` needs
-        the theta-star store).
-    """
-    from . import bodies
-    from .model import SpinModel
-
-    if name not in FIGURES:
-        raise ParameterError(f"figure={name!r} is unknown; accepted: " + ", ".join(FIGURES))
-    bar = progress or _null_bar
-    b, e, sigma = bodies.resolve(body, e, sigma)
-    bname = b.name if b else None
-    model = SpinModel(e, sigma)
-    n = size if size is not None else SIZES.get(name, (None, None))[1 if quick else 0]
-    if name == "fig1":
-        return [_fast_trace(model, *TRACE_START, n, bname, bar, "trace")]
-    if name == "fig2":
-        return [_fast_trace(model, *TRACE_START, n, bname, bar, "trace")]
-    if name == "fig3":
-        out = [exact_update_curve(model, FIG3_OMEGA, n, body=bname)]
-        with contextlib.suppress(StoreError):  # the store is optional here
-            from .bundled import bundled_path
-            from .surrogate import open_store
-
-            out.append(
-                open_store(bundled_path(bname, sigma, "random-theta", "fine"), e=e, sigma=sigma)
-            )
-        return out
-    if name == "fig4":
-        from .bundled import bundled_path
-        from .surrogate import open_store
-
-        return [
-            open_store(
-                bundled_path(bname, sigma, "random-theta", "paper" if quick else "fine"),
-                e=e,
-                sigma=sigma,
-            )
-        ]
-    if name == "fig5":
-        return [_walk("fast", b, e, sigma, 1, n, record_every=1, bar_factory=bar)]
-    if name == "fig6":
-        from .resonance import PAPER_OMEGA0, PAPER_THETA0
-
-        return [_fast_trace(model, PAPER_THETA0, PAPER_OMEGA0, n, bname, bar, "trace")]
-    if name == "stationary":
-        chains, orbits = n
-        out = [
-            _walk(
-                "fast",
-                b,
-                e,
-                sigma,
-                chains,
-                orbits,
-                record_every=max(1, orbits // 1000),
-                bar_factory=bar,
-            )
-        ]
-        with contextlib.suppress(StoreError):  # the store is optional here
-            out.append(
-                _walk(
-                    "theta-star",
-                    b,
-                    e,
-                    sigma,
-                    chains,
-                    orbits,
-                    record_every=max(1, orbits // 1000),
-                    bar_factory=bar,
-                )
-            )
-        return out
-    if name == "capture":
-        chains, orbits, n_stuck, omega0 = n
-        return [
-            _walk(
-                "theta-star",
-                b,
-                e,
-                sigma,
-                chains,
-                orbits,
-                omega0=omega0,
-                record_every=max(1, orbits // 1000),
-                n_stuck=n_stuck,
-                bar_factory=bar,
-            )
-        ]
-    # section
-    orbits, half = n
-    pts = _by_kind(datasets, "resonances")
-    if pts:
-        points = pts[0]
-    else:
-        from .resonance import PAPER_OMEGA0, fixed_points_dataset, scan_fixed_points
-
-        centre = round(PAPER_OMEGA0 * 2) / 2  # the nearest resonance ~ half-integer n
-        found = scan_fixed_points(
-            model,
-            centre - half,
-            centre + half,
-            step=0.01,
-            refine="fast",
-            island=not quick,
-            island_orbits=100,
-        )
-        points = fixed_points_dataset(
-            found,
-            model,
-            body=bname,
-            integrator="fast",
-            omega_min=centre - half,
-            omega_max=centre + half,
-            step=0.01,
-        )
-    ell = points.stability.values.astype(str) == "elliptic"
-    th0, om0 = [], []
-    for t, w, isl in zip(
-        points.theta.values[ell], points.omega.values[ell], points.island.values[ell], strict=True
-    ):
-        width = isl if np.isfinite(isl) and isl > 0 else 0.18
-        offs = np.linspace(0.15, 1.3, 4 if quick else 7) * width
-        th0.extend([t] * offs.size)
-        om0.extend(w + offs)
-    if not th0:  # no island in the band: a few starts across it
-        th0 = list(np.zeros(6))
-        om0 = list(np.linspace(points.omega.min(), points.omega.max(), 6))
-    with bar(orbits, "orbit", "section") as pb:
-        traces = section_traces(model, th0, om0, orbits, body=bname, callback=pb.update)
-    return [points, traces]
 
 
 # ---------------------------------------------------------------- helpers

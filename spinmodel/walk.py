@@ -1,25 +1,27 @@
 """The Monte-Carlo engine: long spin histories over a surrogate or the exact map.
 
-Three methods, one observer:
+Methods, one observer:
 
-* ``fast`` (the paper's random-theta method): omega_{i+1} = omega_i + d_omega(theta_i, omega_i)
-  with theta_i uniform in [0, pi) drawn afresh every orbit;
-* ``theta-star`` (the high-fidelity method of the authors' notebook):
-  theta*_i = (theta_ap,i + pi omega_i) mod pi,
-  omega_{i+1} = omega_i + d_omega(omega_i, theta*_i),
-  theta_ap,i+1 = (theta_ap,i + pi (omega_i + omega_{i+1}) + d_phi(omega_i, theta*_i)) mod 2 pi;
-* ``exact``: the compiled exact map (`spinmodel.fast`), for checking the other two.
+* one per surrogate kind (`spinmodel.surrogates.REGISTRY`): ``random-theta`` (the paper's
+  "fast method", also accepted as ``fast``): omega_{i+1} = omega_i + d_omega(theta_i, omega_i)
+  with theta_i uniform in [0, pi) drawn afresh every orbit; ``theta-star`` (the
+  high-fidelity method of the authors' notebook, `spinmodel.surrogates.theta_star`);
+  ``symplectic`` (the area-preserving fit, `spinmodel.symplectic`);
+* ``exact``: the compiled exact map (`spinmodel.fast`), for checking the others.
 
 Every chain has its own counter-based random stream (SplitMix64 of (seed, chain) seeding a
 xoshiro256** generator), so a chain's history does not depend on how chains are split
 among workers. Start states are the chain's first two draws: omega_0 uniform in the start
 range, theta_0 uniform in [0, pi).
 
-The observer (shared by all methods) keeps per-chain minimum, maximum, a 1-n histogram
-(for medians and the stationary distribution), decimated history, first passage above a
-threshold, fission (first passage of |omega| above the body's fission spin) and the authors'
-"stuck in resonance" detector. A chain stops when captured, at fission, or when it leaves
-the surrogate's range (recorded, never clamped).
+The observer (shared by all methods) keeps per-chain minimum, maximum, a 1-n histogram of
+every orbit's spin (the stationary distribution, with the states below and above its range
+counted apart, never clipped into its edge bins), decimated history (whose exact quantiles
+give the medians), first passage above a threshold, fission (first passage of |omega| above
+the body's fission spin) and the authors' "stuck in resonance" detector. A chain stops when
+captured, at fission, or when it leaves the surrogate's range (recorded, never clamped).
+The detector runs only on deterministic maps: a random-theta chain redraws its angle every
+orbit, so a quiet stretch of its spin is slow diffusion, not a resonance (``capture``).
 """
 
 from __future__ import annotations
@@ -31,18 +33,44 @@ from dataclasses import asdict, dataclass
 import numba as nb
 import numpy as np
 import xarray as xr
+from scipy.stats import beta
 
-from .errors import MAX_SEED, ParameterError, StoreError, check_count, check_real, check_size
-from .interp import pad_table, padded_eval, padded_eval_pair
-from .symplectic import symplectic_step
+from . import fast
+from .errors import (
+    MAX_SEED,
+    IntegrationError,
+    ParameterError,
+    StoreError,
+    check_count,
+    check_real,
+    check_size,
+)
+from .executor import Chunk, SerialExecutor
+from .io import write_netcdf_atomic
+from .parts import PartStore
+from .provenance import provenance, set_history
+from .surrogates import ALIASES, KINDS, canonical_kind, kind_class
+from .surrogates.base import STEP_RANDOM_THETA, STEP_SYMPLECTIC, KernelTables
+from .surrogates.random_theta import random_theta_update
+from .surrogates.theta_star import theta_star_update
+from .symplectic.kernels import symplectic_step
 
-METHODS = ("fast", "theta-star", "symplectic", "exact")
+EXACT = "exact"
+#: Walk methods: one per surrogate kind, and the exact map.
+METHODS = (*KINDS, EXACT)
+#: Names the walk CLI accepts for ``--method`` (aliases first).
+METHOD_CHOICES = (*ALIASES, *METHODS)
+#: Capture-detector settings: "auto" runs it on deterministic maps only.
+CAPTURE_MODES = ("auto", "on", "off")
 #: Largest ensemble accepted: stored omega records (8 bytes each) and chains (each with a
 #: 6000-bin histogram).
 MAX_RECORDS = 5e8
 MAX_CHAINS = 1e5
-#: Layout of the checkpoint pieces: keyed by their first chain, each holding its chains.
-PARTS_LAYOUT = 2
+#: Layout of the checkpoint pieces: keyed by their first chain, each holding its chains as
+#: named arrays (`_FIELDS`, records, histogram with below/above slots).
+PARTS_LAYOUT = 3
+#: n_stuck given to the kernels when the detector is off (a count never reached).
+_NEVER = np.iinfo(np.int64).max
 STOP_REASONS = (
     "completed",
     "captured",
@@ -54,10 +82,30 @@ STOP_REASONS = (
 (COMPLETED, CAPTURED, FISSION, LEFT_BELOW, LEFT_ABOVE, FAILED) = range(6)
 RUNNING = -1
 
-# observer state layout
-_F_MIN, _F_MAX, _F_TRACK, _F_LAST_THETA = range(4)
+# observer state, per chain, as the kernels hold it (positions named here): floats ...
+_F_MIN, _F_MAX, _F_TRACK, _F_LAST_THETA, _F_LAST_OMEGA, _F_START_OMEGA, _F_START_THETA = range(7)
+# ... and integers
 _I_DONE, _I_COUNT, _I_CAPT, _I_CAPT_ORBIT, _I_ABOVE, _I_FISSION, _I_STOP, _I_RESET = range(8)
-NF, NI = 4, 8
+NF, NI = 7, 8
+# observer parameters: floats (WalkSpec.params) ...
+_P_WIDTH, _P_DELTA, _P_FISSION, _P_THRESHOLD, _P_HIST_LO, _P_HIST_BIN = range(6)
+# ... and integers
+_Q_N_STUCK, _Q_RECORD_EVERY = range(2)
+#: The per-chain results a chunk returns, by name: (array, position) of the kernel state.
+_FIELDS = {
+    "omega_start": ("f", _F_START_OMEGA),
+    "theta_start": ("f", _F_START_THETA),
+    "omega_final": ("f", _F_LAST_OMEGA),
+    "theta_final": ("f", _F_LAST_THETA),
+    "omega_min": ("f", _F_MIN),
+    "omega_max": ("f", _F_MAX),
+    "orbits_run": ("i", _I_DONE),
+    "first_above": ("i", _I_ABOVE),
+    "captured": ("i", _I_CAPT),
+    "capture_orbit": ("i", _I_CAPT_ORBIT),
+    "fission_orbit": ("i", _I_FISSION),
+    "stop_reason": ("i", _I_STOP),
+}
 _INV_PI = 1.0 / math.pi
 _INV_2PI = 0.5 / math.pi
 
@@ -95,6 +143,55 @@ class CaptureDetector:
         check_real("capture_width", self.width, lo=0.0)
         check_real("capture_delta", self.delta, lo=0.0)
         check_count("n_stuck", self.n_stuck, minimum=1)
+
+
+def capture_detector(
+    body=None,
+    *,
+    width: float = 2.0,
+    delta_rad_day: float | None = None,
+    n_stuck: int = 200_000,
+    option: str = "capture_delta",
+) -> CaptureDetector:
+    """The detector for a body, its tracker step given in rad/day (the authors' unit).
+
+    Parameters
+    ----------
+    body : Body, optional
+        Converts rad/day to units of n with its mean motion. None (an explicit model):
+        only the default step is accepted, the authors' 1e-4 rad/day for 2006 HY51
+        (`CaptureDetector.delta`, 0.0242 n).
+    width : float
+        Band half-width, units of n.
+    delta_rad_day : float, optional
+        Tracker step, rad/day; default `DEFAULT_DELTA_RAD_DAY`.
+    n_stuck : int
+        Orbits inside the band that count as capture.
+    option : str
+        The name the caller gave ``delta_rad_day`` (used in error messages).
+    """
+    if delta_rad_day is None:
+        delta = (
+            DEFAULT_DELTA_RAD_DAY / body.n_rad_per_day
+            if body is not None
+            else CaptureDetector.delta
+        )
+    elif body is None:
+        raise ParameterError(
+            f"{option}={delta_rad_day!r} is in rad/day and an explicit model has no mean "
+            f"motion; accepted: {option} with a body"
+        )
+    else:
+        delta = check_real(option, delta_rad_day, lo=0.0) / body.n_rad_per_day
+    return CaptureDetector(width=width, delta=delta, n_stuck=n_stuck)
+
+
+def start_range(surrogate, omega0_min: float | None = None, omega0_max: float = 970.0):
+    """The start-spin range of a walk, units of n: omega0_min None takes the surrogate
+    kind's default (20 n, the paper's; the symplectic band's lower edge + 1 n)."""
+    if surrogate is None:
+        return (20.0 if omega0_min is None else omega0_min), omega0_max
+    return surrogate.start_range(omega0_min, omega0_max)
 
 
 # ----------------------------------------------------------------------------- random streams
@@ -150,29 +247,39 @@ def _draws(seed, chain, n):
 
 # ----------------------------------------------------------------------------- the observer
 @nb.njit(cache=True, inline="always")
+def _hist_add(hist, omega, lo, width):
+    """Count omega in its bin: hist[1:-1] cover [lo, lo + width (hist.size - 2)), hist[0]
+    counts the states below and hist[-1] those above (never clipped into an edge bin)."""
+    x = (omega - lo) / width
+    n = hist.size - 2
+    if x < 0.0:
+        hist[0] += 1
+    elif x >= n:
+        hist[n + 1] += 1
+    else:
+        hist[int(math.floor(x)) + 1] += 1
+
+
+@nb.njit(cache=True, inline="always")
 def _obs(omega, orbit, wmin, wmax, track, count, reset, above, hist, pf, n_stuck):
     """Observe the aphelion state after orbit ``orbit``: the one detector of every method.
 
-    pf = (width, delta, fission, threshold, hist_lo, hist_bin). Returns the updated
-    (wmin, wmax, track, count, reset, above) and the stop code (RUNNING to go on).
+    pf: the float parameters (positions ``_P_*``). hist has a slot below its range (0) and
+    one above it (last). Returns the updated (wmin, wmax, track, count, reset, above) and
+    the stop code (RUNNING to go on).
     """
     if omega < wmin:
         wmin = omega
     if omega > wmax:
         wmax = omega
-    k = int(math.floor((omega - pf[4]) / pf[5]))
-    if k < 0:
-        k = 0
-    elif k >= hist.size:
-        k = hist.size - 1
-    hist[k] += 1
-    if above < 0 and omega > pf[3]:
+    _hist_add(hist, omega, pf[_P_HIST_LO], pf[_P_HIST_BIN])
+    if above < 0 and omega > pf[_P_THRESHOLD]:
         above = orbit
     code = RUNNING
-    if abs(omega) > pf[2]:  # a retrograde spin breaks the body up as well
+    if abs(omega) > pf[_P_FISSION]:  # a retrograde spin breaks the body up as well
         code = FISSION
-    elif abs(omega - track) > pf[0]:
-        track += pf[1] if omega > track else -pf[1]
+    elif abs(omega - track) > pf[_P_WIDTH]:
+        track += pf[_P_DELTA] if omega > track else -pf[_P_DELTA]
         count = 0
         reset = orbit
     else:
@@ -189,24 +296,27 @@ def _obs_start(omega, theta, fs, is_, rec, hist, pf):
     fs[_F_MAX] = omega
     fs[_F_TRACK] = omega
     fs[_F_LAST_THETA] = theta
+    fs[_F_LAST_OMEGA] = omega
+    fs[_F_START_OMEGA] = omega
+    fs[_F_START_THETA] = theta
     for k in range(NI):
         is_[k] = 0
     is_[_I_CAPT_ORBIT] = -1
-    is_[_I_ABOVE] = 0 if omega > pf[3] else -1
+    is_[_I_ABOVE] = 0 if omega > pf[_P_THRESHOLD] else -1
     is_[_I_FISSION] = -1
     is_[_I_STOP] = RUNNING
     rec[:] = np.nan
     rec[0] = omega
-    k = int(math.floor((omega - pf[4]) / pf[5]))
-    hist[min(max(k, 0), hist.size - 1)] += 1
+    _hist_add(hist, omega, pf[_P_HIST_LO], pf[_P_HIST_BIN])
 
 
 @nb.njit(cache=True)
-def _obs_finish(code, orbit, theta, wmin, wmax, track, count, reset, above, fs, is_):
+def _obs_finish(code, orbit, theta, omega, wmin, wmax, track, count, reset, above, fs, is_):
     fs[_F_MIN] = wmin
     fs[_F_MAX] = wmax
     fs[_F_TRACK] = track
     fs[_F_LAST_THETA] = theta
+    fs[_F_LAST_OMEGA] = omega
     is_[_I_DONE] = orbit
     is_[_I_COUNT] = count
     is_[_I_RESET] = reset
@@ -222,7 +332,7 @@ def _obs_finish(code, orbit, theta, wmin, wmax, track, count, reset, above, fs, 
 # ----------------------------------------------------------------------------- surrogate kernels
 @nb.njit(cache=True)
 def _walk_kernel(
-    kind,
+    step,
     P1,
     P2,
     n_w,
@@ -242,11 +352,11 @@ def _walk_kernel(
     out_i,
     rec,
     hist,
-    starts,
 ):
+    """Run chains of a surrogate map; ``step`` is the kind's step code (``STEP_*``)."""
     s = np.empty(4, np.uint64)
-    n_stuck = pi_[0]
-    rec_every = pi_[1]
+    n_stuck = pi_[_Q_N_STUCK]
+    rec_every = pi_[_Q_RECORD_EVERY]
     pt = (pf[0], pf[1], pf[2], pf[3], pf[4], pf[5])  # in registers for the hot loop
     for c in range(chains.size):
         _seed_stream(seed, chains[c], s)
@@ -255,8 +365,6 @@ def _walk_kernel(
         if given[c, 1] == given[c, 1]:  # an explicit start replaces the two draws
             theta = given[c, 0]
             omega = given[c, 1]
-        starts[c, 0] = omega
-        starts[c, 1] = theta
         h = hist[c]
         r = rec[c]
         _obs_start(omega, theta, out_f[c], out_i[c], r, h, pf)
@@ -271,33 +379,27 @@ def _walk_kernel(
         slot = 0
         orbit = 0
         for i in range(n_orbits):
-            if kind == 0:
-                d = padded_eval(P1, n_w, n_p, w0, dw, method, omega, theta)
-                if d != d:
+            if step == STEP_RANDOM_THETA:
+                w1 = random_theta_update(P1, n_w, n_p, w0, dw, method, theta, omega)
+                if w1 != w1:
                     code = LEFT_BELOW if omega < w0 else LEFT_ABOVE
                     break
-                omega = omega + d
+                omega = w1
                 theta = math.pi * _uniform(s)
-            elif kind == 2:
+            elif step == STEP_SYMPLECTIC:
                 th1, w1, ok = symplectic_step(P1, n_w, n_p, w0, dw, theta, omega)
                 if not ok:
                     code = LEFT_BELOW if omega < w0 + 0.5 * (n_w - 1) * dw else LEFT_ABOVE
                     break
                 theta = th1 - 2 * math.pi * math.floor(th1 * _INV_2PI)
                 omega = w1
-            else:
-                # multiplying by 1/pi instead of dividing changes floor() only within
-                # rounding of a multiple of pi, and is off the critical path's divider
-                ts = theta + math.pi * omega
-                ts = ts - math.pi * math.floor(ts * _INV_PI)
-                d, dphi = padded_eval_pair(P1, P2, n_w, n_p, w0, dw, method, omega, ts)
-                if d != d:
+            else:  # STEP_THETA_STAR
+                th1, w1 = theta_star_update(P1, P2, n_w, n_p, w0, dw, method, theta, omega)
+                if w1 != w1:
                     code = LEFT_BELOW if omega < w0 else LEFT_ABOVE
                     break
-                new = omega + d
-                theta = theta + math.pi * (omega + new) + dphi
-                theta = theta - 2 * math.pi * math.floor(theta * _INV_2PI)
-                omega = new
+                theta = th1 - 2 * math.pi * math.floor(th1 * _INV_2PI)
+                omega = w1
             orbit = i + 1
             countdown -= 1
             if countdown == 0:
@@ -311,8 +413,9 @@ def _walk_kernel(
                 break
         if code == RUNNING:
             code = COMPLETED
-        _obs_finish(code, orbit, theta, wmin, wmax, track, count, reset, above, out_f[c], out_i[c])
-        starts[c, 2] = omega
+        _obs_finish(
+            code, orbit, theta, omega, wmin, wmax, track, count, reset, above, out_f[c], out_i[c]
+        )
 
 
 @nb.njit(cache=True)
@@ -326,12 +429,13 @@ def _observe_seq(omegas, thetas, first_orbit, fs, is_, rec, hist, pf, pi_):
     code = RUNNING
     used = 0
     orbit = first_orbit - 1
+    every = pi_[_Q_RECORD_EVERY]
     for k in range(omegas.size):
         orbit = first_orbit + k
-        if orbit % pi_[1] == 0:
-            rec[orbit // pi_[1]] = omegas[k]
+        if orbit % every == 0:
+            rec[orbit // every] = omegas[k]
         wmin, wmax, track, count, reset, above, code = _obs(
-            omegas[k], orbit, wmin, wmax, track, count, reset, above, hist, pf, pi_[0]
+            omegas[k], orbit, wmin, wmax, track, count, reset, above, hist, pf, pi_[_Q_N_STUCK]
         )
         used = k + 1
         if code != RUNNING:
@@ -340,6 +444,7 @@ def _observe_seq(omegas, thetas, first_orbit, fs, is_, rec, hist, pf, pi_):
         code,
         orbit,
         thetas[used - 1] if used else fs[_F_LAST_THETA],
+        omegas[used - 1] if used else fs[_F_LAST_OMEGA],
         wmin,
         wmax,
         track,
@@ -359,7 +464,9 @@ class WalkSpec:
 
     Parameters
     ----------
-    method : {"fast", "theta-star", "exact"}
+    method : {"random-theta", "theta-star", "symplectic", "exact"}
+        A surrogate kind (``fast`` is accepted for ``random-theta`` and stored as it) or
+        the exact map.
     e, sigma : float
         The model (checked against the surrogate's).
     chains, orbits : int
@@ -375,6 +482,10 @@ class WalkSpec:
     fission_omega : float
         Fission spin, units of n.
     detector : CaptureDetector
+    capture : {"auto", "on", "off"}
+        Whether the detector may stop chains: "auto" runs it on deterministic maps and not
+        on random-theta chains, whose angle is redrawn every orbit (there a quiet stretch
+        of spin is slow diffusion, not a resonance; `capture_active`).
     interpolation : {"bicubic", "linear"}
     starts : tuple of (theta, omega)
         Explicit start states, one per chain (rad, n); empty: drawn from the streams.
@@ -382,7 +493,9 @@ class WalkSpec:
     tol : float
         Tolerance of the exact method.
     hist_min, hist_max, hist_bin : float
-        Histogram of omega (units of n) for medians and stationary distributions.
+        Histogram of every orbit's omega (units of n): the stationary distribution. States
+        outside [hist_min, hist_max) are counted apart (``omega_hist_below``/``_above``);
+        medians come from the exact quantiles of the recorded spins, not from it.
     """
 
     method: str
@@ -404,12 +517,20 @@ class WalkSpec:
     hist_max: float = 4000.0
     hist_bin: float = 1.0
     starts: tuple = ()
+    capture: str = "auto"
 
     def __post_init__(self) -> None:
+        if self.method in ALIASES:
+            object.__setattr__(self, "method", ALIASES[self.method])
         if self.method not in METHODS:
             raise ParameterError(
                 f"method={self.method!r} is unknown; accepted: "
-                + ", ".join(repr(m) for m in METHODS)
+                + ", ".join(repr(m) for m in (*METHODS, *ALIASES))
+            )
+        if self.capture not in CAPTURE_MODES:
+            raise ParameterError(
+                f"capture={self.capture!r} is unknown; accepted: "
+                + ", ".join(repr(m) for m in CAPTURE_MODES)
             )
         check_count("chains", self.chains, minimum=1)
         check_count("orbits", self.orbits, minimum=1)
@@ -450,12 +571,29 @@ class WalkSpec:
     def n_bins(self) -> int:
         return int(math.ceil((self.hist_max - self.hist_min) / self.hist_bin))
 
+    @property
+    def redraws_angle(self) -> bool:
+        """True when the method draws a fresh aphelion angle every orbit (random-theta)."""
+        return self.method != EXACT and kind_class(self.method).redraws_angle
+
+    @property
+    def capture_active(self) -> bool:
+        """Whether the capture detector may stop chains (see ``capture``)."""
+        return self.capture == "on" or (self.capture == "auto" and not self.redraws_angle)
+
     def params(self):
+        """The observer's float and integer parameters (positions ``_P_*``, ``_Q_*``)."""
         d = self.detector
-        pf = np.array(
-            [d.width, d.delta, self.fission_omega, self.threshold, self.hist_min, self.hist_bin]
-        )
-        pi_ = np.array([d.n_stuck, self.record_every], dtype=np.int64)
+        pf = np.empty(6)
+        pf[_P_WIDTH] = d.width
+        pf[_P_DELTA] = d.delta
+        pf[_P_FISSION] = self.fission_omega
+        pf[_P_THRESHOLD] = self.threshold
+        pf[_P_HIST_LO] = self.hist_min
+        pf[_P_HIST_BIN] = self.hist_bin
+        pi_ = np.empty(2, dtype=np.int64)
+        pi_[_Q_N_STUCK] = d.n_stuck if self.capture_active else _NEVER
+        pi_[_Q_RECORD_EVERY] = self.record_every
         return pf, pi_
 
     def given_starts(self, chains: np.ndarray) -> np.ndarray:
@@ -477,30 +615,35 @@ def _alloc(spec: WalkSpec, n: int):
         "f": np.zeros((n, NF)),
         "i": np.zeros((n, NI), np.int64),
         "rec": np.full((n, spec.n_records), np.nan),
-        "hist": np.zeros((n, spec.n_bins), np.int64),
-        "starts": np.zeros((n, 3)),
+        "hist": np.zeros((n, spec.n_bins + 2), np.int64),
     }
 
 
-def walk_chunk(spec: WalkSpec, tables: tuple | None, chains: np.ndarray) -> dict:
-    """Run the chains ``chains`` of an ensemble: the unit of parallel work."""
+def _named(out: dict, chains: np.ndarray) -> dict:
+    """A chunk's results as named per-chain arrays (`_FIELDS`), records and histograms."""
+    res = {name: out[arr][:, k].copy() for name, (arr, k) in _FIELDS.items()}
+    res["rec"] = out["rec"]
+    res["hist"] = out["hist"]
+    res["chains"] = chains
+    return res
+
+
+def walk_chunk(spec: WalkSpec, tables: KernelTables | None, chains: np.ndarray) -> dict:
+    """Run the chains ``chains`` of an ensemble: the unit of parallel work.
+
+    Returns named arrays over the chunk's chains (`_FIELDS`: start and final state,
+    extremes, orbits run, first passage, capture, fission, stop reason), ``rec`` (recorded
+    spins), ``hist`` (histogram with below/above slots) and ``chains``.
+    """
     chains = np.asarray(chains, dtype=np.int64)
     out = _alloc(spec, chains.size)
     pf, pi_ = spec.params()
-    if spec.method == "exact":
+    if spec.method == EXACT:
         _exact_chains(spec, chains, out, pf, pi_)
     else:
-        kind = {"fast": 0, "theta-star": 1, "symplectic": 2}[spec.method]
-        P1, P2, n_w, n_p, w0, dw, method = tables
         _walk_kernel(
-            kind,
-            P1,
-            P2,
-            n_w,
-            n_p,
-            w0,
-            dw,
-            method,
+            kind_class(spec.method).step_code,
+            *tables,
             chains,
             np.uint64(spec.seed),
             spec.orbits,
@@ -513,16 +656,11 @@ def walk_chunk(spec: WalkSpec, tables: tuple | None, chains: np.ndarray) -> dict
             out["i"],
             out["rec"],
             out["hist"],
-            out["starts"],
         )
-    out["chains"] = chains
-    return out
+    return _named(out, chains)
 
 
 def _exact_chains(spec, chains, out, pf, pi_, segment: int = 20_000):
-    from . import fast
-    from .errors import IntegrationError
-
     given = spec.given_starts(chains)
     for c, chain in enumerate(chains):
         u = chain_uniforms(spec.seed, int(chain), 2)
@@ -530,7 +668,6 @@ def _exact_chains(spec, chains, out, pf, pi_, segment: int = 20_000):
         theta = math.pi * u[1]
         if np.isfinite(given[c, 1]):
             theta, omega = given[c]
-        out["starts"][c, :2] = omega, theta
         fs, is_, rec, hist = out["f"][c], out["i"][c], out["rec"][c], out["hist"][c]
         _obs_start(omega, theta, fs, is_, rec, hist, pf)
         done, code = 0, RUNNING
@@ -546,50 +683,22 @@ def _exact_chains(spec, chains, out, pf, pi_, segment: int = 20_000):
             done += used
         is_[_I_STOP] = COMPLETED if code == RUNNING else code
         fs[_F_LAST_THETA] = theta
-        out["starts"][c, 2] = omega
+        fs[_F_LAST_OMEGA] = omega
 
 
 # ----------------------------------------------------------------------------- the ensemble
-def surrogate_tables(surrogate, method: str):
-    """Padded tables, grid shape and method code for the kernels, from a `Surrogate`
-    (or the coefficients of a `SymplecticSurrogate`)."""
-    if method == "symplectic":
-        if not hasattr(surrogate, "kernel_args"):
-            raise StoreError(
-                "method 'symplectic' needs a symplectic surrogate "
-                "(`spinmodel grid --kind symplectic`)"
-            )
-        C, n_w, n_p, w0, dw = surrogate.kernel_args()
-        return (C, C, n_w, n_p, w0, dw, 0)
-    if hasattr(surrogate, "kernel_args"):
-        raise StoreError(
-            f"method {method!r} needs a store of kind "
-            f"{'random-theta' if method == 'fast' else 'theta-star'}, not a "
-            "symplectic surrogate"
-        )
-    need = "random-theta" if method == "fast" else "theta-star"
+def surrogate_tables(surrogate, method: str) -> KernelTables:
+    """The kernel tables of ``surrogate`` after checking that it is of ``method``'s kind."""
+    need = canonical_kind(method)
     if surrogate.kind != need:
         raise StoreError(f"method {method!r} needs a {need!r} surrogate, not {surrogate.kind!r}")
-    t1 = surrogate.tables["d_omega"]
-    t2 = surrogate.tables.get("d_phi", t1)
-    n_w, n_p = t1.shape
-    return (
-        pad_table(t1),
-        pad_table(t2),
-        n_w,
-        n_p,
-        surrogate.omega0,
-        surrogate.d_omega_step,
-        surrogate.method_code,
-    )
+    return surrogate.kernel_tables()
 
 
 def check_start_range(spec: WalkSpec, surrogate) -> None:
     if surrogate is None:
         return
-    lo = getattr(surrogate, "omega0", None)
-    lo = surrogate.omega_min if lo is None else lo
-    hi = surrogate.omega_max
+    lo, hi = surrogate.omega_min, surrogate.omega_max
     for _theta, omega in spec.starts:
         if not lo <= omega <= hi:
             raise ParameterError(
@@ -639,22 +748,21 @@ def run_ensemble(
     Returns
     -------
     xarray.Dataset
-        Per-chain summaries on ``chain``, decimated ``omega`` on (chain, step), the pooled
+        Per-chain summaries on ``chain``, decimated ``omega`` on (chain, orbit), the pooled
         histogram on ``omega_bin``, and ensemble statistics in attrs and ``stat`` variables.
     """
-    from .executor import Chunk, SerialExecutor
-    from .parts import PartStore
-
     executor = executor or SerialExecutor()
     tables = None
-    if spec.method != "exact":
+    if spec.method != EXACT:
         if surrogate is None:
             raise ParameterError(f"method {spec.method!r} needs a surrogate store")
-        for name in ("e", "sigma"):
-            if not math.isclose(getattr(surrogate, name), getattr(spec, name), rel_tol=1e-12):
+        for name, have, want in (
+            ("e", surrogate.e, spec.e),
+            ("sigma", surrogate.sigma, spec.sigma),
+        ):
+            if not math.isclose(have, want, rel_tol=1e-12):
                 raise StoreError(
-                    f"surrogate was built for {name}={getattr(surrogate, name)!r}, "
-                    f"not the requested {name}={getattr(spec, name)!r}"
+                    f"surrogate was built for {name}={have!r}, not the requested {name}={want!r}"
                 )
         check_start_range(spec, surrogate)
         tables = surrogate_tables(surrogate, spec.method)
@@ -709,8 +817,6 @@ def run_ensemble(
         meta=store.meta() if store is not None else None,
     )
     if output is not None:
-        from .io import write_netcdf_atomic
-
         write_netcdf_atomic(ds, output)
         store.remove()
     return ds
@@ -718,13 +824,9 @@ def run_ensemble(
 
 def _valid_piece(spec: WalkSpec, key: int, a: dict) -> bool:
     """A walk piece holds its chains (first = key) with arrays of the spec's shapes."""
-    need = {
-        "f": (NF,),
-        "i": (NI,),
-        "rec": (spec.n_records,),
-        "hist": (spec.n_bins,),
-        "starts": (3,),
-    }
+    need = {name: () for name in _FIELDS}
+    need["rec"] = (spec.n_records,)
+    need["hist"] = (spec.n_bins + 2,)
     ch = a.get("chains")
     if ch is None or ch.ndim != 1 or ch.size == 0 or int(ch[0]) != key:
         return False
@@ -733,31 +835,59 @@ def _valid_piece(spec: WalkSpec, key: int, a: dict) -> bool:
     return all(n in a and a[n].shape == (ch.size, *shape) for n, shape in need.items())
 
 
-def _hist_median(hist: np.ndarray, lo: float, width: float) -> np.ndarray:
-    """Medians of histogram rows (linear within the bin)."""
-    hist = np.atleast_2d(hist)
-    cum = np.cumsum(hist, axis=1)
-    total = cum[:, -1]
-    half = total / 2.0
-    k = np.argmax(cum >= half[:, None], axis=1)
-    before = np.where(k > 0, cum[np.arange(len(k)), k - 1], 0)
-    inbin = np.maximum(hist[np.arange(len(k)), k], 1)
-    return lo + width * (k + (half - before) / inbin)
+def record_median(rec: np.ndarray) -> np.ndarray:
+    """Median of each row's finite recorded spins: the exact order statistic
+    (``numpy.quantile(..., method="inverted_cdf")``); NaN for a row without records."""
+    rec = np.atleast_2d(rec)
+    out = np.full(rec.shape[0], np.nan)
+    for k, row in enumerate(rec):
+        row = row[np.isfinite(row)]
+        if row.size:
+            out[k] = np.quantile(row, 0.5, method="inverted_cdf")
+    return out
+
+
+def pooled_median(rec: np.ndarray, weights: np.ndarray | None = None, batch: int = 64):
+    """Median of the recorded spins pooled over chains, exact (inverted-CDF order statistic).
+
+    Parameters
+    ----------
+    rec : ndarray, shape (chains, records)
+        Recorded spins (NaN after a chain stopped).
+    weights : ndarray, shape (samples, chains), optional
+        Integer multiplicities of the chains (bootstrap resamples); one median per row.
+
+    Returns
+    -------
+    float, or ndarray of shape (samples,) with ``weights``.
+    """
+    rec = np.atleast_2d(rec)
+    label = np.broadcast_to(np.arange(rec.shape[0])[:, None], rec.shape)
+    ok = np.isfinite(rec)
+    x, lab = rec[ok], label[ok]
+    if x.size == 0:
+        return math.nan if weights is None else np.full(len(weights), np.nan)
+    order = np.argsort(x, kind="stable")
+    x, lab = x[order], lab[order]
+    if weights is None:
+        return float(np.quantile(x, 0.5, method="inverted_cdf"))
+    out = np.empty(len(weights))
+    for lo in range(0, len(weights), batch):
+        w = weights[lo : lo + batch][:, lab]  # (batch, records) multiplicities
+        cum = np.cumsum(w, axis=1)
+        # smallest x with at least half of the pooled multiset at or below it
+        k = np.argmax(cum >= 0.5 * cum[:, -1:], axis=1)
+        out[lo : lo + batch] = np.where(cum[:, -1] > 0, x[k], np.nan)
+    return out
 
 
 def _assemble(spec: WalkSpec, parts: list[dict], surrogate, meta=None) -> xr.Dataset:
-    from .provenance import provenance, set_history
-
-    f = np.concatenate([p["f"] for p in parts])
-    i = np.concatenate([p["i"] for p in parts])
-    rec = np.concatenate([p["rec"] for p in parts])
-    hist = np.concatenate([p["hist"] for p in parts])
-    starts = np.concatenate([p["starts"] for p in parts])
-    chain = np.concatenate([p["chains"] for p in parts])
-    order = np.argsort(chain)
-    f, i, rec, hist, starts, chain = (a[order] for a in (f, i, rec, hist, starts, chain))
-    med = _hist_median(hist, spec.hist_min, spec.hist_bin)
-    captured = i[:, _I_CAPT].astype(bool)
+    cat = {n: np.concatenate([p[n] for p in parts]) for n in (*_FIELDS, "rec", "hist", "chains")}
+    order = np.argsort(cat["chains"])
+    cat = {n: v[order] for n, v in cat.items()}
+    rec, hist, chain = cat["rec"], cat["hist"], cat["chains"]
+    med = record_median(rec)
+    captured = cat["captured"].astype(bool)
     orbit = np.arange(spec.n_records) * spec.record_every
     n_ = xr.Dataset(
         coords={
@@ -787,41 +917,61 @@ def _assemble(spec: WalkSpec, parts: list[dict], surrogate, meta=None) -> xr.Dat
         return (dims, data, {"units": units or "1", "long_name": long})
 
     ds = n_.assign(
-        omega_start=var("chain", starts[:, 0], "n", "start spin"),
-        theta_start=var("chain", starts[:, 1], "rad", "start aphelion angle"),
-        omega_final=var("chain", starts[:, 2], "n", "final aphelion spin"),
+        omega_start=var("chain", cat["omega_start"], "n", "start spin"),
+        theta_start=var("chain", cat["theta_start"], "rad", "start aphelion angle"),
+        omega_final=var("chain", cat["omega_final"], "n", "final aphelion spin"),
         theta_final=var(
             "chain",
-            f[:, _F_LAST_THETA],
+            cat["theta_final"],
             "rad",
-            "final aphelion angle (theta_ap; for the fast method the last drawn angle)",
+            "final aphelion angle (theta_ap; for the random-theta method the last drawn angle)",
         ),
-        omega_min=var("chain", f[:, _F_MIN], "n", "lowest aphelion spin"),
-        omega_max=var("chain", f[:, _F_MAX], "n", "highest aphelion spin"),
-        omega_median=var("chain", med, "n", f"median aphelion spin ({spec.hist_bin:g} n bins)"),
-        orbits_run=var("chain", i[:, _I_DONE], "", "orbits run"),
+        omega_min=var("chain", cat["omega_min"], "n", "lowest aphelion spin"),
+        omega_max=var("chain", cat["omega_max"], "n", "highest aphelion spin"),
+        omega_median=var(
+            "chain",
+            med,
+            "n",
+            "median of the recorded aphelion spins (every record_every-th orbit; exact "
+            "order statistic)",
+        ),
+        orbits_run=var("chain", cat["orbits_run"], "", "orbits run"),
         first_above=var(
             "chain",
-            i[:, _I_ABOVE],
+            cat["first_above"],
             "",
             f"first orbit with omega > {spec.threshold:g} n (-1: never)",
         ),
         captured=var("chain", captured, "", "captured in resonance (authors' detector)"),
         capture_orbit=var(
             "chain",
-            i[:, _I_CAPT_ORBIT],
+            cat["capture_orbit"],
             "",
             "orbit where the captured stretch began (-1: not captured)",
         ),
         fission_orbit=var(
             "chain",
-            i[:, _I_FISSION],
+            cat["fission_orbit"],
             "",
             "first orbit with |omega| above the fission spin (-1: none)",
         ),
-        stop_reason=var("chain", i[:, _I_STOP].astype(np.int8), "", "why the chain stopped"),
+        stop_reason=var("chain", cat["stop_reason"].astype(np.int8), "", "why the chain stopped"),
         omega=var(("chain", "orbit"), rec, "n", "aphelion spin, every record_every-th orbit"),
-        omega_hist=var("omega_bin", hist.sum(axis=0), "", "aphelion states per bin, all chains"),
+        omega_hist=var(
+            "omega_bin", hist[:, 1:-1].sum(axis=0), "", "aphelion states per bin, all chains"
+        ),
+        omega_hist_below=var(
+            (),
+            int(hist[:, 0].sum()),
+            "",
+            f"aphelion states below the histogram's range (omega < {spec.hist_min:g} n)",
+        ),
+        omega_hist_above=var(
+            (),
+            int(hist[:, -1].sum()),
+            "",
+            f"aphelion states above the histogram's range (omega >= {spec.hist_max:g} n)",
+        ),
     )
     ds["stop_reason"].attrs["units"] = "1"
     ds["stop_reason"].attrs["flag_values"] = np.arange(len(STOP_REASONS), dtype=np.int8)
@@ -833,7 +983,9 @@ def _assemble(spec: WalkSpec, parts: list[dict], surrogate, meta=None) -> xr.Dat
         "flag_values": np.array([0, 1], np.int8),
         "flag_meanings": "free captured",
     }
-    stats = ensemble_statistics(ds, hist, spec)
+    if not spec.capture_active:
+        ds["captured"].attrs["comment"] = capture_note(spec)
+    stats = ensemble_statistics(ds, spec)
     attrs = provenance(
         kind="walk",
         method=spec.method,
@@ -844,8 +996,10 @@ def _assemble(spec: WalkSpec, parts: list[dict], surrogate, meta=None) -> xr.Dat
         orbits=spec.orbits,
         seed=spec.seed,
         record_every=spec.record_every,
-        interpolation=spec.interpolation if spec.method != "exact" else None,
-        tol=spec.tol if spec.method == "exact" else None,
+        interpolation=spec.interpolation if spec.method != EXACT else None,
+        tol=spec.tol if spec.method == EXACT else None,
+        capture=spec.capture,
+        capture_detector="on" if spec.capture_active else capture_note(spec),
         capture_width=spec.detector.width,
         capture_delta=spec.detector.delta,
         n_stuck=spec.detector.n_stuck,
@@ -869,22 +1023,32 @@ def _assemble(spec: WalkSpec, parts: list[dict], surrogate, meta=None) -> xr.Dat
     return ds
 
 
+def capture_note(spec: WalkSpec) -> str:
+    """Why the capture detector did not stop this walk's chains."""
+    if spec.capture == "off":
+        return "off (capture='off')"
+    return (
+        f"off: {spec.method} chains redraw the angle every orbit, "
+        "so a quiet stretch is no resonance"
+    )
+
+
 def ensemble_statistics(
-    ds: xr.Dataset, hist: np.ndarray, spec: WalkSpec, n_boot: int = 1000, seed: int = 12345
+    ds: xr.Dataset, spec: WalkSpec, n_boot: int = 1000, seed: int = 12345
 ) -> dict:
     """Pooled median, maximum, capture and fission figures with bootstrap 95 % intervals.
 
-    Intervals resample chains with replacement (``n_boot`` times, fixed seed). The fission
-    probability's upper bound is the one-sided 95 % Clopper-Pearson bound.
+    The median is the exact median (inverted-CDF order statistic) of the recorded spins
+    of all chains. Intervals resample chains with replacement (``n_boot`` times, fixed
+    seed). Capture figures are NaN where the detector is off (`WalkSpec.capture_active`).
+    The fission probability's upper bound is the one-sided 95 % Clopper-Pearson bound.
     """
-    from scipy.stats import beta
-
     n = ds.sizes["chain"]
     rng = np.random.default_rng(seed)
     idx = rng.integers(0, n, size=(n_boot, n))
     counts = np.stack([np.bincount(row, minlength=n) for row in idx])
-    pooled = counts @ hist
-    med_b = _hist_median(pooled, spec.hist_min, spec.hist_bin)
+    rec = ds.omega.values
+    med_b = pooled_median(rec, counts)
     omax = ds.omega_max.values
     capt = ds.captured.values.astype(bool)
     corb = np.where(capt, ds.capture_orbit.values, np.inf)
@@ -904,9 +1068,9 @@ def ensemble_statistics(
 
     out = {
         "stat_median_omega": (
-            float(_hist_median(hist.sum(0), spec.hist_min, spec.hist_bin)[0]),
+            pooled_median(rec),
             ci(med_b),
-            "median aphelion spin over all orbits of all chains",
+            "median of the recorded aphelion spins of all chains (exact order statistic)",
             "n",
         ),
         "stat_max_omega": (
@@ -915,25 +1079,36 @@ def ensemble_statistics(
             "highest aphelion spin of the ensemble",
             "n",
         ),
-        "stat_fraction_captured": (
-            float(capt.mean()),
-            ci(capt[idx].mean(axis=1)),
-            "fraction of chains captured",
-            "1",
-        ),
-        "stat_capture_q25": (
-            q(corb, 0.25),
-            ci([q(r, 0.25) for r in corb[idx]]),
-            "orbits by which 25 % of chains were captured",
-            "1",
-        ),
-        "stat_capture_q50": (
-            q(corb, 0.5),
-            ci([q(r, 0.5) for r in corb[idx]]),
-            "orbits by which 50 % of chains were captured",
-            "1",
-        ),
     }
+    if spec.capture_active:
+        out |= {
+            "stat_fraction_captured": (
+                float(capt.mean()),
+                ci(capt[idx].mean(axis=1)),
+                "fraction of chains captured",
+                "1",
+            ),
+            "stat_capture_q25": (
+                q(corb, 0.25),
+                ci([q(r, 0.25) for r in corb[idx]]),
+                "orbits by which 25 % of chains were captured",
+                "1",
+            ),
+            "stat_capture_q50": (
+                q(corb, 0.5),
+                ci([q(r, 0.5) for r in corb[idx]]),
+                "orbits by which 50 % of chains were captured",
+                "1",
+            ),
+        }
+    else:
+        note = f"detector {capture_note(spec)}"
+        nan2 = (math.nan, math.nan)
+        out |= {
+            "stat_fraction_captured": (math.nan, nan2, f"fraction of chains captured; {note}", "1"),
+            "stat_capture_q25": (math.nan, nan2, f"orbits by which 25 % captured; {note}", "1"),
+            "stat_capture_q50": (math.nan, nan2, f"orbits by which 50 % captured; {note}", "1"),
+        }
     k = int((ds.fission_orbit.values >= 0).sum())
     upper = float(beta.ppf(0.95, k + 1, n - k)) if k < n else 1.0
     out["stat_fission_probability"] = (
@@ -973,4 +1148,6 @@ def spec_from_walk(ds: xr.Dataset) -> WalkSpec:
         body=str(a.get("body", "")),
         tol=float(a.get("tol", 1e-10)),
         starts=starts,
+        # files written before the setting existed ran the detector on every method
+        capture=str(a.get("capture", "on")),
     )

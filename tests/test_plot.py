@@ -17,7 +17,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from click.testing import CliRunner  # noqa: E402
 from spinmodel.cli.plot_cmd import FIGURE_NAMES, plot_cmd  # noqa: E402
 
-from spinmodel import AphelionMap, SpinModel, bodies, plot  # noqa: E402
+from spinmodel import AphelionMap, SpinModel, bodies, figures, plot  # noqa: E402
 from spinmodel.errors import ParameterError, StoreError  # noqa: E402
 from spinmodel.io import write_netcdf_atomic  # noqa: E402
 
@@ -58,13 +58,13 @@ def trace(model):
 
 @pytest.fixture(scope="module")
 def walk():
-    return plot._walk("fast", HY51, HY51.e, 0.2, 2, 3000, record_every=1)
+    return figures._walk("fast", HY51, HY51.e, 0.2, 2, 3000, record_every=1)
 
 
 @pytest.fixture(scope="module")
 def captured_walk():
     try:
-        return plot._walk(
+        return figures._walk(
             "theta-star",
             HY51,
             HY51.e,
@@ -217,8 +217,13 @@ def test_period_axis_shows_the_rotation_period_in_days(trace):
         w = 2 * math.pi / (HY51.n_rad_per_day * p)
         assert lo <= w <= hi
     assert sec.get_ylabel() == "rotation period [d]"
-    # 200 n of 2006 HY51 is a 7.6-day rotation
-    assert 2 * math.pi / (0.0041253 * 200) == pytest.approx(7.6157, abs=1e-3)
+    # the secondary axis puts 2006 HY51's rotation period at 200 n (7.6 d) level with 200 n
+    ax.figure.canvas.draw()
+    p200 = HY51.spin_period_days(200.0)
+    assert p200 == pytest.approx(7.6157, abs=1e-3)
+    y_spin = ax.transData.transform((ax.get_xlim()[0], 200.0))[1]
+    y_period = sec.transData.transform((0.0, p200))[1]
+    assert y_period == pytest.approx(y_spin, abs=0.5)  # display pixels
 
 
 def test_stationary_densities_integrate_to_one(walk):
@@ -255,3 +260,23 @@ def test_wrong_dataset_kind_is_refused(trace, walk):
         plot.plot_surface(walk)
     with pytest.raises(ParameterError, match="needs a walk"):
         plot.make_figure("capture", [trace])
+
+
+def test_a_symplectic_store_is_drawn_through_its_map():
+    """plot_dataset draws every registered kind; a symplectic store shows its map's d_omega
+    over (omega, theta*), which follows the theta-star store it was fitted to."""
+    from spinmodel.bundled import bundled_path
+    from spinmodel.surrogate import Surrogate, open_store
+
+    try:
+        sym = open_store(bundled_path(HY51.name, 0.2, "symplectic"))
+        ts = Surrogate(open_store(bundled_path(HY51.name, 0.2, "theta-star")))
+    except StoreError as exc:
+        pytest.skip(str(exc))
+    ax = sym.spin.plot(resolution=(60, 19))
+    assert ax.has_data() and ax.get_ylabel() == "theta* [rad]"
+    w, t, vals = plot._symplectic_surface(sym, "d_omega", (900.0, 1000.0), (40, 17))
+    W, T = np.meshgrid(w, t)
+    assert np.nanmax(np.abs(vals - ts.d_omega(T, W))) < 0.1  # n; the fit's one-orbit error
+    with pytest.raises(ParameterError, match="accepted: 'd_omega', 'd_phi'"):
+        plot.plot_surface(sym, "V_coef")

@@ -90,3 +90,91 @@ def test_accessor_describe_evaluate_compare():
     assert a.spin.evaluate(0.3, 100.0) == pytest.approx(analytic(0.3, 100.0), abs=0.05)
     diff = a.spin.compare(b)
     assert diff.sizes["omega"] == 21 and diff.attrs["max_abs"] == 0.0
+
+
+# ----------------------------------------------------------------------------- the registry
+def test_every_registered_kind_implements_the_interface():
+    from spinmodel import surrogates as S
+    from spinmodel.surrogates.base import SurrogateMap
+
+    codes = set()
+    for kind in S.KINDS:
+        cls = S.kind_class(kind)
+        assert cls.kind == kind
+        for name in ("check_layout", "from_dataset", "kernel_tables", "update", "start_range"):
+            assert callable(getattr(cls, name)), (kind, name)
+        assert isinstance(cls.redraws_angle, bool)
+        codes.add(cls.step_code)
+    assert codes == {S.STEP_RANDOM_THETA, S.STEP_THETA_STAR, S.STEP_SYMPLECTIC}
+    assert S.kind_class("fast") is S.kind_class("random-theta")
+    assert S.canonical_kind("fast") == "random-theta"
+    with pytest.raises(ParameterError, match="kind='nope' is unknown"):
+        S.canonical_kind("nope")
+    for kind in ("random-theta", "theta-star"):
+        sur = Surrogate(analytic_store(20.0, 13, kind=kind))
+        assert type(sur) is S.kind_class(kind) and isinstance(sur, SurrogateMap)
+
+
+def test_surrogate_of_a_store_dispatches_on_its_kind():
+    from spinmodel.surrogates import RandomThetaSurrogate, ThetaStarSurrogate, load
+
+    rt = load(analytic_store(20.0, 13))
+    ts = load(analytic_store(20.0, 13, kind="theta-star"))
+    assert isinstance(rt, RandomThetaSurrogate) and rt.method == "linear" and rt.redraws_angle
+    assert isinstance(ts, ThetaStarSurrogate) and ts.method == "bicubic"
+    assert not ts.redraws_angle
+    with pytest.raises(ParameterError, match="not a 'theta-star' store"):
+        ThetaStarSurrogate(analytic_store(20.0, 13))
+
+
+def test_theta_star_update_is_the_reference_iteration():
+    """One step: theta* = theta + pi omega, omega' = omega + D, theta' = theta +
+    pi (omega + omega') + P (the reference notes' iteration), to interpolation rounding."""
+    sur = Surrogate(analytic_store(2.0, 41, kind="theta-star"))
+    rng = np.random.default_rng(3)
+    th = rng.uniform(0, 2 * math.pi, 50)
+    w = rng.uniform(50, 350, 50)
+    t1, w1 = sur.update(th, w)
+    ts = np.mod(th + math.pi * w, math.pi)
+    d, p = sur.d_omega(ts, w), sur.d_phi(ts, w)
+    np.testing.assert_allclose(w1, w + d, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(t1, th + math.pi * (w + w1) + p, rtol=0, atol=1e-8)
+    with pytest.raises(ParameterError, match="outside the surrogate"):
+        sur.update(0.0, 500.0)
+    nan = Surrogate(analytic_store(2.0, 41, kind="theta-star"), outside="nan")
+    assert np.isnan(nan.update(0.0, 500.0)[1])
+
+
+def test_random_theta_update_draws_the_next_angle():
+    sur = Surrogate(analytic_store(20.0, 13), method="linear")
+    th = np.array([0.3, 1.2])
+    w = np.array([100.0, 250.0])
+    t1, w1 = sur.update(th, w, uniforms=[0.25, 0.5])
+    np.testing.assert_allclose(t1, [math.pi / 4, math.pi / 2])
+    np.testing.assert_allclose(w1, w + sur.d_omega(th, w), atol=1e-12)
+    with pytest.raises(ParameterError, match="uniforms"):
+        sur.update(th, w)
+
+
+def test_open_store_and_the_factory_serve_every_bundled_kind():
+    from spinmodel.bundled import bundled_path
+    from spinmodel.errors import StoreError
+    from spinmodel.surrogates import open_store, surrogate_for
+
+    e = 0.9684
+    for method, kind in (("fast", "random-theta"), ("theta-star", "theta-star")):
+        try:
+            sur = surrogate_for(method, body="2006 HY51", e=e, sigma=0.2)
+        except StoreError as exc:  # a bundled store is being rebuilt
+            pytest.skip(str(exc))
+        assert sur.kind == kind and sur.ds.attrs["source_path"].endswith(".nc")
+        assert sur.interpolation == ("linear" if kind == "random-theta" else "bicubic")
+    sym = surrogate_for("symplectic", body=None, e=e, sigma=0.2)  # explicit model: same e
+    assert sym.kind == "symplectic" and sym.start_range(None, 970.0)[0] == sym.omega_min + 1
+    assert surrogate_for("exact", body=None, e=e, sigma=0.2) is None
+    path = bundled_path("2006 HY51", 0.2, "symplectic")
+    assert open_store(path, e=e, sigma=0.2).attrs["kind"] == "symplectic"
+    with pytest.raises(StoreError, match="this method needs 'theta-star'"):
+        open_store(path, kind="theta-star")
+    with pytest.raises(StoreError, match="not the requested sigma=0.4"):
+        open_store(path, sigma=0.4)

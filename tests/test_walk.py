@@ -131,8 +131,14 @@ def test_exact_method_equals_the_fast_engine_trace():
 
 def test_capture_detector_and_its_orbit():
     sur = Surrogate(closed_form_store(lambda T, W: 0 * W))
+    # a random-theta map: the detector stops its chains only when asked (capture="on")
     ds = run_ensemble(
-        spec(chains=2, orbits=1000, detector=CaptureDetector(width=2.0, delta=0.02, n_stuck=100)),
+        spec(
+            chains=2,
+            orbits=1000,
+            detector=CaptureDetector(width=2.0, delta=0.02, n_stuck=100),
+            capture="on",
+        ),
         sur,
     )
     assert ds.captured.values.tolist() == [1, 1]
@@ -147,6 +153,7 @@ def test_capture_detector_and_its_orbit():
             omega0_min=100,
             omega0_max=100,
             detector=CaptureDetector(width=2.0, delta=0.02, n_stuck=10),
+            capture="on",
         ),
         drift,
     )
@@ -314,3 +321,72 @@ def test_theta_star_walk_follows_the_exact_map_over_a_short_horizon(tmp_path):
         _, w_exact, _ = fast.iterate(th, om, 0.9684, 0.2, 2)
         assert abs(ds.omega.values[c, 1] - w_exact[1]) < 1e-3
         assert abs(ds.omega.values[c, 2] - w_exact[2]) < 0.5
+
+
+def test_capture_detector_is_off_on_random_theta_chains_and_says_so():
+    """A random-theta chain redraws its angle every orbit: a quiet stretch is no resonance."""
+    sur = Surrogate(closed_form_store(lambda T, W: 0 * W))
+    det = CaptureDetector(width=2.0, delta=0.02, n_stuck=100)
+    ds = run_ensemble(spec(chains=2, orbits=1000, detector=det), sur)
+    assert ds.captured.values.tolist() == [0, 0]
+    assert ds.orbits_run.values.tolist() == [1000, 1000]
+    assert {STOP_REASONS[int(k)] for k in ds.stop_reason.values} == {"completed"}
+    assert ds.attrs["capture_detector"].startswith("off: random-theta chains redraw")
+    assert "redraw" in ds.captured.attrs["comment"]
+    assert math.isnan(float(ds.stat_fraction_captured))
+    # the same store read as a deterministic (theta-star) map: the detector runs there
+    ts = closed_form_store(lambda T, W: 0 * W, kind="theta-star")
+    ds = run_ensemble(spec(method="theta-star", chains=2, orbits=1000, detector=det), Surrogate(ts))
+    assert ds.captured.values.tolist() == [1, 1] and ds.attrs["capture_detector"] == "on"
+    assert float(ds.stat_fraction_captured) == 1.0
+    with pytest.raises(ParameterError, match="capture='sometimes' is unknown"):
+        spec(capture="sometimes")
+
+
+def test_fast_is_an_alias_of_the_random_theta_method():
+    assert spec(method="fast").method == "random-theta" == spec(method="random-theta").method
+    sur = Surrogate(closed_form_store(lambda T, W: triangle(T, 5.0) - 0.01 * (W - 1000)))
+    a = run_ensemble(spec(method="fast", chains=2, orbits=500), sur)
+    b = run_ensemble(spec(method="random-theta", chains=2, orbits=500), sur)
+    assert a.attrs["method"] == "random-theta"
+    for v in a.data_vars:
+        assert np.array_equal(a[v].values, b[v].values, equal_nan=True), v
+
+
+def test_medians_are_exact_quantiles_of_the_records_and_the_histogram_never_clips():
+    """A drift of +5 n per orbit from 1000 n: spins leave the histogram's range (0..1200 n)
+    after 40 orbits. The states above are counted apart, and the medians are the exact
+    order statistics of the recorded spins, beyond the histogram's top."""
+    sur = Surrogate(closed_form_store(lambda T, W: 5.0 + 0 * W))
+    s = spec(
+        chains=2,
+        orbits=150,
+        record_every=1,
+        omega0_min=1000,
+        omega0_max=1000,
+        hist_max=1200.0,
+    )
+    ds = run_ensemble(s, sur)
+    rec = ds.omega.values
+    assert np.all(rec == 1000.0 + 5.0 * np.arange(151))  # every orbit recorded
+    # 151 records 1000 .. 1750: the inverted-CDF median is the 76th smallest, 1375 n
+    assert ds.omega_median.values.tolist() == [1375.0, 1375.0]
+    assert float(ds.stat_median_omega) == 1375.0
+    assert ds.stat_median_omega.attrs["ci95_low"] == ds.stat_median_omega.attrs["ci95_high"]
+    # 1000 .. 1195 n in range (40 states per chain), the other 111 above it
+    assert int(ds.omega_hist.sum()) == 2 * 40 and int(ds.omega_hist_above) == 2 * 111
+    assert int(ds.omega_hist_below) == 0
+
+
+def test_pooled_median_weights_chains_by_their_multiplicity():
+    from spinmodel.walk import pooled_median
+
+    rec = np.array([[1.0, 2.0, np.nan], [10.0, 11.0, 12.0]])
+    assert pooled_median(rec) == float(np.quantile([1, 2, 10, 11, 12], 0.5, method="inverted_cdf"))
+    w = np.array([[2, 0], [0, 1], [1, 1], [3, 1]])
+    got = pooled_median(rec, w)
+    for row, m in zip(w, got, strict=True):
+        pool = np.concatenate(
+            [np.repeat(r[np.isfinite(r)], k) for r, k in zip(rec, row, strict=True)]
+        )
+        assert m == np.quantile(pool, 0.5, method="inverted_cdf")

@@ -1,0 +1,412 @@
+"""The data behind the figures: what `spinmodel.plot` draws, computed with the toolkit's
+defaults (the compiled fast engine for exact orbits, the bundled stores for walks).
+
+`figure_data` computes the datasets a named figure (`FIGURES`) needs; `exact_update_curve`
+(paper Fig. 3) and `section_traces` (Poincare sections) are its exact-map recipes. Nothing
+here imports matplotlib.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+from collections.abc import Callable, Sequence
+
+import numpy as np
+import xarray as xr
+
+from . import bodies
+from .aphelion import FAST_TOL, AphelionMap, trace_dataset
+from .bundled import bundled_path
+from .errors import ParameterError, StoreError, check_count, check_real
+from .model import SpinModel
+from .provenance import provenance
+from .resonance import PAPER_OMEGA0, PAPER_THETA0, fixed_points_dataset, scan_fixed_points
+from .surrogates import open_store, surrogate_for
+from .walk import WalkSpec, capture_detector, run_ensemble
+
+#: The figures `make_figure` draws, with what each shows.
+FIGURES = {
+    "fig1": "aphelion spin of 400 exact orbits (paper Fig. 1)",
+    "fig2": "spin update against aphelion spin for many exact orbits (paper Fig. 2)",
+    "fig3": "spin update against aphelion angle at omega = 200 n (paper Fig. 3)",
+    "fig4": "surrogate surface d_omega(theta, omega) (paper Fig. 4)",
+    "fig5": "a 50,000-orbit section of a Monte-Carlo walk (paper Fig. 5)",
+    "fig6": "exact orbits from the paper's resonance endpoint (paper Fig. 6)",
+    "stationary": "stationary distribution of the aphelion spin per walk method",
+    "capture": "cumulative distribution of the resonance-capture orbit",
+    "section": "Poincare section of the exact map around a resonance island",
+}
+
+#: Sizes of the computations behind each figure: (full, quick).
+SIZES = {
+    "fig1": (400, 100),  # exact orbits
+    "fig2": (20_000, 1_000),  # exact orbits
+    "fig3": (181, 37),  # exact-curve points
+    "fig5": (50_000, 5_000),  # walk orbits (record_every = 1)
+    "fig6": (400, 100),  # exact orbits
+    "stationary": ((16, 1_000_000), (4, 50_000)),  # (chains, orbits) per method
+    # chains, orbits, n_stuck, start spin range (n); quick starts next to the resonances
+    "capture": ((32, 4_000_000, 200_000, (20.0, 970.0)), (16, 500_000, 2_000, (940.0, 975.0))),
+    "section": ((400, 0.6), (150, 0.3)),  # orbits per start, half-band in n
+}
+
+#: Default omega of Fig. 3 (units of n).
+FIG3_OMEGA = 200.0
+#: Start of the Fig. 1 / Fig. 2 traces (rad, n): the `spinmodel trace` defaults.
+TRACE_START = (0.0, 200.0)
+
+
+def by_kind(datasets: Sequence[xr.Dataset], *kinds: str) -> list[xr.Dataset]:
+    """The datasets whose ``kind`` attribute is one of ``kinds``, in order."""
+    return [d for d in datasets if d.attrs.get("kind") in kinds]
+
+
+def exact_update_curve(
+    model,
+    omega: float = FIG3_OMEGA,
+    points: int = 181,
+    *,
+    backend: str = "fast",
+    body: str | None = None,
+) -> xr.Dataset:
+    """d_omega(theta) at fixed aphelion spin from the exact map (paper Fig. 3).
+
+    Parameters
+    ----------
+    model : SpinModel
+    omega : float
+        Aphelion spin, units of n.
+    points : int
+        Aphelion angles uniform on [0, pi] (rad, from the pericentre direction).
+    backend : {"fast", "cvodes", "idas"}
+        Exact-map backend.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``d_omega`` (n) over ``theta`` (rad); attrs kind="update-curve", omega.
+    """
+    omega = check_real("omega", omega)
+    points = check_count("points", points, minimum=2)
+    amap = AphelionMap(model, backend=backend)
+    theta = np.linspace(0.0, math.pi, points)
+    _, w1 = amap(theta, np.full(points, omega))
+    return xr.Dataset(
+        {
+            "d_omega": (
+                "theta",
+                w1 - omega,
+                {"units": "n", "long_name": "spin update omega' - omega after one orbit"},
+            )
+        },
+        coords={
+            "theta": (
+                "theta",
+                theta,
+                {"units": "rad", "long_name": "aphelion angle from pericentre"},
+            )
+        },
+        attrs=provenance(
+            kind="update-curve",
+            body=body,
+            e=model.e,
+            sigma=model.sigma,
+            omega=omega,
+            integrator=amap.describe(),
+        ),
+    )
+
+
+def section_traces(
+    model,
+    theta0,
+    omega0,
+    orbits: int = 400,
+    *,
+    tol: float | None = None,
+    body: str | None = None,
+    callback: Callable[[int], None] | None = None,
+) -> xr.Dataset:
+    """Exact-map orbits of many starts at once with the fast engine, for a Poincare section.
+
+    Parameters
+    ----------
+    model : SpinModel
+    theta0, omega0 : array_like
+        Starts at aphelion (rad from pericentre, n).
+    orbits : int
+        Orbits per start.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``theta`` (unwrapped, rad) and ``omega`` (n) over (``start``, ``orbit``);
+        attrs kind="section-traces".
+    """
+    orbits = check_count("orbits", orbits, minimum=1)
+    th, om = np.broadcast_arrays(
+        np.atleast_1d(np.asarray(theta0, float)), np.atleast_1d(np.asarray(omega0, float))
+    )
+    amap = AphelionMap(model, backend="fast", tol=tol or FAST_TOL)
+    theta = np.empty((th.size, orbits + 1))
+    omega = np.empty_like(theta)
+    theta[:, 0], omega[:, 0] = th, om
+    for k in range(orbits):
+        theta[:, k + 1], omega[:, k + 1] = amap(theta[:, k], omega[:, k])
+        if callback is not None:
+            callback(1)
+    return xr.Dataset(
+        {
+            "theta": (
+                ("start", "orbit"),
+                theta,
+                {"units": "rad", "long_name": "aphelion angle from pericentre, unwrapped"},
+            ),
+            "omega": (("start", "orbit"), omega, {"units": "n", "long_name": "aphelion spin rate"}),
+        },
+        coords={
+            "start": ("start", np.arange(th.size), {"long_name": "start index"}),
+            "orbit": (
+                "orbit",
+                np.arange(orbits + 1),
+                {"long_name": "aphelion passage (0 = start)"},
+            ),
+        },
+        attrs=provenance(
+            kind="section-traces",
+            body=body,
+            e=model.e,
+            sigma=model.sigma,
+            integrator=amap.describe(),
+        ),
+    )
+
+
+@contextlib.contextmanager
+def _null_bar(total: int, unit: str, desc: str):
+    class _Bar:
+        def update(self, k: int = 1) -> None:
+            pass
+
+    yield _Bar()
+
+
+def _fast_trace(model, theta0, omega0, orbits, body, bar_factory, desc, chunk: int = 500):
+    amap = AphelionMap(model, backend="fast")
+    theta = [np.array([theta0], float)]
+    omega = [np.array([omega0], float)]
+    done = 0
+    with bar_factory(orbits, "orbit", desc) as bar:
+        while done < orbits:
+            k = min(chunk, orbits - done)
+            th, om = amap.iterate(float(theta[-1][-1]), float(omega[-1][-1]), k)
+            theta.append(th[1:])
+            omega.append(om[1:])
+            done += k
+            bar.update(k)
+    return trace_dataset(np.concatenate(theta), np.concatenate(omega), amap, body=body)
+
+
+def _walk(
+    method,
+    body_obj,
+    e,
+    sigma,
+    chains,
+    orbits,
+    *,
+    record_every,
+    seed=0,
+    n_stuck=None,
+    omega0=(20.0, 970.0),
+    resolution="fine",
+    bar_factory=_null_bar,
+):
+    sur = surrogate_for(
+        method,
+        body=body_obj.name if body_obj else None,
+        e=e,
+        sigma=sigma,
+        resolution=resolution,
+        interpolation="bicubic",
+    )
+    det = capture_detector(body_obj, **({} if n_stuck is None else {"n_stuck": n_stuck}))
+    spec = WalkSpec(
+        method=method,
+        e=e,
+        sigma=sigma,
+        chains=chains,
+        orbits=orbits,
+        seed=seed,
+        record_every=record_every,
+        omega0_min=omega0[0],
+        omega0_max=omega0[1],
+        fission_omega=body_obj.fission_omega if body_obj else math.inf,
+        detector=det,
+        body=body_obj.name if body_obj else "",
+    )
+    with bar_factory(chains, "chain", f"walk {method}") as bar:
+        return run_ensemble(spec, sur, progress=bar.update)
+
+
+def figure_data(
+    name: str,
+    *,
+    quick: bool = False,
+    body: str | None = None,
+    e: float | None = None,
+    sigma: float | None = None,
+    size=None,
+    datasets: Sequence[xr.Dataset] = (),
+    progress=None,
+    omega: float | None = None,
+) -> list[xr.Dataset]:
+    """Compute the datasets figure ``name`` needs, with the toolkit's defaults.
+
+    Exact orbits use the compiled fast engine; walks use the bundled surrogate stores.
+
+    Parameters
+    ----------
+    name : str
+        A key of `FIGURES`.
+    quick : bool
+        Reduced sizes (`SIZES`), for tests and previews.
+    body, e, sigma
+        The model, as for the CLI (`bodies.resolve`; default 2006 HY51, sigma = 0.2).
+    size : optional
+        Override of the figure's size entry in `SIZES` (orbits, or a tuple).
+    datasets : sequence of Dataset
+        Already given data: for ``section``, a resonance scan whose elliptic points seed
+        the traces.
+    progress : callable, optional
+        ``progress(total, unit, desc)`` returning a context manager with ``update(k)``
+        (e.g. a tqdm bar); default silent.
+    omega : float, optional
+        ``fig3``: the aphelion spin of the update curve, units of n (default FIG3_OMEGA).
+
+    Returns
+    -------
+    list of xarray.Dataset
+
+    Raises
+    ------
+    StoreError
+        When a walk figure needs a bundled store that is not installed (``capture`` needs
+        the theta-star store).
+    """
+    if name not in FIGURES:
+        raise ParameterError(f"figure={name!r} is unknown; accepted: " + ", ".join(FIGURES))
+    bar = progress or _null_bar
+    b, e, sigma = bodies.resolve(body, e, sigma)
+    bname = b.name if b else None
+    model = SpinModel(e, sigma)
+    n = size if size is not None else SIZES.get(name, (None, None))[1 if quick else 0]
+    if name == "fig1":
+        return [_fast_trace(model, *TRACE_START, n, bname, bar, "trace")]
+    if name == "fig2":
+        return [_fast_trace(model, *TRACE_START, n, bname, bar, "trace")]
+    if name == "fig3":
+        w = FIG3_OMEGA if omega is None else check_real("omega", omega)
+        out = [exact_update_curve(model, w, n, body=bname)]
+        with contextlib.suppress(StoreError):  # the store is optional here
+            out.append(
+                open_store(bundled_path(bname, sigma, "random-theta", "fine"), e=e, sigma=sigma)
+            )
+        return out
+    if name == "fig4":
+        return [
+            open_store(
+                bundled_path(bname, sigma, "random-theta", "paper" if quick else "fine"),
+                e=e,
+                sigma=sigma,
+            )
+        ]
+    if name == "fig5":
+        return [_walk("fast", b, e, sigma, 1, n, record_every=1, bar_factory=bar)]
+    if name == "fig6":
+        return [_fast_trace(model, PAPER_THETA0, PAPER_OMEGA0, n, bname, bar, "trace")]
+    if name == "stationary":
+        chains, orbits = n
+        out = [
+            _walk(
+                "fast",
+                b,
+                e,
+                sigma,
+                chains,
+                orbits,
+                record_every=max(1, orbits // 1000),
+                bar_factory=bar,
+            )
+        ]
+        with contextlib.suppress(StoreError):  # the store is optional here
+            out.append(
+                _walk(
+                    "theta-star",
+                    b,
+                    e,
+                    sigma,
+                    chains,
+                    orbits,
+                    record_every=max(1, orbits // 1000),
+                    bar_factory=bar,
+                )
+            )
+        return out
+    if name == "capture":
+        chains, orbits, n_stuck, omega0 = n
+        return [
+            _walk(
+                "theta-star",
+                b,
+                e,
+                sigma,
+                chains,
+                orbits,
+                omega0=omega0,
+                record_every=max(1, orbits // 1000),
+                n_stuck=n_stuck,
+                bar_factory=bar,
+            )
+        ]
+    # section
+    orbits, half = n
+    pts = by_kind(datasets, "resonances")
+    if pts:
+        points = pts[0]
+    else:
+        centre = round(PAPER_OMEGA0 * 2) / 2  # the nearest resonance ~ half-integer n
+        found = scan_fixed_points(
+            model,
+            centre - half,
+            centre + half,
+            step=0.01,
+            refine="fast",
+            island=not quick,
+            island_orbits=100,
+        )
+        points = fixed_points_dataset(
+            found,
+            model,
+            body=bname,
+            integrator="fast",
+            omega_min=centre - half,
+            omega_max=centre + half,
+            step=0.01,
+        )
+    ell = points.stability.values.astype(str) == "elliptic"
+    th0, om0 = [], []
+    for t, w, isl in zip(
+        points.theta.values[ell], points.omega.values[ell], points.island.values[ell], strict=True
+    ):
+        width = isl if np.isfinite(isl) and isl > 0 else 0.18
+        offs = np.linspace(0.15, 1.3, 4 if quick else 7) * width
+        th0.extend([t] * offs.size)
+        om0.extend(w + offs)
+    if not th0:  # no island in the band: a few starts across it
+        th0 = list(np.zeros(6))
+        om0 = list(np.linspace(points.omega.min(), points.omega.max(), 6))
+    with bar(orbits, "orbit", "section") as pb:
+        traces = section_traces(model, th0, om0, orbits, body=bname, callback=pb.update)
+    return [points, traces]

@@ -1,0 +1,184 @@
+"""Surrogate maps: one interface, one registry of kinds, one opener and one factory.
+
+Every kind implements `SurrogateMap` (`base.py`) and is registered by name in `REGISTRY`
+as ``"module:Class"`` (imported on first use). `open_store` opens and checks a file of any
+kind, `load` serves an opened store as its kind's surrogate, and `surrogate_for` picks the
+store for a body, sigma and walk method (a given file, else the bundled one).
+
+Adding a kind: write its module (the class, with ``kind``, ``step_code``,
+``redraws_angle``, ``check_layout``, ``from_dataset``, ``kernel_tables``, ``update`` and
+``start_range``) and add one line to `REGISTRY`. A kind with a one-orbit step of its own
+also needs a ``STEP_*`` code in `base.py` and the branch that calls its compiled step in
+`spinmodel.walk._walk_kernel` (numba cannot cache a kernel that takes the step as an
+argument, so the kernel is compiled once for all kinds).
+"""
+
+from __future__ import annotations
+
+import importlib
+import math
+
+import xarray as xr
+
+from ..bundled import bundled_path
+from ..errors import ParameterError, StoreError
+from ..io import open_checked
+from .base import (
+    STEP_RANDOM_THETA,
+    STEP_SYMPLECTIC,
+    STEP_THETA_STAR,
+    KernelTables,
+    SurrogateMap,
+)
+from .interpolated import OUTSIDE, Surrogate
+from .random_theta import RandomThetaSurrogate
+from .theta_star import ThetaStarSurrogate
+
+#: kind name -> "module:Class" of its surrogate (imported on first use).
+REGISTRY = {
+    "random-theta": "spinmodel.surrogates.random_theta:RandomThetaSurrogate",
+    "theta-star": "spinmodel.surrogates.theta_star:ThetaStarSurrogate",
+    "symplectic": "spinmodel.symplectic.store:SymplecticSurrogate",
+}
+KINDS = tuple(REGISTRY)
+#: Other names of kinds: ``fast`` is the paper's name of the random-theta method (and the
+#: walk CLI's ``--method fast``); the compiled exact engine is ``spinmodel.fast``.
+ALIASES = {"fast": "random-theta"}
+
+
+def canonical_kind(name: str) -> str:
+    """The registry name of a kind or walk method name (``fast`` -> ``random-theta``)."""
+    k = ALIASES.get(name, name)
+    if k not in REGISTRY:
+        raise ParameterError(
+            f"surrogate kind={name!r} is unknown; accepted: "
+            + ", ".join(repr(x) for x in (*REGISTRY, *ALIASES))
+        )
+    return k
+
+
+def kind_class(kind: str) -> type:
+    """The class that implements kind ``kind`` (a registry name or alias)."""
+    module, _, name = REGISTRY[canonical_kind(kind)].partition(":")
+    return getattr(importlib.import_module(module), name)
+
+
+def open_store(
+    path, *, e: float | None = None, sigma: float | None = None, kind: str | None = None
+) -> xr.Dataset:
+    """Open a surrogate file of any registered kind and check it.
+
+    Parameters
+    ----------
+    path : path
+        netCDF file written by `spinmodel grid` (any ``--kind``).
+    e, sigma : float, optional
+        The model the caller runs; a store of another model is refused.
+    kind : str, optional
+        Required kind (registry name or alias).
+
+    Raises
+    ------
+    StoreError
+        Naming the file and the problem (not a store, incomplete, altered, another kind
+        or another model).
+    """
+    ds = open_checked(path)
+    where = repr(str(path))
+    k = ds.attrs.get("kind")
+    if k not in REGISTRY:
+        raise StoreError(f"{where} is not a spinmodel surrogate store (kind={k!r})")
+    kind_class(k).check_layout(ds, where)
+    if kind is not None and k != canonical_kind(kind):
+        raise StoreError(f"{where} is a {k!r} store; this method needs {canonical_kind(kind)!r}")
+    check_model(ds, where, e=e, sigma=sigma)
+    return ds
+
+
+def check_model(ds: xr.Dataset, where: str, *, e=None, sigma=None) -> None:
+    """Refuse a store built for another (e, sigma) than the requested one."""
+    for name, want in (("e", e), ("sigma", sigma)):
+        have = float(ds.attrs[name])
+        if want is not None and not math.isclose(have, want, rel_tol=1e-12):
+            raise StoreError(
+                f"{where} was built for {name}={have!r}, "
+                f"not the requested {name}={want!r}; build one with "
+                f"`spinmodel grid --kind {ds.attrs['kind']}` for this model"
+            )
+
+
+def load(ds, *, interpolation: str | None = None, outside: str = "nan") -> SurrogateMap:
+    """The surrogate of a store of any kind (a Dataset from `open_store`, or a path).
+
+    ``interpolation`` (grid kinds) defaults to the kind's; ``outside`` is the grid kinds'
+    policy outside the grid (walks need "nan": leaving is an event).
+    """
+    if not isinstance(ds, xr.Dataset):
+        path = ds
+        ds = open_store(path)
+        ds.attrs["source_path"] = str(path)
+    return kind_class(ds.attrs["kind"]).from_dataset(
+        ds, interpolation=interpolation, outside=outside
+    )
+
+
+def default_interpolation(method: str) -> str:
+    """The interpolation a walk method uses when none is asked ("bicubic" for exact)."""
+    if method == "exact":
+        return "bicubic"
+    return kind_class(method).default_interpolation
+
+
+def surrogate_for(
+    method: str,
+    *,
+    body: str | None,
+    e: float,
+    sigma: float,
+    path=None,
+    resolution: str = "fine",
+    interpolation: str | None = None,
+) -> SurrogateMap | None:
+    """The surrogate a walk of ``method`` runs on: the file ``path``, else the bundled store
+    of the kind for (body, sigma) (or, for an explicit model, the catalogue body of that e).
+
+    Returns None for the exact method. The store must hold the requested kind and model;
+    its path is recorded in ``ds.attrs["source_path"]``.
+
+    Raises
+    ------
+    StoreError
+        No such bundled store, or a file of another kind or model.
+    """
+    if method == "exact":
+        return None
+    kind = canonical_kind(method)
+    if path is None:
+        path = bundled_path(body, sigma, kind, resolution, e=e)
+    ds = open_store(path, e=e, sigma=sigma, kind=kind)
+    sur = kind_class(kind).from_dataset(ds, interpolation=interpolation, outside="nan")
+    sur.ds.attrs["source_path"] = str(path)
+    return sur
+
+
+__all__ = [
+    "ALIASES",
+    "KINDS",
+    "OUTSIDE",
+    "REGISTRY",
+    "STEP_RANDOM_THETA",
+    "STEP_SYMPLECTIC",
+    "STEP_THETA_STAR",
+    "KernelTables",
+    "RandomThetaSurrogate",
+    "Surrogate",
+    "SurrogateMap",
+    "ThetaStarSurrogate",
+    "canonical_kind",
+    "check_model",
+    "default_interpolation",
+    "kind_class",
+    "load",
+    "open_store",
+    "surrogate_for",
+]

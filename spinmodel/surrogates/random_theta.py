@@ -1,0 +1,64 @@
+"""The random-theta kind (the paper's "fast method"): a fresh aphelion angle every orbit.
+
+omega_{i+1} = omega_i + d_omega(theta_i, omega_i) with theta_i uniform in [0, pi) drawn
+anew every orbit, from a grid store of d_omega(omega, theta).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+from ..errors import ParameterError
+from ..interp import padded_eval
+from .base import STEP_RANDOM_THETA
+from .interpolated import Surrogate
+
+
+@nb.njit(cache=True, inline="always")
+def random_theta_update(P, n_w, n_p, w0, dw, method, theta, omega):
+    """omega' of one orbit at aphelion angle theta in [0, pi), units of n (NaN outside)."""
+    return omega + padded_eval(P, n_w, n_p, w0, dw, method, omega, theta)
+
+
+@nb.njit(cache=True)
+def _update_many(P, n_w, n_p, w0, dw, method, theta, omega, w_out):
+    for k in range(theta.size):
+        w_out[k] = random_theta_update(P, n_w, n_p, w0, dw, method, theta[k], omega[k])
+
+
+class RandomThetaSurrogate(Surrogate):
+    """A random-theta store served to walks: the angle carries no memory between orbits."""
+
+    kind = "random-theta"
+    step_code = STEP_RANDOM_THETA
+    redraws_angle = True
+    #: linear: the convergence study shows it robust at low spin (docs/validation.md)
+    default_interpolation = "linear"
+
+    def update(self, theta, omega, uniforms=None):
+        """(pi u, omega + d_omega(theta, omega)); ``uniforms`` u in [0, 1) are required."""
+        if uniforms is None:
+            raise ParameterError(
+                "the random-theta map draws the next angle; accepted: uniforms in [0, 1)"
+            )
+        omega = self._omega(omega)
+        theta, omega, u = np.broadcast_arrays(
+            np.asarray(theta, float), omega, np.asarray(uniforms, float)
+        )
+        t = self.kernel_tables()
+        w1 = np.empty(omega.size)
+        _update_many(
+            t.P1,
+            t.n_w,
+            t.n_p,
+            t.w0,
+            t.dw,
+            t.interpolation,
+            np.ascontiguousarray(theta.ravel() % math.pi),
+            np.ascontiguousarray(omega.ravel()),
+            w1,
+        )
+        return math.pi * u, w1.reshape(omega.shape)
