@@ -8,10 +8,12 @@ import sys
 import click
 
 from spinmodel import __version__
+from spinmodel.provenance import set_command
 
 from .area_cmd import area_cmd
 from .bodies_cmd import bodies_cmd
 from .breakup_cmd import breakup_cmd
+from .common import interrupted_line
 from .grid_cmd import grid_cmd
 from .plot_cmd import plot_cmd
 from .portrait_cmd import portrait_cmd
@@ -49,10 +51,6 @@ class OneLineErrors(click.Group):
     def main(self, *args, standalone_mode: bool = True, **kwargs):
         if not standalone_mode:
             return super().main(*args, standalone_mode=False, **kwargs)
-        from spinmodel.provenance import set_command
-
-        from .common import interrupted_line
-
         argv = kwargs.get("args", args[0] if args else None)
         set_command(["spinmodel", *(sys.argv[1:] if argv is None else argv)])
         try:

@@ -7,7 +7,9 @@ import math
 import click
 
 from spinmodel import bodies
+from spinmodel.errors import ParameterError
 from spinmodel.io import write_netcdf_atomic
+from spinmodel.portrait.portrait import portrait
 
 from .common import claim_output, model_options, notice, output_option, user_errors
 
@@ -84,9 +86,6 @@ def portrait_cmd(
     Writes a dataset with omega_barrier and omega_barrier_err (n), an island dimension
     (period, theta, omega, stability, residue, area) and sea_fraction over omega_line.
     """
-    from spinmodel.errors import ParameterError
-    from spinmodel.portrait.portrait import portrait
-
     b, e, sigma = bodies.resolve(body, e, sigma)
     if (barrier_min is None) != (barrier_max is None):
         raise ParameterError(

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import click
 from tqdm.auto import tqdm
+
+from .common import RUN_STATE
 
 
 def progress_bar(total: int, unit: str, desc: str, initial: int = 0):
@@ -27,15 +30,11 @@ class ResumableProgress:
     """
 
     def __init__(self, unit: str, desc: str) -> None:
-        from .common import RUN_STATE
-
         self.unit, self.desc, self.bar = unit, desc, None
         self.total, self.done = 0, 0
         RUN_STATE["progress"] = self
 
     def on_start(self, total: int, done: int) -> None:
-        import click
-
         self.total, self.done = total, done
         self.bar = progress_bar(total=total, unit=self.unit, desc=self.desc, initial=done)
         if done:

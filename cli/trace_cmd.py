@@ -7,6 +7,7 @@ import click
 from spinmodel import AphelionMap, SpinModel, bodies
 from spinmodel.aphelion import run_trace
 from spinmodel.errors import ParameterError
+from spinmodel.spin3d import SpinModel3D, run_trace3d
 
 from .common import (
     claim_output,
@@ -172,8 +173,6 @@ def _trace_3d(
     overwrite,
 ) -> None:
     """`trace --model 3d`: the 3D rigid body from a tilted start (spinmodel.spin3d)."""
-    from spinmodel.spin3d import SpinModel3D, run_trace3d
-
     if checkpoint_every is not None:
         raise ParameterError(
             f"--checkpoint-every {checkpoint_every} with --model 3d; "

@@ -13,10 +13,13 @@ from collections.abc import Callable
 import numpy as np
 import xarray as xr
 
+from . import fast
 from .errors import IntegrationError, ParameterError, check_count, check_real, check_size
+from .io import write_netcdf_atomic
 from .model import SpinModel, integrator, sensitivity_functions
 from .orbit import cos_sin_true_anomaly, mean_anomaly, r_over_a, solve_kepler, true_anomaly
-from .provenance import provenance
+from .parts import PartStore
+from .provenance import provenance, set_history
 from .settings import BACKENDS, IntegratorSettings, default_settings
 
 #: Largest trace accepted (orbits; held in memory, 24 bytes each) and checkpoint segments.
@@ -143,8 +146,6 @@ class AphelionMap:
         """
         theta, omega = _check_state(theta, omega)
         if self.backend == "fast":
-            from . import fast
-
             t1, w1, _ = fast.map_nodes(
                 theta.ravel(), omega.ravel(), self.model.e, self.model.sigma, tol=self.tol
             )
@@ -173,13 +174,10 @@ class AphelionMap:
     def _jac(self, theta, omega, key: str) -> np.ndarray:
         theta, omega = _check_state(theta, omega)
         if self.backend == "fast" and key == "J":
-            from . import fast
-
-            if hasattr(fast, "map_nodes_jacobian"):
-                res = fast.map_nodes_jacobian(
-                    theta.ravel(), omega.ravel(), self.model.e, self.model.sigma, tol=self.tol
-                )
-                return np.asarray(res[2]).reshape(theta.shape + (2, 2))
+            res = fast.one_orbit_jacobian(
+                theta.ravel(), omega.ravel(), self.model.e, self.model.sigma, tol=self.tol
+            )
+            return res.jacobian.reshape(theta.shape + (2, 2))
         settings = self.settings or default_settings("cvodes")
         S = sensitivity_functions(settings)
         out = np.empty(theta.shape + (2, 2))
@@ -211,24 +209,16 @@ class AphelionMap:
         theta0 = check_real("theta0", theta0)
         omega0 = check_real("omega0", omega0)
         if self.backend == "fast":
-            from . import fast
-
             # The engine reduces theta to [0, 2 pi) after each orbit (full precision in
             # sin 2 theta over long chains) and counts the removed turns.
-            th, om, _, info = fast.iterate(
-                theta0,
-                omega0,
-                self.model.e,
-                self.model.sigma,
-                orbits,
-                tol=self.tol,
-                full_output=True,
+            res = fast.trajectory(
+                theta0, omega0, self.model.e, self.model.sigma, orbits, tol=self.tol
             )
             if callback is not None:
                 callback(orbits)
             return (
-                np.asarray(th, dtype=float) + 2 * math.pi * np.asarray(info["turns"]),
-                np.asarray(om, dtype=float),
+                np.asarray(res.theta, dtype=float) + 2 * math.pi * np.asarray(res.turns),
+                np.asarray(res.omega, dtype=float),
             )
         theta = np.empty(orbits + 1)
         omega = np.empty(orbits + 1)
@@ -251,18 +241,19 @@ class AphelionMap:
             start's own revolution, which is kept in ``theta_reduced[0] = theta0``).
         """
         if self.backend == "fast":
-            from . import fast
-
-            th, om, _, info = fast.iterate(
+            res = fast.trajectory(
                 check_real("theta0", theta0),
                 check_real("omega0", omega0),
                 self.model.e,
                 self.model.sigma,
                 check_count("orbits", orbits),
                 tol=self.tol,
-                full_output=True,
             )
-            return (np.asarray(th, float), np.asarray(om, float), np.asarray(info["turns"], float))
+            return (
+                np.asarray(res.theta, float),
+                np.asarray(res.omega, float),
+                np.asarray(res.turns, float),
+            )
         th, om = self.iterate(theta0, omega0, orbits)
         red = np.concatenate([[th[0]], np.mod(th[1:], 2 * math.pi)])
         return red, om, np.round((th - red) / (2 * math.pi))
@@ -411,8 +402,6 @@ def run_trace(
     xarray.Dataset
         As `AphelionMap.trace`.
     """
-    from .parts import PartStore
-
     orbits = check_count("orbits", orbits, minimum=1)
     theta0 = check_real("theta0", theta0)
     omega0 = check_real("omega0", omega0)
@@ -487,9 +476,6 @@ def run_trace(
     omega = np.concatenate([[omega0]] + [segments[k]["omega"] for k in range(n_seg)])
     ds = trace_dataset(theta, omega, amap, body=body)
     if store is not None:
-        from .io import write_netcdf_atomic
-        from .provenance import set_history
-
         set_history(ds.attrs, store.meta())
         write_netcdf_atomic(ds, output)
         store.remove()

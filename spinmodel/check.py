@@ -1,50 +1,64 @@
-"""Convergence check of a surrogate store against the exact map at off-node points."""
+"""Accuracy of a surrogate store against the exact map at random off-node points.
+
+`check_accuracy` (``spinmodel grid --check``; also under its former name `check_store`,
+not to be confused with `spinmodel.grid.check_store`, which validates a store's layout)
+and `check_symplectic` for the symplectic kind.
+"""
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 import xarray as xr
 
 from .aphelion import AphelionMap
-from .errors import check_count
+from .bundled import bundled_path
+from .errors import StoreError, check_count
 from .grid import compute_points, variables
 from .interp import METHODS
 from .model import SpinModel
 from .surrogate import Surrogate, open_store
+from .symplectic import SymplecticSurrogate, accuracy_report, open_symplectic
 
-#: Points per exact-map call (one progress-bar step).
+#: Points per exact-map call (one progress report).
 CHECK_CHUNK = 25
 
 
-def check_store(
+def check_accuracy(
     path,
     *,
     samples: int = 200,
     seed: int = 0,
     integrator: str | None = None,
     tol: float | None = None,
-    progress: bool = False,
+    progress: Callable[[int], None] | bool | None = None,
 ) -> xr.Dataset:
     """Recompute random off-node points exactly; interpolation errors per interpolator.
 
     Parameters
     ----------
     path : path
-        The store.
+        The store (random-theta or theta-star kind).
     samples : int
-        Number of random (omega, angle) points, uniform over the store's domain.
+        Number of random (omega, angle) points, uniform over the store's domain
+        (omega in units of n, angle in rad in [0, pi)).
     seed : int
-        Seed of the sample.
+        Seed of the sample (numpy ``default_rng``).
     integrator, tol : optional
         Exact backend and tolerance (default: the store's own).
+    progress : callable, optional
+        Called with the number of points just computed after each chunk of
+        ``CHECK_CHUNK`` points (e.g. a progress bar's ``update``).  ``True`` or ``False``
+        (the former boolean form) report nothing: the library draws no progress bar.
 
     Returns
     -------
     xarray.Dataset
-        Per (variable, method): max, 99th percentile and median of |surrogate - exact|,
-        plus the sample itself.
+        Per case (variable, interpolation method): max, 99th percentile and median of
+        |surrogate - exact| (units of the variable: n for d_omega, rad for d_phi), plus the
+        sample and the exact values.
     """
     samples = check_count("samples", samples, minimum=1)
     ds = open_store(path)
@@ -57,22 +71,16 @@ def check_store(
     integrator = integrator or spec.integrator
     tol = tol or spec.tol
     amap = AphelionMap(SpinModel(spec.e, spec.sigma), backend=integrator, tol=tol)
-    starts = range(0, samples, CHECK_CHUNK)
-    if progress:
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=samples, desc="check", unit="point", disable=None)
-    for k in starts:
+    report = progress if callable(progress) else None
+    for k in range(0, samples, CHECK_CHUNK):
         sl = slice(k, min(samples, k + CHECK_CHUNK))
         out = compute_points(
             spec.kind, spec.e, spec.sigma, omega[sl], angle[sl], integrator, tol, amap=amap
         )
         for v in exact:
             exact[v][sl] = out[v]
-        if progress:
-            bar.update(sl.stop - sl.start)
-    if progress:
-        bar.close()
+        if report is not None:
+            report(sl.stop - sl.start)
     rows = []
     for v in exact:
         for m, s in sur.items():
@@ -104,6 +112,10 @@ def check_store(
     for v in exact:
         res[f"exact_{v}"] = ("sample", exact[v])
     return res
+
+
+#: Former name of `check_accuracy` (kept for existing callers).
+check_store = check_accuracy
 
 
 def format_check(res: xr.Dataset) -> str:
@@ -143,10 +155,6 @@ def check_symplectic(path, source=None, *, samples: int = 200, seed: int = 0) ->
     dict
         `spinmodel.symplectic.accuracy_report`'s report.
     """
-    from .bundled import bundled_path
-    from .errors import StoreError
-    from .symplectic import SymplecticSurrogate, accuracy_report, open_symplectic
-
     samples = check_count("samples", samples, minimum=10)
     sym = SymplecticSurrogate(open_symplectic(path))
     src = source or bundled_path(sym.ds.attrs.get("body") or None, sym.sigma, "theta-star", e=sym.e)

@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 from numbers import Real
 
+import numpy as np
+
 
 class SpinModelError(Exception):
     """Base class of every error a user of spinmodel can cause."""
@@ -52,8 +54,6 @@ def check_real(
     accepted = _describe(lo, hi, lo_open, hi_open)
     if isinstance(value, bool) or not isinstance(value, Real | str):
         try:
-            import numpy as np
-
             if isinstance(value, np.ndarray) and value.shape == ():
                 value = value.item()
             elif isinstance(value, np.generic):

@@ -9,9 +9,11 @@ after every other chunk has been delivered.
 
 from __future__ import annotations
 
+import ctypes
 import multiprocessing as mp
 import os
 import re
+import signal
 import threading
 import time
 from collections.abc import Callable, Sequence
@@ -19,7 +21,7 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 
-from .errors import ParameterError, SpinModelError
+from .errors import ParameterError, SpinModelError, check_count
 
 
 class ChunkFailure(SpinModelError, RuntimeError):
@@ -123,9 +125,6 @@ def worker_init(parent_pid: int, period: float = WATCHDOG_PERIOD) -> None:
         os._exit(1)
     if os.uname().sysname == "Linux":  # pragma: no branch - the CI platform
         try:
-            import ctypes
-            import signal
-
             libc = ctypes.CDLL(None, use_errno=True)
             libc.prctl(1, int(signal.SIGKILL), 0, 0, 0)  # PR_SET_PDEATHSIG = 1
             if os.getppid() != parent_pid:  # died between the check and prctl
@@ -318,8 +317,6 @@ def check_scheduler_address(address) -> str:
 
 
 def _check_workers(workers) -> int:
-    from .errors import check_count
-
     return check_count("workers", workers, minimum=1)
 
 

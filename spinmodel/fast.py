@@ -10,17 +10,35 @@ The engine is the subpackage spinmodel/engine/ (one module per concept):
 - ``engine/api.py``: the model, the one-orbit kernel, batch / iteration / Jacobian kernels
   and the functions re-exported here (signatures and semantics as documented there).
 
+Two calling forms:
+
+- ``map_nodes``, ``map_nodes_jacobian`` and ``iterate`` return tuples (their historical
+  form, kept for existing callers; ``return_steps`` / ``full_output`` lengthen them);
+- ``one_orbit``, ``one_orbit_jacobian`` and ``trajectory`` take the same arguments and
+  return frozen result objects (`MapResult`, `JacobianResult`, `IterateResult`) with named
+  fields.  They call the former, so both give the same bits.
+
 Units: time in 1/n, spin omega in units of n, angles in rad.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
+import numpy as np
+
 from .engine.api import (
     DEFAULT_MAX_STEPS,
-    FAR_FRACTION,
     OMEGA_FAR_MIN,
     OMEGA_SCALE_CAP,
     RK_TOL_FACTOR,
+    TAYLOR_TOL_FACTOR,
+    iterate,
+    map_nodes,
+    map_nodes_jacobian,
+    warmup,
+)
+from .engine.status import (
     STATUS_MAX_STEPS,
     STATUS_MESSAGES,
     STATUS_NONFINITE,
@@ -28,14 +46,15 @@ from .engine.api import (
     STATUS_STEP_UNDERFLOW,
     STATUS_STOP_ABOVE,
     STATUS_STOP_BELOW,
-    TAYLOR_TOL_FACTOR,
-    iterate,
-    map_nodes,
-    map_nodes_jacobian,
-    warmup,
 )
 
 __all__ = [
+    "IterateResult",
+    "JacobianResult",
+    "MapResult",
+    "one_orbit",
+    "one_orbit_jacobian",
+    "trajectory",
     "STATUS_OK",
     "STATUS_MAX_STEPS",
     "STATUS_NONFINITE",
@@ -48,9 +67,116 @@ __all__ = [
     "iterate",
     "warmup",
     "DEFAULT_MAX_STEPS",
-    "FAR_FRACTION",
     "OMEGA_FAR_MIN",
     "OMEGA_SCALE_CAP",
     "RK_TOL_FACTOR",
     "TAYLOR_TOL_FACTOR",
 ]
+
+
+@dataclass(frozen=True)
+class MapResult:
+    """One orbit of many nodes (`one_orbit`).
+
+    Attributes
+    ----------
+    theta : numpy.ndarray, shape (n,)
+        theta' at the next aphelion, rad from the pericentre direction, unwrapped
+        (theta' ~ theta + 2 pi omega).
+    omega : numpy.ndarray, shape (n,)
+        omega' at the next aphelion, units of n.
+    status : numpy.ndarray of int, shape (n,)
+        ``STATUS_OK`` or a failure code (``STATUS_MESSAGES``).
+    steps : numpy.ndarray of int, shape (n,)
+        Integrator (Taylor or Runge-Kutta) steps per node.
+    """
+
+    theta: np.ndarray
+    omega: np.ndarray
+    status: np.ndarray
+    steps: np.ndarray
+
+
+@dataclass(frozen=True)
+class JacobianResult:
+    """One orbit of many nodes and its Jacobian (`one_orbit_jacobian`).
+
+    Attributes
+    ----------
+    theta, omega : numpy.ndarray, shape (n,)
+        As in `MapResult` (rad, units of n).
+    jacobian : numpy.ndarray, shape (n, 2, 2)
+        ``[[dtheta'/dtheta, dtheta'/domega], [domega'/dtheta, domega'/domega]]``
+        (dtheta'/domega in rad per n, domega'/dtheta in n per rad).
+    status : numpy.ndarray of int, shape (n,)
+    """
+
+    theta: np.ndarray
+    omega: np.ndarray
+    jacobian: np.ndarray
+    status: np.ndarray
+
+
+@dataclass(frozen=True)
+class IterateResult:
+    """A chain of aphelion states (`trajectory`).
+
+    Attributes
+    ----------
+    theta : numpy.ndarray
+        Recorded theta, rad (in [0, 2 pi) with ``wrap=True``, else unwrapped).
+    omega : numpy.ndarray
+        Recorded omega, units of n.
+    status : int
+        ``STATUS_OK``, a stop code or (with ``raise_on_fail=False``) a failure code.
+    orbit : numpy.ndarray of int
+        Orbit number of each record (0: the start).
+    turns : numpy.ndarray
+        Whole turns removed by ``wrap`` up to each record: the unwrapped angle is
+        ``theta + 2 pi turns``.
+    orbits_done : int
+        Orbits integrated (the last one is the failed one if the chain failed).
+    stopped : str or None
+        None, "above" or "below" (the chain met ``stop_above`` / ``stop_below``).
+    """
+
+    theta: np.ndarray
+    omega: np.ndarray
+    status: int
+    orbit: np.ndarray
+    turns: np.ndarray
+    orbits_done: int
+    stopped: str | None
+
+    @property
+    def theta_unwrapped(self) -> np.ndarray:
+        """theta + 2 pi turns, rad."""
+        return self.theta + 2.0 * np.pi * self.turns
+
+
+def one_orbit(theta, omega, e, sigma, tol=1e-10, **options) -> MapResult:
+    """`map_nodes` returning a `MapResult` (same parameters, ``return_steps`` implied)."""
+    return MapResult(*map_nodes(theta, omega, e, sigma, tol, return_steps=True, **options))
+
+
+def one_orbit_jacobian(theta, omega, e, sigma, tol=1e-10, **options) -> JacobianResult:
+    """`map_nodes_jacobian` returning a `JacobianResult` (same parameters)."""
+    return JacobianResult(*map_nodes_jacobian(theta, omega, e, sigma, tol, **options))
+
+
+def trajectory(
+    theta0, omega0, e, sigma, n_orbits, tol=1e-10, record_every=1, **options
+) -> IterateResult:
+    """`iterate` returning an `IterateResult` (same parameters, ``full_output`` implied)."""
+    th, w, status, info = iterate(
+        theta0, omega0, e, sigma, n_orbits, tol, record_every, full_output=True, **options
+    )
+    return IterateResult(
+        theta=th,
+        omega=w,
+        status=status,
+        orbit=info["orbit"],
+        turns=info["turns"],
+        orbits_done=info["orbits_done"],
+        stopped=info["stopped"],
+    )

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import errno
 import os
+import re
 import tempfile
 from pathlib import Path
 
@@ -201,7 +202,7 @@ class OutputLock:
         self._fd: int | None = None
 
     def acquire(self) -> OutputLock:
-        import fcntl
+        import fcntl  # POSIX only; deferred so that the module imports everywhere
 
         for _ in range(100):
             fd = os.open(self.lock_path, os.O_RDWR | os.O_CREAT, 0o644)
@@ -233,8 +234,6 @@ class OutputLock:
 
     def _remove_stale_temporaries(self) -> None:
         """Temporary files of this output left by a writer that was killed (we hold the lock)."""
-        import re
-
         own = re.compile(rf"^\.{re.escape(self.path.name)}\.[A-Za-z0-9_]{{8}}\.(tmp|probe)$")
         folder = folder_of(self.path)
         for tmp in folder.glob(f".{self.path.name}.*"):

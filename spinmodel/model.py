@@ -60,8 +60,8 @@ class _Symbols:
         self.ode_E = ca.vertcat(self.omega * q, acc / q**2)
         self.ode_t = ca.vertcat(self.omega, acc / q**3)
         self.kepler = self.E - self.e * ca.sin(self.E) - self.t
-        # Hamiltonian in time (per unit C n^2):
-        # H = omega^2/2 - (3/4) sigma (a/r)^3 cos 2(theta - f).
+        # Hamiltonian in time (per unit C n^2), H = omega^2/2 - (3/4) sigma (a/r)^3
+        # cos 2(theta - f); ode_t is (dH/domega, -dH/dtheta) (tests/test_aphelion.py).
         cf, sf = cos_sin_true_anomaly(self.E, self.e)
         cos2 = ca.cos(2 * self.theta) * (cf * cf - sf * sf) + ca.sin(2 * self.theta) * 2 * sf * cf
         self.hamiltonian = self.omega**2 / 2 - 0.75 * self.sigma * cos2 / q**3
@@ -182,12 +182,6 @@ class SpinModel:
         """d(theta, omega)/dE at one point, evaluated from the CasADi expression."""
         out = symbols().rhs_E(E=ecc_anomaly, x=[theta, omega], p=self.p)["dxdE"]
         return float(out[0]), float(out[1])
-
-    def hamiltonian(self, t_ecc_anomaly: float, theta: float, omega: float) -> float:
-        """H = omega^2/2 - (3/4) sigma (a/r)^3 cos 2(theta - f) at eccentric anomaly E."""
-        s = symbols()
-        H = ca.Function("H", [s.E, s.x, s.p], [s.hamiltonian])
-        return float(H(t_ecc_anomaly, [theta, omega], self.p))
 
     def integrator(self, method: str = "cvodes", settings: IntegratorSettings | None = None):
         """The shared CasADi integrator for this model's method (see `integrator`)."""

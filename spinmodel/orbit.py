@@ -102,9 +102,3 @@ def mean_anomaly(ecc_anomaly, e):
 def time_from_aphelion(ecc_anomaly, e):
     """Time since the aphelion at E = -pi, in units of 1/n (one orbit lasts 2 pi)."""
     return mean_anomaly(ecc_anomaly, e) + np.pi
-
-
-def state_at_time(t, e):
-    """E, f and r/a at times ``t`` (1/n, pericentre at t = 0): the numpy Kepler chain."""
-    ecc = solve_kepler(t, check_eccentricity(e))
-    return ecc, true_anomaly(ecc, e), r_over_a(ecc, e)

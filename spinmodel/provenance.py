@@ -9,6 +9,8 @@ import shlex
 import sys
 from importlib import metadata
 
+from . import bodies
+
 #: The numeric libraries whose versions can change results (numba matters for bit-identity).
 LIBRARIES = ("numpy", "scipy", "numba", "casadi", "xarray", "netCDF4")
 
@@ -92,8 +94,6 @@ def provenance(**extra) -> dict:
     body = extra.get("body")
     if body:
         try:
-            from . import bodies
-
             attrs["mean_motion_rad_per_day"] = bodies.get(body).n_rad_per_day
         except Exception:  # noqa: BLE001 - an unknown label simply has no known n
             pass

@@ -41,8 +41,12 @@ import casadi as ca
 import numpy as np
 import xarray as xr
 
+from . import fast
+from .aphelion import AphelionMap, check_backend
+from .constants import PAPER_OMEGA0, PAPER_ORBITS, PAPER_THETA0
 from .errors import IntegrationError, ParameterError, SpinModelError, check_count, check_real
 from .model import SpinModel, integrator
+from .portrait.periodic import Stability, classify
 from .provenance import provenance
 from .settings import IntegratorSettings, default_settings
 
@@ -67,10 +71,8 @@ ISLAND_BAND = 0.25
 ISLAND_THETA = 0.45 * math.pi
 #: Tolerance of the fast engine in scans.
 FAST_SCAN_TOL = 1e-12
-#: The paper's resonance check (Fig. 6): 2006 HY51, sigma = 0.2.
-PAPER_THETA0 = 4.71115727
-PAPER_OMEGA0 = 966.514171
-PAPER_ORBITS = 400
+# The paper's resonance check (Fig. 6): PAPER_THETA0, PAPER_OMEGA0, PAPER_ORBITS (from
+# spinmodel.constants, re-exported here for existing callers).
 
 KINDS = ("elliptic", "hyperbolic", "parabolic")
 
@@ -84,8 +86,8 @@ class FixedPointError(SpinModelError, ArithmeticError):
 
 
 # ---------------------------------------------------------------- stability
-# Generic (any 2-D area-preserving map): defined in spinmodel.portrait.periodic.
-from .portrait.periodic import Stability, classify  # noqa: E402
+# Generic (any 2-D area-preserving map): `Stability` and `classify` are defined in
+# spinmodel.portrait.periodic (imported above).
 
 
 # ---------------------------------------------------------------- generic Newton solve
@@ -269,48 +271,23 @@ def exact_step(settings: IntegratorSettings | None = None) -> ca.Function:
     )
 
 
-def _fast():
-    """The compiled engine, or None if it is not importable / lacks what we use."""
-    try:
-        from . import fast
-    except ImportError:  # pragma: no cover - optional engine
-        return None
-    if not all(hasattr(fast, name) for name in ("map_nodes", "map_nodes_jacobian", "iterate")):
-        return None  # pragma: no cover
-    return fast
-
-
 def _map_many(model: SpinModel, theta, omega, tol: float = FAST_SCAN_TOL):
-    """One orbit for many nodes: fast engine if available, else CVODES."""
+    """One orbit for many nodes (compiled engine); broadcast shape of the inputs."""
     theta = np.atleast_1d(np.asarray(theta, dtype=float))
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
     theta, omega = np.broadcast_arrays(theta, omega)
-    fast = _fast()
-    if fast is not None:
-        t1, w1, _ = fast.map_nodes(theta.ravel(), omega.ravel(), model.e, model.sigma, tol=tol)
-        return t1.reshape(theta.shape), w1.reshape(theta.shape)
-    from .aphelion import AphelionMap
-
-    return AphelionMap(model)(theta, omega)
+    res = fast.one_orbit(theta.ravel(), omega.ravel(), model.e, model.sigma, tol=tol)
+    return res.theta.reshape(theta.shape), res.omega.reshape(theta.shape)
 
 
 def _jacobian_many(model: SpinModel, theta, omega, tol: float = FAST_SCAN_TOL):
-    """2x2 Jacobians for many nodes (fast variational equations, else CVODES)."""
+    """2x2 Jacobians for many nodes (compiled engine), shape (n, 2, 2)."""
     theta = np.atleast_1d(np.asarray(theta, dtype=float))
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
-    fast = _fast()
-    if fast is not None:
-        return np.asarray(fast.map_nodes_jacobian(theta, omega, model.e, model.sigma, tol=tol)[2])
-    from .aphelion import AphelionMap
-
-    return AphelionMap(model).jacobian(theta, omega)
+    return fast.one_orbit_jacobian(theta, omega, model.e, model.sigma, tol=tol).jacobian
 
 
 def _iterate(model: SpinModel, theta0: float, omega0: float, orbits: int, backend: str = "fast"):
-    from .aphelion import AphelionMap
-
-    if backend == "fast" and _fast() is None:  # pragma: no cover
-        backend = "cvodes"
     amap = AphelionMap(
         model, backend=backend, **({"tol": FAST_SCAN_TOL} if backend == "fast" else {})
     )
@@ -1024,8 +1001,6 @@ def verify_orbit(
     """
     theta0, omega0 = _check_guess(theta0, omega0)
     orbits = check_count("orbits", orbits, minimum=1)
-    from .aphelion import AphelionMap, check_backend
-
     check_backend(backend)
     if fixed_point is None:
         fixed_point = find_fixed_point(model, theta0, omega0, settings=settings)

@@ -1,10 +1,12 @@
 """Validation of the exact CasADi map: independent integrator, symmetries, paper Fig. 3."""
 
+import casadi as ca
 import numpy as np
 import pytest
 
 from spinmodel import AphelionMap, IntegratorSettings, SpinModel
 from spinmodel.errors import IntegrationError, ParameterError
+from spinmodel.model import symbols
 
 from .conftest import HY51_E, HY51_SIGMA, dop853_reference
 
@@ -220,3 +222,16 @@ def test_long_trace_resumes_after_interruption_bit_for_bit(tmp_path, hy51):
     assert np.array_equal(full.omega.values, again.omega.values)
     assert np.array_equal(full.theta.values, again.theta.values)
     assert full.sizes["orbit"] == 2001
+
+
+def test_the_time_equations_are_hamiltonian():
+    """ode_t = (dH/domega, -dH/dtheta) for H = omega^2/2 - (3/4) sigma (a/r)^3 cos 2(theta - f):
+    the symbolic model's two statements of the physics agree (checked at random states)."""
+    s = symbols()
+    dH = ca.jacobian(s.hamiltonian, s.x)
+    resid = ca.Function("r", [s.E, s.x, s.p], [s.ode_t - ca.vertcat(dH[1], -dH[0])])
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        E, th, w = rng.uniform(-np.pi, np.pi), rng.uniform(0, np.pi), rng.uniform(-50, 500)
+        r = np.asarray(resid(E, [th, w], [0.9684, 0.2])).ravel()
+        assert np.max(np.abs(r)) < 1e-12 * max(1.0, abs(w))

@@ -69,7 +69,7 @@ def test_dask_local_cluster_bit_identical_to_local():
     serial = _collect(SerialExecutor())
     with (
         LocalCluster(
-            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
         ) as cluster,
         Client(cluster) as client,
     ):

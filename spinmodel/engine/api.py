@@ -47,7 +47,7 @@ part is below ``tol max(1, |omega|)`` (on the incoming arc also ``tol / t(E_c)``
 omega error there becomes a theta error at pericentre that the passage amplifies) and the
 theta part below ``tol`` on the incoming arc and ``0.1 tol max(1, |omega|)`` on the
 outgoing one (whose theta error reaches theta' unamplified; relative to the ~2 pi |omega|
-rad of phase of the orbit) (tol scaled by FAR_FRACTION).  E_c is the smallest accepted
+rad of phase of the orbit).  E_c is the smallest accepted
 candidate (binary search over ~48 candidates, geometric in q and uniform in E); the
 estimate is re-checked with the actual state when the near-field integration reaches
 E_c, and E_c moves outwards while it fails.  When no candidate passes
@@ -58,7 +58,7 @@ OMEGA_SCALE_CAP).  ``method="taylor"`` forces that; ``method="rk"`` forces plain
 scipy DOP853 (deviation variables, rtol = atol = 1e-13) and against the plain RK is in
 tests/test_fast.py.
 
-Status codes (per node / chain) are the ``STATUS_*`` constants below.
+Status codes (per node / chain) are the ``STATUS_*`` constants of spinmodel/engine/status.py.
 """
 
 from __future__ import annotations
@@ -80,6 +80,15 @@ from .farfield import (
     _to_mean,
     far_dev,
 )
+from .status import (
+    STATUS_MAX_STEPS,
+    STATUS_MESSAGES,
+    STATUS_NONFINITE,
+    STATUS_OK,
+    STATUS_STEP_UNDERFLOW,
+    STATUS_STOP_ABOVE,
+    STATUS_STOP_BELOW,
+)
 from .taylor import order_for, shift, taylor_arc, taylor_arc_var, unshift
 
 __all__ = [
@@ -96,33 +105,8 @@ __all__ = [
     "warmup",
 ]
 
-#: Node/chain integrated normally.
-STATUS_OK = 0
-#: More than ``max_steps`` Runge-Kutta steps in one orbit.
-STATUS_MAX_STEPS = 1
-#: A non-finite state (NaN/inf) appeared.
-STATUS_NONFINITE = 2
-#: The step size fell below 1e-14 |E| (tolerance unreachable).
-STATUS_STEP_UNDERFLOW = 3
-#: iterate(): the chain stopped because |omega| >= stop_above (not a failure).
-STATUS_STOP_ABOVE = 4
-#: iterate(): the chain stopped because |omega| <= stop_below (not a failure).
-STATUS_STOP_BELOW = 5
-
-STATUS_MESSAGES = {
-    STATUS_OK: "ok",
-    STATUS_MAX_STEPS: "too many Runge-Kutta steps in one orbit (max_steps)",
-    STATUS_NONFINITE: "non-finite state",
-    STATUS_STEP_UNDERFLOW: "step size underflow",
-    STATUS_STOP_ABOVE: "stopped: |omega| reached stop_above",
-    STATUS_STOP_BELOW: "stopped: |omega| reached stop_below",
-}
-
 #: Far field is tried only for |omega| >= this (units of n); below, plain RK is cheap.
 OMEGA_FAR_MIN = 30.0
-#: Far-field error estimates (per arc) are held to FAR_FRACTION * tol (theta) and
-#: FAR_FRACTION * tol * max(1, |omega|) (omega); see the module docstring.
-FAR_FRACTION = 1.0
 #: Local Runge-Kutta error per step is held to RK_TOL_FACTOR * tol (global error of one
 #: orbit grows over the steps; the omega error turns into theta error over the orbit).
 RK_TOL_FACTOR = 0.03
@@ -150,10 +134,10 @@ _MODE_TAYLOR = 2  # plain Taylor over the whole orbit
 
 @njit(cache=True)
 def _map_one(th, w, e, sig, tol_t, tol_rk, tol, mode, cand, max_steps):
-    """One aphelion-to-aphelion orbit. Returns th, w, status, steps, far_used."""
+    """One aphelion-to-aphelion orbit. Returns th, w, status, steps."""
     sqe = math.sqrt(1.0 - e * e)
     if not (math.isfinite(th) and math.isfinite(w)):
-        return th, w, 2, 0, 0
+        return th, w, STATUS_NONFINITE, 0
     n = order_for(tol_t)
     steps = 0
     pi = math.pi
@@ -187,8 +171,8 @@ def _map_one(th, w, e, sig, tol_t, tol_rk, tol, mode, cand, max_steps):
                     -Ec1, 0.0, th1, w1, e, sig, sqe, tol_t, n, math.inf, max_steps, steps
                 )
                 k0 += k1
-                if st != 0:
-                    return unshift(th1, k0), w1, st, steps, 1
+                if st != STATUS_OK:
+                    return unshift(th1, k0), w1, st, steps
                 # ---- outgoing arc: choose E_c2 with the pericentre spin
                 j2 = -1
                 if abs(w1) >= OMEGA_FAR_MIN:
@@ -200,8 +184,8 @@ def _map_one(th, w, e, sig, tol_t, tol_rk, tol, mode, cand, max_steps):
                         Eprev, Ec2, th1, w1, e, sig, sqe, tol_t, n, math.inf, max_steps, steps
                     )
                     k0 += k1
-                    if st != 0:
-                        return unshift(th1, k0), w1, st, steps, 1
+                    if st != STATUS_OK:
+                        return unshift(th1, k0), w1, st, steps
                     Eprev = Ec2
                     qc = 1.0 - e * math.cos(Ec2)
                     if abs(w1) >= OMEGA_FAR_MIN and (w1 < 0.0 or w1 * qc * qc >= 4.0 * sqe):
@@ -229,8 +213,8 @@ def _map_one(th, w, e, sig, tol_t, tol_rk, tol, mode, cand, max_steps):
                             th2, w2, ew, et, ab, r = _from_mean(pi, tbp, wb2, e, sig, sqe, tol)
                             th2 = unshift(th2, k0)
                             if not (math.isfinite(th2) and math.isfinite(w2)):
-                                return th2, w2, 2, steps, 1
-                            return th2, w2, 0, steps, 1
+                                return th2, w2, STATUS_NONFINITE, steps
+                            return th2, w2, STATUS_OK, steps
                     j2 += 1
                     if j2 >= nc:
                         break
@@ -238,16 +222,16 @@ def _map_one(th, w, e, sig, tol_t, tol_rk, tol, mode, cand, max_steps):
                     Eprev, pi, th1, w1, e, sig, sqe, tol_t, n, OMEGA_SCALE_CAP, max_steps, steps
                 )
                 k0 += k1
-                return unshift(th1, k0), w1, st, steps, 1
+                return unshift(th1, k0), w1, st, steps
     if mode == _MODE_RK:
         th1, w1, st, h, steps = _rk(
             -pi, pi, th, w, e, sig, sqe, tol_rk, -1.0, max_steps, steps, OMEGA_SCALE_CAP
         )
-        return unshift(th1, k0), w1, st, steps, 0
+        return unshift(th1, k0), w1, st, steps
     th1, k1, w1, st, steps = taylor_arc(
         -pi, pi, th, w, e, sig, sqe, tol_t, n, OMEGA_SCALE_CAP, max_steps, steps
     )
-    return unshift(th1, k0 + k1), w1, st, steps, 0
+    return unshift(th1, k0 + k1), w1, st, steps
 
 
 # ---------------------------------------------------------------- batch kernels
@@ -260,7 +244,7 @@ def _map_nodes_kernel(theta, omega, e, sig, tol_t, tol_rk, tol, mode, max_steps)
     steps = np.zeros(n, dtype=np.int64)
     cand = _candidates(e)
     for i in range(n):
-        a, b, st, ns, fu = _map_one(
+        a, b, st, ns = _map_one(
             theta[i], omega[i], e, sig, tol_t, tol_rk, tol, mode, cand, max_steps
         )
         th_out[i] = a
@@ -279,7 +263,7 @@ def _map_nodes_kernel_par(theta, omega, e, sig, tol_t, tol_rk, tol, mode, max_st
     steps = np.zeros(n, dtype=np.int64)
     cand = _candidates(e)
     for i in prange(n):
-        a, b, st, ns, fu = _map_one(
+        a, b, st, ns = _map_one(
             theta[i], omega[i], e, sig, tol_t, tol_rk, tol, mode, cand, max_steps
         )
         th_out[i] = a
@@ -323,28 +307,28 @@ def _iterate_kernel(
     orb[0] = 0
     cand = _candidates(e)
     k = 1
-    status = 0
+    status = STATUS_OK
     done = 0
     turns = 0.0
     for i in range(1, n_orbits + 1):
-        th, w, st, ns, fu = _map_one(th, w, e, sig, tol_t, tol_rk, tol, mode, cand, max_steps)
-        if wrap and st == 0:
+        th, w, st, ns = _map_one(th, w, e, sig, tol_t, tol_rk, tol, mode, cand, max_steps)
+        if wrap and st == STATUS_OK:
             th, dk = _wrap(th)
             turns += dk
         done = i
-        if st != 0:
+        if st != STATUS_OK:
             status = st
         elif abs(w) >= stop_above:
-            status = 4
+            status = STATUS_STOP_ABOVE
         elif abs(w) <= stop_below:
-            status = 5
-        if status != 0 or i % record_every == 0:
+            status = STATUS_STOP_BELOW
+        if status != STATUS_OK or i % record_every == 0:
             th_h[k] = th
             w_h[k] = w
             turns_h[k] = turns
             orb[k] = i
             k += 1
-        if status != 0:
+        if status != STATUS_OK:
             break
     return th_h[:k], w_h[:k], orb[:k], turns_h[:k], status, done
 
@@ -412,7 +396,7 @@ def _jac_one(th, w, e, sig, tol_t, tol, cand, max_steps, jac):
                     -Ec1, 0.0, th1, w1, tan, e, sig, sqe, tol_t, n, math.inf, max_steps, steps
                 )
                 k0 += k1
-                if st != 0:
+                if st != STATUS_OK:
                     return unshift(th1, k0), w1, st
                 j2 = -1
                 if abs(w1) >= OMEGA_FAR_MIN:
@@ -436,7 +420,7 @@ def _jac_one(th, w, e, sig, tol_t, tol, cand, max_steps, jac):
                         steps,
                     )
                     k0 += k1
-                    if st != 0:
+                    if st != STATUS_OK:
                         return unshift(th1, k0), w1, st
                     Eprev = Ec2
                     qc = 1.0 - e * math.cos(Ec2)
@@ -457,7 +441,11 @@ def _jac_one(th, w, e, sig, tol_t, tol, cand, max_steps, jac):
                             jac[0, 1] = jf[0, 0] * tan[2] + jf[0, 1] * tan[3]
                             jac[1, 1] = jf[1, 0] * tan[2] + jf[1, 1] * tan[3]
                             th2 = unshift(th2, k0)
-                            st = 0 if math.isfinite(th2) and math.isfinite(w2) else 2
+                            st = (
+                                STATUS_OK
+                                if math.isfinite(th2) and math.isfinite(w2)
+                                else STATUS_NONFINITE
+                            )
                             return th2, w2, st
                     j2 += 1
                     if j2 >= nc:
@@ -646,7 +634,7 @@ def map_nodes(
         sigma,
         tol * TAYLOR_TOL_FACTOR,
         tol * RK_TOL_FACTOR,
-        tol * FAR_FRACTION,
+        tol,
         mode,
         max_steps,
     )
@@ -693,9 +681,7 @@ def map_nodes_jacobian(
     if mode == _MODE_RK:
         th1, w1, jac, status = _jac_kernel_rk(th, w, e, sigma, tol * RK_TOL_FACTOR, max_steps)
     else:
-        th1, w1, jac, status = _jac_kernel(
-            th, w, e, sigma, tol * TAYLOR_TOL_FACTOR, tol * FAR_FRACTION, max_steps
-        )
+        th1, w1, jac, status = _jac_kernel(th, w, e, sigma, tol * TAYLOR_TOL_FACTOR, tol, max_steps)
     if raise_on_fail:
         _raise_failed(status, th, w)
     return th1, w1, jac, status
@@ -770,7 +756,7 @@ def iterate(
         sigma,
         tol * TAYLOR_TOL_FACTOR,
         tol * RK_TOL_FACTOR,
-        tol * FAR_FRACTION,
+        tol,
         mode,
         n_orbits,
         record_every,

@@ -25,6 +25,8 @@ import math
 import numpy as np
 from numba import njit
 
+from .status import STATUS_MAX_STEPS, STATUS_NONFINITE, STATUS_OK, STATUS_STEP_UNDERFLOW
+
 _NS = 12
 _A = np.zeros((_NS, _NS))
 _A[1, 0] = 0.05260015195876773
@@ -191,14 +193,14 @@ def _rk(E0, E1, th, w, e, sig, sqe, tol, h, max_steps, steps, wcap):
     f_th, f_w = _rhs(E, th, w, e, sig, sqe)
     if h <= 0.0:
         h = _initial_step(E, w, e, sig)
-    status = 0
+    status = STATUS_OK
     while E < E1:
         if steps >= max_steps:
-            status = 1
+            status = STATUS_MAX_STEPS
             break
         hmin = 1e-14 * max(1.0, abs(E))
         if h < hmin:
-            status = 3
+            status = STATUS_STEP_UNDERFLOW
             break
         last = False
         if E + h >= E1 - 1e-15 * max(1.0, abs(E1)):
@@ -248,7 +250,7 @@ def _rk(E0, E1, th, w, e, sig, sqe, tol, h, max_steps, steps, wcap):
             # non-finite: try a smaller step a few times
             h *= 0.25
             if not (math.isfinite(th) and math.isfinite(w)):
-                status = 2
+                status = STATUS_NONFINITE
                 break
             continue
         if err <= 1.0:
@@ -265,8 +267,8 @@ def _rk(E0, E1, th, w, e, sig, sqe, tol, h, max_steps, steps, wcap):
                 h *= fac
         else:
             h *= max(_MIN_FACTOR, _SAFETY * err ** (-0.125))
-    if status == 0 and not (math.isfinite(th) and math.isfinite(w)):
-        status = 2
+    if status == STATUS_OK and not (math.isfinite(th) and math.isfinite(w)):
+        status = STATUS_NONFINITE
     return th, w, status, h, steps
 
 
@@ -308,13 +310,13 @@ def _rk_var(th, w, e, sig, tol, max_steps):
     _rhs_var(E, y, e, sig, sqe, f)
     h = _initial_step(E, w, e, sig)
     steps = 0
-    status = 0
+    status = STATUS_OK
     while E < E1:
         if steps >= max_steps:
-            status = 1
+            status = STATUS_MAX_STEPS
             break
         if h < 1e-14 * max(1.0, abs(E)):
-            status = 3
+            status = STATUS_STEP_UNDERFLOW
             break
         last = False
         if E + h >= E1 - 1e-15 * E1:
@@ -356,7 +358,7 @@ def _rk_var(th, w, e, sig, tol, max_steps):
         err = h * e5 / math.sqrt(den * 6.0) if den > 0.0 else 0.0
         steps += 1
         if not (err == err):
-            status = 2
+            status = STATUS_NONFINITE
             break
         if err <= 1.0:
             fac = _MAX_FACTOR if err == 0.0 else min(_MAX_FACTOR, _SAFETY * err ** (-0.125))

@@ -27,11 +27,6 @@ _GLX, _GLW = np.polynomial.legendre.leggauss(8)
 _GLX = np.ascontiguousarray(_GLX)
 _GLW = np.ascontiguousarray(_GLW)
 
-#: Share of tol granted to the theta error (and t(E_c) times the omega error) that the
-#: incoming far-field arc hands to the pericentre passage.  0.1 was tried: 30 % more steps
-#: and no gain at the worst-conditioned nodes (e = 0.995, |J| ~ 1e4), whose ~1e-7 rad error
-#: is the double-precision floor of a ~10^4 rad spin phase amplified by |J|.
-_INCOMING = 1.0
 #: The outgoing arc's theta error reaches theta' unamplified: it is held to
 #: _OUTGOING_THETA * tol * max(1, |omega|), i.e. relative to the ~2 pi |omega| rad of spin
 #: phase of the orbit (the incoming arc and the Runge-Kutta keep theta to tol absolute).
@@ -214,7 +209,9 @@ def _est_ok(Ec, wbar, e, sig, sqe, tol, ibp_w, ibp_t, e2, r, incoming):
     second-order omega terms (both ends); r: relative size of what is neglected beyond the
     second-order phase drift.  On the incoming arc an omega error d turns into a theta
     error d t(Ec) at pericentre, where the passage amplifies it (|J| up to 1e4 at
-    e = 0.995): there theta, and omega times t(Ec), are held to _INCOMING * tol.
+    e = 0.995): there theta, and omega times t(Ec), are held to tol (a smaller share
+    costs more steps and gains nothing at the worst-conditioned nodes, whose ~1e-7 rad
+    error is the rounding floor of a ~1e4 rad spin phase amplified by |J| ~ 1e4).
     """
     if r > _R_MAX:
         return False
@@ -222,8 +219,8 @@ def _est_ok(Ec, wbar, e, sig, sqe, tol, ibp_w, ibp_t, e2, r, incoming):
     limt = _OUTGOING_THETA * tol * max(1.0, abs(wbar))
     if incoming:
         tc = Ec - e * math.sin(Ec)
-        limw = min(limw, _INCOMING * tol / max(tc, 1e-12))
-        limt = _INCOMING * tol
+        limw = min(limw, tol / max(tc, 1e-12))
+        limt = tol
     if ibp_w + e2 > limw:
         return False
     return ibp_t + 4.0 * r * abs(_secular(Ec, wbar, e, sig, sqe)) <= limt

@@ -35,6 +35,8 @@ import math
 import numpy as np
 from numba import njit
 
+from .status import STATUS_MAX_STEPS, STATUS_NONFINITE, STATUS_OK, STATUS_STEP_UNDERFLOW
+
 # pi split for exact shifts of theta by integer multiples of pi (Cody-Waite): k * PI_HI is
 # exact for |k| < 2^29, PI_LO carries the rest of pi.
 PI_HI = float(np.float32(math.pi))
@@ -114,12 +116,12 @@ def taylor_arc(E0, E1, th, w, e, sig, sqe, tol, n, wcap, max_steps, steps):
     ww = buf[11]
     E = E0
     ksh = 0.0
-    status = 0
+    status = STATUS_OK
     inv_n = 1.0 / n
     inv_n1 = 1.0 / (n - 1)
     while E < E1:
         if steps >= max_steps:
-            status = 1
+            status = STATUS_MAX_STEPS
             break
         cE = math.cos(E)
         sE = math.sin(E)
@@ -198,10 +200,10 @@ def taylor_arc(E0, E1, th, w, e, sig, sqe, tol, n, wcap, max_steps, steps):
         if g2 > 0.0:
             h = min(h, g2 ** (-inv_n1))
         if not (h == h):
-            status = 2
+            status = STATUS_NONFINITE
             break
         if h < 1e-14 * max(1.0, abs(E)):
-            status = 3
+            status = STATUS_STEP_UNDERFLOW
             break
         last = False
         if E + h >= E1:
@@ -214,7 +216,7 @@ def taylor_arc(E0, E1, th, w, e, sig, sqe, tol, n, wcap, max_steps, steps):
             b = b * h + ww[k]
         steps += 1
         if not (math.isfinite(a) and math.isfinite(b)):
-            status = 2
+            status = STATUS_NONFINITE
             break
         th, kk = shift(a)
         ksh += kk
@@ -254,12 +256,12 @@ def taylor_arc_var(E0, E1, th, w, tan, e, sig, sqe, tol, n, wcap, max_steps, ste
     w2 = buf[16]
     E = E0
     ksh = 0.0
-    status = 0
+    status = STATUS_OK
     inv_n = 1.0 / n
     inv_n1 = 1.0 / (n - 1)
     while E < E1:
         if steps >= max_steps:
-            status = 1
+            status = STATUS_MAX_STEPS
             break
         cE = math.cos(E)
         sE = math.sin(E)
@@ -351,10 +353,10 @@ def taylor_arc_var(E0, E1, th, w, tan, e, sig, sqe, tol, n, wcap, max_steps, ste
         if g2 > 0.0:
             h = min(h, g2 ** (-inv_n1))
         if not (h == h):
-            status = 2
+            status = STATUS_NONFINITE
             break
         if h < 1e-14 * max(1.0, abs(E)):
-            status = 3
+            status = STATUS_STEP_UNDERFLOW
             break
         last = False
         if E + h >= E1:
@@ -375,7 +377,7 @@ def taylor_arc_var(E0, E1, th, w, tan, e, sig, sqe, tol, n, wcap, max_steps, ste
             b2_ = b2_ * h + w2[k]
         steps += 1
         if not (math.isfinite(a) and math.isfinite(b) and math.isfinite(a1_ + b1_ + a2_ + b2_)):
-            status = 2
+            status = STATUS_NONFINITE
             break
         th, kk = shift(a)
         ksh += kk

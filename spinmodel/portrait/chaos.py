@@ -37,7 +37,10 @@ from collections.abc import Callable
 import numpy as np
 import xarray as xr
 
+from .. import fast
 from ..errors import ParameterError, check_count, check_real
+from ..executor import Chunk, SerialExecutor
+from ..provenance import provenance
 
 __all__ = ["DEFAULT_THRESHOLD", "DEFAULT_D0", "megno", "chaos_map", "classify", "sea_fraction"]
 
@@ -194,7 +197,6 @@ def _spin_rows(
     stop_above: float | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """MEGNO and FTLE of the exact map on the grid theta x omega (one executor chunk)."""
-    from .. import fast
 
     def step(th, w):
         th1, w1, st = fast.map_nodes(th, w, e, sigma, tol, raise_on_fail=False)
@@ -274,8 +276,6 @@ def chaos_map(
         ``megno``, ``lyapunov`` and ``iterations`` on (omega, theta), ``chaotic`` (int8
         flag), ``sea_fraction`` on omega, with units, long names and provenance.
     """
-    from ..executor import Chunk, SerialExecutor
-
     e = check_real("e", e, lo=0.0, hi=1.0, lo_open=True, hi_open=True)
     sigma = check_real("sigma", sigma, lo=0.0, hi=1.0, lo_open=True, hi_open=True)
     omega_min = check_real("omega_min", omega_min)
@@ -321,8 +321,6 @@ def chaos_map(
 def _assemble(
     e, sigma, theta, omega, mg, ly, it, orbits, tol, threshold, d0, seed, stop_above
 ) -> xr.Dataset:
-    from ..provenance import provenance
-
     chaotic = classify(mg, threshold)
     ds = xr.Dataset(
         {

@@ -19,12 +19,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..errors import ParameterError, check_count, check_real
-from ..model import SpinModel
+from .. import fast
+from ..aphelion import AphelionMap
+from ..errors import IntegrationError, ParameterError, check_count, check_real
+from ..model import SpinModel, sensitivity_functions
 from . import greene as G
 from .periodic import PeriodicOrbit, ReversibleMap, find_symmetric_orbits, refine_orbit
 
@@ -75,7 +77,6 @@ def spin_map(
         raise ParameterError(f"jacobian={jacobian!r} is unknown; accepted: variational, fd")
     e, sig = model.e, model.sigma
     if backend == "fast":
-        from .. import fast
 
         def advance(X):
             X = np.asarray(X, dtype=float)
@@ -106,10 +107,6 @@ def spin_map(
 
         name = f"aphelion map (fast tol={tol:g}, {jacobian} Jacobian)"
     else:
-        from ..aphelion import AphelionMap
-        from ..errors import IntegrationError
-        from ..model import sensitivity_functions
-
         amap = AphelionMap(model, backend=backend, settings=settings)
         # The integrator's own forward sensitivities (CVODES on the E-domain ODE, IDAS on
         # the time DAE); called directly because AphelionMap.jacobian passes z0 to the
@@ -302,8 +299,6 @@ def band_circles(
 
 
 def _shift_nu(t, m):
-    from dataclasses import replace
-
     return replace(t, nu=m + t.nu)
 
 

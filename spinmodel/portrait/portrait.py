@@ -26,6 +26,7 @@ from ..errors import ParameterError, check_count, check_real
 from ..model import SpinModel
 from ..provenance import provenance
 from . import islands as I
+from .chaos import chaos_map
 from .periodic import PeriodicOrbit
 
 __all__ = ["Barrier", "find_barrier", "island_table", "portrait"]
@@ -171,8 +172,6 @@ def island_table(
 
 
 def _sea_fraction(model, omega_min, omega_max, n_omega, n_theta, orbits, executor, progress):
-    from .chaos import chaos_map
-
     ds = chaos_map(
         model.e,
         model.sigma,

@@ -28,6 +28,7 @@ import numpy as np
 import xarray as xr
 
 from ..errors import IntegrationError, ParameterError, check_count, check_real
+from ..io import write_netcdf_atomic
 from ..provenance import provenance
 from ..settings import IntegratorSettings
 from . import fast as fast3d
@@ -423,8 +424,6 @@ def run_trace3d(
         },
     )
     if output is not None:
-        from ..io import write_netcdf_atomic
-
         write_netcdf_atomic(ds, output)
     return ds
 

@@ -21,34 +21,44 @@ import math
 
 import numpy as np
 from numba import njit, prange
-from scipy.integrate._ivp import dop853_coefficients as _dop
 
+from ..engine.api import RK_TOL_FACTOR
+from ..engine.dop853 import (
+    _A,
+    _B,
+    _C,
+    _E3,
+    _E5,
+    _MAX_FACTOR,
+    _MIN_FACTOR,
+    _NS,
+    _SAFETY,
+    OMEGA_SCALE_CAP,
+)
+from ..engine.status import (
+    STATUS_MAX_STEPS,
+    STATUS_MESSAGES,
+    STATUS_NONFINITE,
+    STATUS_OK,
+    STATUS_STEP_UNDERFLOW,
+)
 from ..errors import IntegrationError, ParameterError, check_count, check_real
-from ..fast import STATUS_MESSAGES, STATUS_OK
+from .model import check_rho, check_sigma
 
 __all__ = ["map_nodes", "iterate", "warmup", "RK_TOL_FACTOR", "OMEGA_SCALE_CAP"]
 
 NX = 8
-RK_TOL_FACTOR = 0.03
-OMEGA_SCALE_CAP = 100.0
+# RK_TOL_FACTOR, OMEGA_SCALE_CAP and the DOP853 tableau and controller are the planar
+# engine's (spinmodel/engine/), so that the planar limit has the planar "rk" step control.
 DEFAULT_MAX_STEPS = 5_000_000
 #: Default tolerance: at 1e-10 the one-orbit error at e = 0.99, 1000 n was 2.6e-9 |omega|
 #: (the plain Runge-Kutta accumulates error over ~1e4 steps); at 3e-11 it is 1.2e-10 |omega|.
 DEFAULT_TOL = 3e-11
 BAUMGARTE = 1.0  # same value as spinmodel.spin3d.model.BAUMGARTE (a test checks it)
 
-_NS = 12
-_A = np.ascontiguousarray(_dop.A[:_NS, :_NS], dtype=np.float64)
-_B = np.ascontiguousarray(_dop.B, dtype=np.float64)
-_C = np.ascontiguousarray(_dop.C[:_NS], dtype=np.float64)
-_E3 = np.ascontiguousarray(_dop.E3, dtype=np.float64)
-_E5 = np.ascontiguousarray(_dop.E5, dtype=np.float64)
 #: The error norm is divided by 2, not by the 8 components, so that in the planar limit (six
 #: components with zero error) the step control is exactly `spinmodel.fast`'s "rk" method.
 _NORM_N = 2.0
-_SAFETY = 0.9
-_MIN_FACTOR = 0.2
-_MAX_FACTOR = 10.0
 _TP_HI = 2.0 * float(np.float32(math.pi))
 _TP_LO = 2.0 * math.pi - _TP_HI
 
@@ -125,14 +135,14 @@ def _orbit(y0, e, sigma, rho, kappa, tol, max_steps):
     _rhs(E, y, e, sqe, k1, k2, k3, kappa, f)
     wn = math.sqrt(y[5] * y[5] + y[6] * y[6] + y[7] * y[7])
     h = 0.3 / (2.0 * wn * 2.0 + 1.5 * max(sigma, rho) + 1.0)
-    status = 0
+    status = STATUS_OK
     steps = 0
     while E < E1:
         if steps >= max_steps:
-            status = 1
+            status = STATUS_MAX_STEPS
             break
         if h < 1e-14 * max(1.0, abs(E)):
-            status = 3
+            status = STATUS_STEP_UNDERFLOW
             break
         last = False
         if E + h >= E1 - 1e-15 * max(1.0, abs(E1)):
@@ -188,7 +198,7 @@ def _orbit(y0, e, sigma, rho, kappa, tol, max_steps):
             h *= max(_MIN_FACTOR, _SAFETY * err ** (-0.125))
     for i in range(NX):
         if not math.isfinite(y[i]):
-            status = 2
+            status = STATUS_NONFINITE
     y[0] = (y[0] + turns * _TP_LO) + turns * _TP_HI
     return y, status, steps
 
@@ -231,14 +241,14 @@ def _iterate_kernel(x0, e, sigma, rho, kappa, tol, n_orbits, record_every, max_s
     y = x0.copy()
     hist[0] = y
     tot_turns = 0.0
-    status = 0
+    status = STATUS_OK
     rec = 1
     done = 0
     total_steps = 0
     for k in range(1, n_orbits + 1):
         y1, st, ns = _orbit(y, e, sigma, rho, kappa, tol, max_steps)
         total_steps += ns
-        if st != 0:
+        if st != STATUS_OK:
             status = st
             break
         nq = math.sqrt(y1[1] ** 2 + y1[2] ** 2 + y1[3] ** 2 + y1[4] ** 2)
@@ -259,8 +269,6 @@ def _iterate_kernel(x0, e, sigma, rho, kappa, tol, n_orbits, record_every, max_s
 
 
 def _check(e, sigma, rho, kappa, tol):
-    from .model import check_rho, check_sigma
-
     e = check_real("e", e, lo=0.0, hi=1.0)
     sigma = check_sigma(sigma)
     rho = check_rho(rho, sigma)
