@@ -175,6 +175,15 @@ def test_tiny_atlas_dataset_describes_itself():
     assert np.isnan(ft[1]) and (np.isnan(ft[0]) or ft[0] > 0)
     for v in ds.data_vars.values():
         assert "units" in v.attrs and "long_name" in v.attrs
+    assert ds.attrs["kind"] == "breakup-atlas"
+    from spinmodel.breakup.figure import plot_atlas
+
+    fig = plot_atlas(ds, sigma=0.4)
+    assert len(fig.axes) == 4  # three panels and the colour bar
+    with pytest.raises(ParameterError, match="host='moon' is not in the atlas"):
+        plot_atlas(ds, host="moon")
+    with pytest.raises(ParameterError, match="lacks q_max"):
+        plot_atlas(ds.drop_vars("q_max"))
 
 
 @pytest.mark.parametrize(

@@ -28,6 +28,7 @@ CASES = {
     # partial barrier); the diffusion then gets a reflecting wall at the layer, omega = 0
     "e0.9_s0.4_up": (0.9, 0.4, 0.4, 200, 20_000, 20.0, 0.0),
     "e0.95_s0.2_up": (0.95, 0.2, 0.6, 100, 20_000, 150.0, 0.0),
+    "e0.9_s0.2_up": (0.9, 0.2, 0.4, 200, 20_000, 20.0, 0.0),
 }
 
 

@@ -41,6 +41,7 @@ STORES = {
     # the fission spin (a chain evaluates the store only below it)
     "e0.95_s0.2_up": (-140.0, 320.0, 0.25),
     "e0.9_s0.4_up": (-45.0, 72.0, 0.1),
+    "e0.9_s0.2_up": (-35.0, 67.0, 0.1),
 }
 THETA_POINTS = 31
 

@@ -285,6 +285,7 @@ def build_atlas(
     ds.attrs.update(
         provenance(
             title="spinmodel break-up atlas",
+            kind="breakup-atlas",
             fission_period_hours=fission_hours,
             k_crit=k_crit,
             n_theta=n_theta,
