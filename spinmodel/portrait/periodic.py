@@ -463,10 +463,11 @@ def _brackets(f, s, h, L, depth: int = 4, split: int = 8):
     """Sign-change brackets of the reduced residual h = f(s) on the grid s.
 
     A sign change across which h moves by more than L/4 is either a wrap of the reduced
-    residual (a jump of ~L, not a root) or a root where the residual is steep (a strongly
-    hyperbolic orbit: |d theta'/d omega| large).  Such intervals are split into ``split``
-    parts and re-examined, up to ``depth`` times, so a steep root is kept and a wrap is not
-    (its jump stays ~L however fine the grid).
+    residual (not a root) or a root where the residual is steep (a strongly hyperbolic
+    orbit: |d theta'/d omega| large).  On a grid that resolves the residual (steps below
+    L/4) a wrap jumps by more than 3L/4; an interval whose jump lies between L/4 and 3L/4 is
+    split into ``split`` parts and re-examined, up to ``depth`` times, so such a steep root
+    is kept, while wraps cost no extra evaluations.
     """
     sign = np.sign(h[:-1]) * np.sign(h[1:]) <= 0
     dh = np.abs(h[1:] - h[:-1])
@@ -483,7 +484,7 @@ def _brackets(f, s, h, L, depth: int = 4, split: int = 8):
         near[:] = False
     idx = np.flatnonzero(sign & ~jump & ~near)
     a, b, fa, fb = [s[idx]], [s[idx + 1]], [h[idx]], [h[idx + 1]]
-    amb = np.flatnonzero((sign & jump) | near)
+    amb = np.flatnonzero((sign & jump & (dh < 0.75 * L)) | near)
     if depth > 0 and amb.size:
         t = np.linspace(0.0, 1.0, split + 1)
         for i in amb:
