@@ -163,10 +163,14 @@ def summary(t: np.ndarray, n_boot: int = 4000, seed: int = 1) -> dict:
         hi = int(binom.ppf(0.975, n, q))
         qs.append([float(np.quantile(srt, q)), float(srt[max(lo, 0)]), float(srt[min(hi, n - 1)])])
     out["quartiles"] = qs
+    # mean of the chains that reached fission within the cap (all of them when none is
+    # censored; the same cap for every method, so the same conditioning)
+    f = t[np.isfinite(t)]
+    rng = np.random.default_rng(seed)
+    boots = rng.choice(f, size=(n_boot, f.size), replace=True).mean(axis=1)
+    out["mean_finished"] = [float(f.mean()), *map(float, np.quantile(boots, [0.025, 0.975]))]
     if out["censored"] == 0:
-        rng = np.random.default_rng(seed)
-        boots = rng.choice(t, size=(n_boot, n), replace=True).mean(axis=1)
-        out["mean"] = [float(t.mean()), *map(float, np.quantile(boots, [0.025, 0.975]))]
+        out["mean"] = out["mean_finished"]
     return out
 
 
@@ -236,14 +240,53 @@ def main() -> None:
     )
     print("exact from: " + "; ".join(src))
     for k, s in res["summary"].items():
-        m = s.get("mean")
-        mtxt = f"mean {m[0]:.4g} [{m[1]:.4g}, {m[2]:.4g}]" if m else "mean: censored"
+        m = s["mean_finished"]
+        mtxt = f"mean {m[0]:.4g} [{m[1]:.4g}, {m[2]:.4g}]" + (
+            f" (of the {s['n'] - s['censored']} that reached fission)" if s["censored"] else ""
+        )
         q = ", ".join(f"{v:.4g} [{a:.4g}, {b:.4g}]" for v, a, b in s["quartiles"])
         print(f"  {k:13s} n={s['n']:5d} censored {s['censored']}: {mtxt}; quartiles {q}")
     print(
         f"  theta-star stop reasons {res['theta_star_stop_reasons']}; random-phase chains "
         f"that left the store {res['random_phase_left_store']}"
     )
+    # the diffusion from the store's exact nodes (uniform theta* grid): wall at 0 (as in
+    # breakup_fission_times.py) and at the retrograde barrier
+    import xarray as xr
+
+    from spinmodel.breakup.fission import diffusion_survival, diffusion_time_from_stats
+
+    with xr.open_dataset(store) as sds:
+        w_nodes = sds.omega.values
+        d_nodes = sds.d_omega.values[:, :-1]
+    msq, mean_kick = (d_nodes**2).mean(axis=1), d_nodes.mean(axis=1)
+    res["fokker_planck_from_store"] = {}
+    for lower in (0.0, first["omega_lower"]):
+        dt = diffusion_time_from_stats(w_nodes, msq, mean_kick, omega0, wf, lower)
+        sv = diffusion_survival(w_nodes, msq, omega0, wf, lower, n_cells=2400)
+        qs = [sv.quantile(p) for p in (0.25, 0.5, 0.75)]
+        res["fokker_planck_from_store"][f"{lower:.4f}"] = {"mean": dt.mean, "quartiles": qs}
+        print(
+            f"  Fokker-Planck from the store's nodes, wall at {lower:.2f} n: mean {dt.mean:.4g}, "
+            "quartiles " + ", ".join(f"{v:.4g}" for v in qs)
+        )
+    # the physical orbit: a body around the Sun whose 3 h fission spin is omega_f
+    from spinmodel import bodies
+
+    body = bodies.from_orbit(period_yr=wf * 3.0 / 24.0 / bodies.DAYS_PER_YEAR, e=e)
+    assert math.isclose(body.fission_omega, wf, rel_tol=1e-9)
+    res["orbit"] = {"a_au": body.a, "q_au": body.q, "period_yr": body.period_yr}
+    print(
+        f"  as an orbit (Sun, 3 h fission): a = {body.a:.4f} au, q = {body.q:.4f} au, "
+        f"P = {body.period_yr:.5f} yr; in years:"
+    )
+    for k, s in res["summary"].items():
+        m = s["mean_finished"]
+        y = body.years
+        mtxt = f"mean {y(m[0]):.3g} [{y(m[1]):.3g}, {y(m[2]):.3g}]"
+        q = ", ".join(f"{y(v):.3g} [{y(a):.3g}, {y(b):.3g}]" for v, a, b in s["quartiles"])
+        print(f"  {k:13s} {mtxt}; quartiles {q} yr")
+    res_path.write_text(json.dumps(res, indent=1))
     for k, c in res["compare"].items():
         r = c["ratio_of_means"]
         print(
