@@ -18,6 +18,8 @@ fission
 atlas
     The atlas dataset (q_max over e, sigma and host; fission time over q and e), computed on
     an executor.
+figure
+    The atlas figure (`figure.plot_atlas`; matplotlib imported only when drawing).
 """
 
 from .barrier import K_CRIT, Barrier, barrier, barrier_parabolic
