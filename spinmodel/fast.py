@@ -18,6 +18,9 @@ Two calling forms:
   return frozen result objects (`MapResult`, `JacobianResult`, `IterateResult`) with named
   fields.  They call the former, so both give the same bits.
 
+``method=`` here is the integration scheme ("auto", "rk", "taylor"), not the CasADi
+integrator of `spinmodel.IntegratorSettings` nor a walk method.
+
 Units: time in 1/n, spin omega in units of n, angles in rad.
 """
 

@@ -12,9 +12,6 @@ import numpy as np
 
 from .errors import ParameterError, check_real
 
-#: Largest eccentricity the numerical tools are validated for.
-E_MAX_VALIDATED = 0.999
-
 
 def check_eccentricity(e) -> float:
     """Return ``e`` as a float in (0, 1) or raise `ParameterError`."""

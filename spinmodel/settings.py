@@ -17,7 +17,9 @@ class IntegratorSettings:
     ----------
     method : {"cvodes", "idas"}
         CasADi/SUNDIALS integrator: CVODES on the ODE in eccentric anomaly, or IDAS on the
-        time-domain DAE with Kepler's equation as its algebraic part.
+        time-domain DAE with Kepler's equation as its algebraic part.  (Not the
+        compiled engine's ``method=`` of `spinmodel.fast`, which picks its integration
+        scheme; docs/notes_api.md lists every meaning of "method".)
     abstol, reltol : float
         SUNDIALS absolute and relative tolerances (states theta in rad, omega in n).
     max_num_steps : int

@@ -81,31 +81,22 @@ from .farfield import (
     far_dev,
 )
 from .status import (
-    STATUS_MAX_STEPS,
     STATUS_MESSAGES,
     STATUS_NONFINITE,
     STATUS_OK,
-    STATUS_STEP_UNDERFLOW,
     STATUS_STOP_ABOVE,
     STATUS_STOP_BELOW,
 )
 from .taylor import order_for, shift, taylor_arc, taylor_arc_var, unshift
 
 __all__ = [
-    "STATUS_OK",
-    "STATUS_MAX_STEPS",
-    "STATUS_NONFINITE",
-    "STATUS_STEP_UNDERFLOW",
-    "STATUS_STOP_ABOVE",
-    "STATUS_STOP_BELOW",
-    "STATUS_MESSAGES",
     "map_nodes",
     "map_nodes_jacobian",
     "iterate",
     "warmup",
 ]
 
-#: Far field is tried only for |omega| >= this (units of n); below, plain RK is cheap.
+#: Far field is tried only for |omega| >= this (units of n); below, plain Taylor is cheap.
 OMEGA_FAR_MIN = 30.0
 #: Local Runge-Kutta error per step is held to RK_TOL_FACTOR * tol (global error of one
 #: orbit grows over the steps; the omega error turns into theta error over the orbit).

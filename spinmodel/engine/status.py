@@ -26,6 +26,3 @@ STATUS_MESSAGES = {
     STATUS_STOP_ABOVE: "stopped: |omega| reached stop_above",
     STATUS_STOP_BELOW: "stopped: |omega| reached stop_below",
 }
-
-#: Codes that end a chain without a failure.
-STOP_CODES = (STATUS_STOP_ABOVE, STATUS_STOP_BELOW)
