@@ -9,6 +9,7 @@ import click
 from spinmodel import SpinModel, bodies
 from spinmodel.area import det_map
 from spinmodel.bundled import bundled_path
+from spinmodel.interp import METHODS as INTERPOLATIONS
 from spinmodel.io import write_netcdf_atomic
 from spinmodel.surrogates import Surrogate, open_store
 
@@ -26,7 +27,7 @@ from .common import claim_output, model_options, output_option, user_errors
 @click.option("--exact", is_flag=True, help="Diagnose the exact map instead (fast engine).")
 @click.option(
     "--interpolation",
-    type=click.Choice(["bicubic", "linear"]),
+    type=click.Choice(sorted(INTERPOLATIONS)),
     default="bicubic",
     show_default=True,
     help="Interpolation of the surrogate store.",

@@ -8,8 +8,10 @@ from pathlib import Path
 import click
 
 from spinmodel import bodies
+from spinmodel.bundled import RESOLUTIONS
 from spinmodel.errors import check_count
 from spinmodel.executor import make_executor
+from spinmodel.interp import METHODS as INTERPOLATIONS
 from spinmodel.surrogates import default_interpolation, surrogate_for
 from spinmodel.walk import METHOD_CHOICES, WalkSpec, capture_detector, run_ensemble, start_range
 
@@ -44,14 +46,14 @@ from .progress import ResumableProgress
 )
 @click.option(
     "--resolution",
-    type=click.Choice(["fine", "paper"]),
+    type=click.Choice(sorted(RESOLUTIONS)),
     default="fine",
     show_default=True,
     help="Which bundled random-theta store to use.",
 )
 @click.option(
     "--interpolation",
-    type=click.Choice(["bicubic", "linear"]),
+    type=click.Choice(sorted(INTERPOLATIONS)),
     default=None,
     help="Surrogate interpolation (default: linear for random-theta, which the "
     "convergence study shows robust at low spin; bicubic for theta-star, as the authors).",

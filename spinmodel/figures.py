@@ -192,7 +192,7 @@ def _null_bar(total: int, unit: str, desc: str):
     yield _Bar()
 
 
-def _fast_trace(model, theta0, omega0, orbits, body, bar_factory, desc, chunk: int = 500):
+def _exact_trace(model, theta0, omega0, orbits, body, bar_factory, desc, chunk: int = 500):
     amap = AphelionMap(model, backend="fast")
     theta = [np.array([theta0], float)]
     omega = [np.array([omega0], float)]
@@ -303,9 +303,9 @@ def figure_data(
     model = SpinModel(e, sigma)
     n = size if size is not None else SIZES.get(name, (None, None))[1 if quick else 0]
     if name == "fig1":
-        return [_fast_trace(model, *TRACE_START, n, bname, bar, "trace")]
+        return [_exact_trace(model, *TRACE_START, n, bname, bar, "trace")]
     if name == "fig2":
-        return [_fast_trace(model, *TRACE_START, n, bname, bar, "trace")]
+        return [_exact_trace(model, *TRACE_START, n, bname, bar, "trace")]
     if name == "fig3":
         w = FIG3_OMEGA if omega is None else check_real("omega", omega)
         out = [exact_update_curve(model, w, n, body=bname)]
@@ -323,14 +323,14 @@ def figure_data(
             )
         ]
     if name == "fig5":
-        return [_walk("fast", b, e, sigma, 1, n, record_every=1, bar_factory=bar)]
+        return [_walk("random-theta", b, e, sigma, 1, n, record_every=1, bar_factory=bar)]
     if name == "fig6":
-        return [_fast_trace(model, PAPER_THETA0, PAPER_OMEGA0, n, bname, bar, "trace")]
+        return [_exact_trace(model, PAPER_THETA0, PAPER_OMEGA0, n, bname, bar, "trace")]
     if name == "stationary":
         chains, orbits = n
         out = [
             _walk(
-                "fast",
+                "random-theta",
                 b,
                 e,
                 sigma,

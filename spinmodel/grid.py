@@ -2,8 +2,9 @@
 
 Two kinds (one dataset layout each; dimensions ``omega`` x ``theta`` or ``theta_star``):
 
-* ``random-theta`` (the paper's fast method): ``d_omega(omega, theta) = omega' - omega`` for
-  aphelion angle theta in [0, pi] (both ends stored; the half-turn symmetry makes them equal).
+* ``random-theta`` (the paper's "fast method"; not the compiled engine `spinmodel.fast`):
+  ``d_omega(omega, theta) = omega' - omega`` for aphelion angle theta in [0, pi] (both ends
+  stored; the half-turn symmetry makes them equal).
 * ``theta-star`` (the high-fidelity method): the orbit starts at omega and
   theta_ap = theta* - pi omega, and the store holds ``d_omega = omega' - omega`` and
   ``d_phi = theta' - theta_ap - pi (omega + omega')``.

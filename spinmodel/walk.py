@@ -46,6 +46,7 @@ from .errors import (
     check_size,
 )
 from .executor import Chunk, SerialExecutor
+from .interp import METHODS as INTERPOLATIONS
 from .io import write_netcdf_atomic
 from .parts import PartStore
 from .provenance import provenance, set_history
@@ -558,9 +559,10 @@ class WalkSpec:
                 f"starts has {len(self.starts)} states for "
                 f"chains={self.chains}; accepted: one (theta, omega) per chain"
             )
-        if self.interpolation not in ("bicubic", "linear"):
+        if self.interpolation not in INTERPOLATIONS:
             raise ParameterError(
-                f"interpolation={self.interpolation!r} is unknown; accepted: 'bicubic', 'linear'"
+                f"interpolation={self.interpolation!r} is unknown; accepted: "
+                + ", ".join(repr(m) for m in sorted(INTERPOLATIONS))
             )
 
     @property

@@ -58,7 +58,7 @@ def trace(model):
 
 @pytest.fixture(scope="module")
 def walk():
-    return figures._walk("fast", HY51, HY51.e, 0.2, 2, 3000, record_every=1)
+    return figures._walk("random-theta", HY51, HY51.e, 0.2, 2, 3000, record_every=1)
 
 
 @pytest.fixture(scope="module")
