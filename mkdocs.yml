@@ -55,3 +55,5 @@ markdown_extensions:
 exclude_docs: |
   studies/
   gen_cli.py
+  gen_api.py
+  notes_*.md
