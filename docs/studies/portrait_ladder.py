@@ -5,7 +5,8 @@
 Starts at omega = WMIN, WMIN + STEP, ..., <= WMAX (units n) and theta = THETA0 rad
 (e = 0.9684, the compiled exact engine at tol 1e-10, all starts advanced together one orbit
 per `spinmodel.fast.map_nodes` call, serial kernel).  Every 2,000 orbits the states and
-each orbit's running minimum and maximum spin are saved to STATE.npz (rerun the same command
+each orbit's running minimum and maximum spin and its count of retrograde (omega < 0)
+aphelion spins are saved to STATE.npz (rerun the same command
 to resume).  Printed at the end: each start's [min, max] range, and the connected
 components of the union of the ranges, which is how the ladder reads: orbits whose ranges
 overlap share a chaotic zone (over this horizon); a gap between the ranges of neighbouring
@@ -47,10 +48,12 @@ def main(argv):
     if out.exists():
         z = np.load(out)
         th, w, lo, hi, done = z["theta"], z["omega"], z["lo"], z["hi"], int(z["done"])
+        neg = z["neg"]
         assert np.array_equal(z["omega0"], w0), "STATE.npz was written for other starts"
     else:
         th, w = np.full(w0.size, th0), w0.copy()
         lo, hi, done = w0.copy(), w0.copy(), 0
+        neg = np.zeros(w0.size, dtype=np.int64)
     t0 = time.time()
     while done < total:
         for _ in range(min(CHUNK, total - done)):
@@ -58,15 +61,19 @@ def main(argv):
             th = np.mod(th, 2 * np.pi)
             np.minimum(lo, w, out=lo)
             np.maximum(hi, w, out=hi)
+            neg += w < 0
         done += min(CHUNK, total - done)
         tmp = out.with_suffix(".tmp.npz")
-        np.savez(tmp, theta=th, omega=w, lo=lo, hi=hi, done=done, omega0=w0)
+        np.savez(tmp, theta=th, omega=w, lo=lo, hi=hi, neg=neg, done=done, omega0=w0)
         tmp.replace(out)
         rate = done / max(time.time() - t0, 1e-9)
         print(f"{done} orbits, {rate * w0.size:.0f} node-orbits/s", flush=True)
     print(f"sigma {sigma}, theta0 {th0}, {done} orbits per start")
-    for a, b, c in zip(w0, lo, hi, strict=True):
-        print(f"  start {a:9.3f} n: [{b:9.3f}, {c:9.3f}]  width {c - b:8.3f}")
+    for a, b, c, k in zip(w0, lo, hi, neg, strict=True):
+        print(
+            f"  start {a:9.3f} n: [{b:9.3f}, {c:9.3f}]  width {c - b:8.3f}"
+            f"  retrograde share {k / done:.4f}"
+        )
     print("components of the union of the ranges (lo, hi, starts):")
     for a, b, m in components(lo, hi):
         print(f"  [{a:9.3f}, {b:9.3f}] n  starts {', '.join(f'{w0[i]:.2f}' for i in sorted(m))}")
