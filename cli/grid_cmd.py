@@ -9,7 +9,7 @@ import click
 
 from spinmodel import bodies
 from spinmodel.bundled import bundled_path
-from spinmodel.check import check_store, check_symplectic, format_check, is_symplectic_file
+from spinmodel.check import check_accuracy, check_symplectic, format_check, is_symplectic_file
 from spinmodel.executor import make_executor
 from spinmodel.grid import DEFAULTS, GridBuild, GridSpec
 from spinmodel.surrogates import KINDS, open_store
@@ -24,7 +24,7 @@ from .common import (
     overwrite_option,
     user_errors,
 )
-from .progress import ResumableProgress
+from .progress import ResumableProgress, progress_bar
 
 
 @click.command("grid")
@@ -121,9 +121,15 @@ def grid_cmd(
                 format_report(check_symplectic(check_path, from_store, samples=samples, seed=seed))
             )
             return
-        report = check_store(
-            check_path, samples=samples, seed=seed, integrator=integrator, tol=tol, progress=True
-        )
+        with progress_bar(total=samples, unit="point", desc="check") as bar:
+            report = check_accuracy(
+                check_path,
+                samples=samples,
+                seed=seed,
+                integrator=integrator,
+                tol=tol,
+                progress=bar.update,
+            )
         click.echo(format_check(report))
         return
     b, e, sigma = bodies.resolve(body, e, sigma)

@@ -32,9 +32,10 @@ from ._jitcache import configure as _configure_jit_cache
 _configure_jit_cache()  # before any kernel module is imported; spinmodel's kernels only
 
 from . import accessor as _accessor  # noqa: F401  (registers ds.spin)
-from . import bodies, breakup, fast, orbit
+from . import bodies, breakup, fast, orbit, surrogates
 from .aphelion import AphelionMap, run_trace, theta_star, trace_dataset
 from .bodies import Body
+from .capture import exact_verdict
 from .check import check_accuracy
 from .errors import (
     IntegrationError,
@@ -45,6 +46,7 @@ from .errors import (
 )
 from .executor import make_executor
 from .fast import IterateResult, JacobianResult, MapResult
+from .grid import GridBuild, GridSpec
 from .model import SpinModel
 from .portrait.chaos import chaos_map, megno
 from .portrait.periodic import PeriodicOrbit, Stability, find_symmetric_orbits
@@ -62,13 +64,9 @@ from .resonance import (
 )
 from .settings import IntegratorSettings
 from .spin3d import AphelionMap3D, SpinModel3D, run_trace3d
-
-# ---- surrogate API (BEGIN) ------------------------------------------------------------
-# Reserved for the surrogate registry, `open_store` and the walk factory (issue 13, the
-# surrogate half): its imports go here and its names into the marked part of __all__.
-from .surrogate import Surrogate, open_store
-
-# ---- surrogate API (END) --------------------------------------------------------------
+from .surrogates import Surrogate, load, open_store, surrogate_for
+from .symplectic import SymplecticSurrogate
+from .walk import CaptureDetector, WalkSpec, capture_detector, run_ensemble
 
 __version__ = package_version()
 
@@ -114,10 +112,20 @@ __all__ = [
     # stores, checks, execution
     "check_accuracy",
     "make_executor",
-    # -- surrogate API (BEGIN)
+    # surrogates, grids and walks
+    "surrogates",
     "Surrogate",
+    "SymplecticSurrogate",
     "open_store",
-    # -- surrogate API (END)
+    "load",
+    "surrogate_for",
+    "GridSpec",
+    "GridBuild",
+    "WalkSpec",
+    "CaptureDetector",
+    "capture_detector",
+    "run_ensemble",
+    "exact_verdict",
     # errors
     "SpinModelError",
     "ParameterError",
