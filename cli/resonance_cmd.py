@@ -10,7 +10,7 @@ import numpy as np
 
 from spinmodel import SpinModel, bodies
 from spinmodel import resonance as res
-from spinmodel.errors import ParameterError, check_count
+from spinmodel.errors import check_count
 from spinmodel.io import open_checked, write_netcdf_atomic
 
 from .common import claim_output, model_options, output_option, user_errors
@@ -126,44 +126,16 @@ def find_cmd(
             click.echo(_describe(fp))
         else:
             walk = open_checked(from_walk, required=("theta_final", "omega_final", "captured"))
-            cap = np.asarray(walk["captured"].values, dtype=bool).ravel()
-            th = np.asarray(walk["theta_final"].values, dtype=float).ravel()
-            om = np.asarray(walk["omega_final"].values, dtype=float).ravel()
-            chains = np.flatnonzero(cap)
-            if chains.size == 0:
-                raise ParameterError(f"{from_walk!r} has no captured chain; nothing to refine")
-            points, used, failures = [], [], []
-            with progress_bar(total=chains.size, unit="chain", desc="find") as bar:
-                for c in chains:
-                    try:
-                        points.append(res.find_fixed_point(model, th[c], om[c], **kw))
-                        used.append(int(c))
-                    except res.FixedPointError as exc:
-                        failures.append(f"chain {c}: {exc}")
-                    bar.update(1)
-            if not points:
-                raise res.FixedPointError(
-                    f"no captured endpoint of {from_walk!r} converged; first: {failures[0]}"
+            n_cap = int(np.asarray(walk["captured"].values, dtype=bool).sum())
+            with progress_bar(total=n_cap, unit="chain", desc="find") as bar:
+                ds, failures = res.refine_walk_captures(
+                    model, walk, source=from_walk, body=name, progress=bar.update, **kw
                 )
             for msg in failures:
                 click.echo(f"warning: {msg}", err=True)
-            ds = res.fixed_points_dataset(
-                points,
-                model,
-                body=name,
-                integrator="cvodes",
-                source=str(from_walk),
-                extra_coords={
-                    "chain": (
-                        "point",
-                        np.asarray(used),
-                        {"units": "1", "long_name": "walk chain the point was refined from"},
-                    )
-                },
-            )
-            kinds = [p.kind for p in points]
+            kinds = [str(k) for k in ds["stability"].values]
             click.echo(
-                f"{len(points)} of {chains.size} captured endpoints refined "
+                f"{ds.sizes['point']} of {n_cap} captured endpoints refined "
                 f"({kinds.count('elliptic')} elliptic, {kinds.count('hyperbolic')} "
                 f"hyperbolic, {kinds.count('parabolic')} parabolic)"
             )

@@ -771,6 +771,81 @@ def scan_fixed_points(
 
 
 # ---------------------------------------------------------------- datasets
+def refine_walk_captures(
+    model: SpinModel,
+    walk: xr.Dataset,
+    *,
+    source: str | None = None,
+    body: str | None = None,
+    progress=None,
+    **find_kw,
+) -> tuple[xr.Dataset, list[str]]:
+    """Newton-refine the endpoint of every captured chain of a walk into a fixed point.
+
+    Parameters
+    ----------
+    model : SpinModel
+    walk : xarray.Dataset
+        A walk dataset with ``theta_final`` (rad), ``omega_final`` (n) and ``captured``.
+    source : str, optional
+        Where the walk came from (recorded as the ``source`` attribute).
+    body : str, optional
+        Body name for the attributes.
+    progress : callable, optional
+        Called with 1 after each captured chain is tried.
+    **find_kw
+        Passed to `find_fixed_point` (``period``, ``abstol``, ``max_iter``,
+        ``island_orbits``).
+
+    Returns
+    -------
+    (xarray.Dataset, list of str)
+        The refined points as `fixed_points_dataset` (with a ``chain`` coordinate naming the
+        walk chain of each point), and one message per chain whose Newton did not converge.
+
+    Raises
+    ------
+    ParameterError
+        The walk has no captured chain.
+    FixedPointError
+        No captured endpoint converged.
+    """
+    cap = np.asarray(walk["captured"].values, dtype=bool).ravel()
+    th = np.asarray(walk["theta_final"].values, dtype=float).ravel()
+    om = np.asarray(walk["omega_final"].values, dtype=float).ravel()
+    chains = np.flatnonzero(cap)
+    where = repr(source) if source is not None else "the walk"
+    if chains.size == 0:
+        raise ParameterError(f"{where} has no captured chain; nothing to refine")
+    points, used, failures = [], [], []
+    for c in chains:
+        try:
+            points.append(find_fixed_point(model, th[c], om[c], **find_kw))
+            used.append(int(c))
+        except FixedPointError as exc:
+            failures.append(f"chain {c}: {exc}")
+        if progress is not None:
+            progress(1)
+    if not points:
+        raise FixedPointError(f"no captured endpoint of {where} converged; first: {failures[0]}")
+    extra = {"source": str(source)} if source is not None else {}
+    ds = fixed_points_dataset(
+        points,
+        model,
+        body=body,
+        integrator="cvodes",
+        extra_coords={
+            "chain": (
+                "point",
+                np.asarray(used),
+                {"units": "1", "long_name": "walk chain the point was refined from"},
+            )
+        },
+        **extra,
+    )
+    return ds, failures
+
+
 def fixed_points_dataset(
     points: Sequence[FixedPoint],
     model: SpinModel,
