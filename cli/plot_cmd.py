@@ -73,6 +73,7 @@ def plot_cmd(figure, datasets, body, e, sigma, quick, orbits, chain, omega, dpi,
     stationary  spin distribution per method, overlaid    (one or more walks)
     capture     resonance-capture orbit CDF               (one or more walks)
     section     Poincare section around a resonance       (resonance scan [+ traces])
+    breakup-atlas  q_max and time to fission over e, sigma (breakup atlas; required)
 
     Without DATASETS the data are computed with toolkit defaults: exact orbits with the
     compiled fast engine, walks on the bundled surrogate stores (capture: the theta-star

@@ -17,6 +17,7 @@ import xarray as xr
 
 from . import bodies
 from .aphelion import FAST_TOL, AphelionMap, trace_dataset
+from .breakup.atlas import build_atlas
 from .bundled import bundled_path
 from .errors import ParameterError, StoreError, check_count, check_real
 from .model import SpinModel
@@ -36,7 +37,11 @@ FIGURES = {
     "stationary": "stationary distribution of the aphelion spin per walk method",
     "capture": "cumulative distribution of the resonance-capture orbit",
     "section": "Poincare section of the exact map around a resonance island",
+    "breakup-atlas": "break-up boundary q_max and time to fission over e and sigma (an atlas)",
 }
+
+#: The preview atlas of ``breakup-atlas --quick`` (seconds; coarse scans).
+QUICK_ATLAS = dict(e_values=(0.9, 0.99), sigmas=(0.2,), n_scan=8, n_theta=8, q_values=(0.005, 0.02))
 
 #: Sizes of the computations behind each figure: (full, quick).
 SIZES = {
@@ -297,6 +302,14 @@ def figure_data(
     """
     if name not in FIGURES:
         raise ParameterError(f"figure={name!r} is unknown; accepted: " + ", ".join(FIGURES))
+    if name == "breakup-atlas":
+        if not quick:
+            raise ParameterError(
+                "figure 'breakup-atlas' needs an atlas dataset; accepted: the file of "
+                "`spinmodel breakup -o atlas.nc` (about 25 min on 2 cores, so it is not "
+                "computed here), or --quick for a 2 e x 1 sigma preview"
+            )
+        return [build_atlas(**QUICK_ATLAS)]
     bar = progress or _null_bar
     b, e, sigma = bodies.resolve(body, e, sigma)
     bname = b.name if b else None

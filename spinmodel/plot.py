@@ -29,6 +29,7 @@ import numpy as np
 import xarray as xr
 
 from . import bodies
+from .breakup.figure import plot_atlas
 from .errors import ParameterError
 from .figures import (
     FIG3_OMEGA,
@@ -765,6 +766,15 @@ def _draw(name: str, datasets: Sequence[xr.Dataset], ax=None, **opts):
         if not pts and not tr:
             one("resonances", "section-traces", "trace")
         return plot_section(pts[0] if pts else None, tr, ax=ax, **opts)
+    if name == "breakup-atlas":
+        sel = [d for d in ds if d.attrs.get("kind") == "breakup-atlas" or "q_max" in d]
+        if not sel:
+            one("breakup-atlas")
+        if ax is not None:
+            raise ParameterError(
+                "figure 'breakup-atlas' draws its own three panels; accepted: no ax"
+            )
+        return plot_atlas(sel[0], **opts).axes[0]
     raise ParameterError(f"figure={name!r} is unknown; accepted: " + ", ".join(FIGURES))
 
 
