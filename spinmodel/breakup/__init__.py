@@ -18,6 +18,9 @@ fission
 atlas
     The atlas dataset (q_max over e, sigma and host; fission time over q and e), computed on
     an executor.
+report
+    What `spinmodel breakup` decides: atlas settings from user options, and one body's
+    verdict and time to fission at each sigma (`body_report`) with its dataset.
 figure
     The atlas figure (`figure.plot_atlas`; matplotlib imported only when drawing).
 """
