@@ -9,7 +9,7 @@ import click
 from spinmodel import bodies
 from spinmodel.errors import ParameterError
 from spinmodel.io import write_netcdf_atomic
-from spinmodel.portrait.portrait import portrait
+from spinmodel.portrait.portrait import GREENE_QMAX, portrait
 
 from .common import claim_output, model_options, notice, output_option, user_errors
 
@@ -52,7 +52,7 @@ from .common import claim_output, model_options, notice, output_option, user_err
 @click.option(
     "--barrier-qmax",
     type=int,
-    default=13,
+    default=GREENE_QMAX,
     show_default=True,
     help="Largest convergent period in Greene's residue test.",
 )

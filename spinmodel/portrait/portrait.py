@@ -29,7 +29,12 @@ from . import islands as I
 from .chaos import chaos_map
 from .periodic import PeriodicOrbit
 
-__all__ = ["Barrier", "find_barrier", "island_table", "portrait"]
+__all__ = ["GREENE_QMAX", "Barrier", "find_barrier", "island_table", "portrait"]
+
+#: Default largest convergent period of the barrier's Greene test. At q <= 13 the residues
+#: of 2006 HY51's bands 1116-1118.5 n hover within 0.06 of 1/4 (undecided) and the bisection
+#: put the barrier 2 n too high; q <= 34 decides them (docs/portrait.md).
+GREENE_QMAX = 34
 
 
 @dataclass(frozen=True)
@@ -64,7 +69,7 @@ def find_barrier(
     omega_min: float,
     omega_max: float,
     *,
-    qmax: int = 13,
+    qmax: int = GREENE_QMAX,
     progress: Callable[[str], None] | None = None,
 ) -> Barrier:
     """Bisect the half-integer bands in [omega_min, omega_max] for the lowest circle.
@@ -195,7 +200,7 @@ def portrait(
     *,
     barrier_min: float | None = None,
     barrier_max: float | None = None,
-    barrier_qmax: int = 13,
+    barrier_qmax: int = GREENE_QMAX,
     area: bool = True,
     area_cycles: int = 300,
     sea_omega: int = 21,
