@@ -135,9 +135,17 @@ def test_every_public_name_exists_and_is_documented():
             assert (obj.__doc__ or "").strip(), f"spinmodel.{name} has no docstring"
 
 
-def test_the_surrogate_section_is_marked():
-    text = (ROOT / "spinmodel" / "__init__.py").read_text()
-    assert "surrogate API (BEGIN)" in text and "surrogate API (END)" in text
+def test_the_surrogate_and_walk_api_is_exported():
+    """The section once reserved for the surrogate half of issue 13 now holds its names."""
+    import spinmodel.surrogates
+    import spinmodel.walk
+
+    for name in ("open_store", "load", "surrogate_for", "Surrogate"):
+        assert name in spinmodel.__all__
+        assert getattr(spinmodel, name) is getattr(spinmodel.surrogates, name)
+    for name in ("WalkSpec", "run_ensemble", "capture_detector", "CaptureDetector"):
+        assert name in spinmodel.__all__
+        assert getattr(spinmodel, name) is getattr(spinmodel.walk, name)
 
 
 def _gen_api():
