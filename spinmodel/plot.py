@@ -20,8 +20,6 @@ spin plots carry a secondary axis with the body's rotation period in days.
 from __future__ import annotations
 
 import math
-import os
-import sys
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -29,6 +27,7 @@ import numpy as np
 import xarray as xr
 
 from . import bodies
+from ._mpl import pyplot as _pyplot
 from .breakup.figure import plot_atlas
 from .errors import ParameterError
 from .figures import (
@@ -79,19 +78,6 @@ _NICE_PERIODS = np.array(
         1000,
     ]
 )
-
-
-def _pyplot():
-    try:
-        import matplotlib
-
-        # Keep a backend the user chose (a notebook's inline one, MPLBACKEND); else Agg.
-        if "matplotlib.pyplot" not in sys.modules and not os.environ.get("MPLBACKEND"):
-            matplotlib.use("Agg", force=False)
-        import matplotlib.pyplot as plt
-    except ImportError as exc:  # pragma: no cover - depends on the extra
-        raise ParameterError("plots need matplotlib: pip install 'spinmodel[plot]'") from exc
-    return plt
 
 
 def _axes(ax, figsize=(7, 4.5)):

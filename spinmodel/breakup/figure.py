@@ -13,27 +13,13 @@ import numpy as np
 import xarray as xr
 
 from .. import bodies
+from .._mpl import pyplot as _pyplot
 from ..errors import ParameterError
 from .barrier import barrier_parabolic
 from .boundary import fission_spin_si
 
 #: Variables `plot_atlas` reads.
 ATLAS_VARIABLES = ("q_max", "x_barrier", "pericentre_rate", "fission_time")
-
-
-def _pyplot():
-    import os
-    import sys
-
-    try:
-        import matplotlib
-
-        if "matplotlib.pyplot" not in sys.modules and not os.environ.get("MPLBACKEND"):
-            matplotlib.use("Agg", force=False)
-        import matplotlib.pyplot as plt
-    except ImportError as exc:  # pragma: no cover - depends on the extra
-        raise ParameterError("plots need matplotlib: pip install 'spinmodel[plot]'") from exc
-    return plt
 
 
 def _log_edges(v) -> np.ndarray:
