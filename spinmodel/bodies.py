@@ -107,18 +107,31 @@ class Body:
         hours = 24.0 * 2 * math.pi / abs(rad_day) if w else math.inf
         return {"n": w, "rad_per_day": rad_day, "period_hours": hours}
 
-    def describe_spin(self, omega: float) -> str:
-        """``omega`` in units of n as text: "<x> n = <y> rad/d (P_rot = <z> h)"."""
+    def describe_spin(self, omega: float, fmt: str = ".4g") -> str:
+        """``omega`` in units of n as text: "<x> n = <y> rad/d (P_rot = <z> h)".
+
+        ``fmt`` formats the value in n (e.g. ``".3f"``); rad/day and hours keep 4 digits.
+        """
         u = self.spin_units(omega)
-        return f"{u['n']:.4g} n = {u['rad_per_day']:.4g} rad/d (P_rot = {u['period_hours']:.4g} h)"
+        return (
+            f"{u['n']:{fmt}} n = {u['rad_per_day']:.4g} rad/d (P_rot = {u['period_hours']:.4g} h)"
+        )
 
     def years(self, orbits):
         """A time in orbital periods, in Julian years."""
         return orbits * self.period_yr
 
-    def describe_time(self, orbits: float) -> str:
-        """A time in orbits as text: "<x> orbits = <y> yr"."""
-        return f"{orbits:.3g} orbits = {self.years(orbits):.3g} yr"
+    def describe_time(self, orbits: float, fmt: str = ".3g") -> str:
+        """A time in orbits as text: "<x> orbits = <y> yr" (``fmt`` formats the orbits)."""
+        return f"{orbits:{fmt}} orbits = {self.years(orbits):.3g} yr"
+
+    @property
+    def catalogue_name(self) -> str | None:
+        """The catalogue name, or None for a body described by its orbit (`from_orbit`).
+
+        Bundled stores are looked up by it (an orbit body uses the store of its e).
+        """
+        return None if self.kind == "custom" else self.name
 
     @property
     def period_days(self) -> float:
@@ -423,8 +436,9 @@ def resolve(
 
     Parameters
     ----------
-    body : str, optional
-        Catalogue name; the default body (2006 HY51) when neither body nor e is given.
+    body : str or Body, optional
+        Catalogue name (or a `Body`, used as it is); the default body (2006 HY51) when
+        neither body nor e is given.
     e : float, optional
         Explicit eccentricity (overrides the body's).
     sigma : float, optional
@@ -438,7 +452,10 @@ def resolve(
     from .model import check_sigma
     from .orbit import check_eccentricity
 
-    b = get(body) if body is not None else (get(DEFAULT_BODY) if e is None else None)
+    if isinstance(body, Body):
+        b = body
+    else:
+        b = get(body) if body is not None else (get(DEFAULT_BODY) if e is None else None)
     e_val = check_eccentricity(e) if e is not None else b.e
     if sigma is not None:
         s_val = check_sigma(sigma)
@@ -509,3 +526,167 @@ def body_from(
     if density_kg_m3 is not None:
         b = b.with_fission_density(density_kg_m3)
     return b
+
+
+def spin_text(omega: float, body: Body | None = None, fmt: str = ".4g") -> str:
+    """A spin (units of n) as text: in n, and in rad/day and rotation period where a body
+    (its mean motion) is known.
+
+    Parameters
+    ----------
+    omega : float
+        Spin rate, units of n.
+    body : Body, optional
+        None (an explicit model, no orbital period): the spin in n only.
+    fmt : str
+        Format of the value in n.
+    """
+    if body is None or not math.isfinite(omega):
+        return f"{omega:{fmt}} n"
+    return body.describe_spin(omega, fmt)
+
+
+def time_text(orbits: float, body: Body | None = None, fmt: str = ".3g") -> str:
+    """A time in orbital periods as text, also in Julian years where a body is known."""
+    if body is None or not math.isfinite(orbits):
+        return f"{orbits:{fmt}} orbits"
+    return body.describe_time(orbits, fmt)
+
+
+def fission_spin(body: Body | None) -> float:
+    """The fission spin in units of n: the body's, or infinity for an explicit model (no
+    mean motion, so no spin limit in n)."""
+    return math.inf if body is None else body.fission_omega
+
+
+#: Parameter names of `BodySpec` (as a `from_orbit` caller knows them).
+SPEC_FIELDS = (
+    "body",
+    "e",
+    "sigma",
+    "a_au",
+    "q_au",
+    "period_yr",
+    "host_mass_msun",
+    "host",
+    "fission_hours",
+    "density_kg_m3",
+)
+
+
+@dataclass(frozen=True)
+class BodySpec:
+    """What a command runs on: a catalogue body, a body given by its orbit, or an explicit
+    model (e and sigma only), with sigma and fission overrides.
+
+    The fields are the body options every subcommand takes (``--body``, ``--e``,
+    ``--sigma``, ``--a``, ``--q``, ``--period-years``, ``--host-mass``, ``--host``,
+    ``--fission-hours``, ``--density``); `resolve` decides what they describe.
+
+    Parameters
+    ----------
+    body : str, optional
+        Catalogue name (not with an orbit option).
+    e : float, optional
+        Eccentricity: alone, an explicit model without orbital period; with ``a_au``,
+        ``q_au`` or ``period_yr``, part of an orbit (`from_orbit`).
+    sigma : float, optional
+        Triaxiality (B - A)/C; overrides the body's assumed value.
+    a_au, q_au : float, optional
+        Semimajor axis and pericentre distance, au.
+    period_yr : float, optional
+        Orbital period, Julian years.
+    host_mass_msun : float, optional
+        Host mass, solar masses (orbits only).
+    host : {"sun", "white-dwarf"}, optional
+        Host preset (orbits only).
+    fission_hours : float, optional
+        Fission rotation period, hours (needs a body: its mean motion converts it to n).
+    density_kg_m3 : float, optional
+        Bulk density, kg m^-3: fission at the strengthless-sphere limit.
+
+    Examples
+    --------
+    >>> b, e, sigma = BodySpec(a_au=2.6, q_au=0.08, sigma=0.2).resolve()
+    >>> round(e, 6), sigma
+    (0.969231, 0.2)
+    """
+
+    body: str | None = None
+    e: float | None = None
+    sigma: float | None = None
+    a_au: float | None = None
+    q_au: float | None = None
+    period_yr: float | None = None
+    host_mass_msun: float | None = None
+    host: str | None = None
+    fission_hours: float | None = None
+    density_kg_m3: float | None = None
+
+    @property
+    def has_orbit(self) -> bool:
+        """True when an orbit size is given (a, q or period): a body from its orbit."""
+        return any(v is not None for v in (self.a_au, self.q_au, self.period_yr))
+
+    def resolve(self, names: dict[str, str] | None = None) -> tuple[Body | None, float, float]:
+        """The (body, e, sigma) the options describe.
+
+        Parameters
+        ----------
+        names : dict, optional
+            How the caller names the fields in error messages (e.g. ``{"fission_hours":
+            "--fission-hours"}``); default the field names.
+
+        Returns
+        -------
+        body, e, sigma
+            ``body`` is None for an explicit model (``e`` without an orbit size: no
+            orbital period, so no fission spin in n and no time in years). Otherwise a
+            catalogue body (default 2006 HY51 when nothing is given) or the body of the
+            orbit, with the sigma and fission criterion asked for.
+
+        Raises
+        ------
+        ParameterError
+            One line naming the bad or contradictory value and what is accepted: an
+            orbit with a catalogue body, ``q >= a``, ``e`` outside (0, 1), a bad host,
+            ``--a`` with ``--q`` and ``--e`` inconsistent, a fission period and a density
+            together, a fission criterion or host without a body or orbit, no sigma.
+        """
+
+        def nm(key: str) -> str:
+            return (names or {}).get(key, key)
+
+        if self.body is None and not self.has_orbit and self.e is not None:
+            for key in ("fission_hours", "density_kg_m3"):
+                value = getattr(self, key)
+                if value is not None:
+                    raise ParameterError(
+                        f"{nm(key)}={value!r} needs a body (its mean motion sets the "
+                        f"fission spin in n); accepted: {nm(key)} with {nm('body')} or an "
+                        f"orbit ({nm('a_au')}, {nm('q_au')} or {nm('period_yr')})"
+                    )
+            for key in ("host_mass_msun", "host"):
+                value = getattr(self, key)
+                if value is not None:
+                    raise ParameterError(
+                        f"{nm(key)}={value!r} needs an orbit size ({nm('e')} alone is an "
+                        f"explicit model without one); accepted: {nm(key)} with "
+                        f"{nm('a_au')}, {nm('q_au')} or {nm('period_yr')}"
+                    )
+            return resolve(None, self.e, self.sigma)
+        name = self.body
+        if name is None and not self.has_orbit:
+            name = DEFAULT_BODY
+        b = body_from(
+            name,
+            a_au=self.a_au,
+            e=self.e,
+            q_au=self.q_au,
+            period_yr=self.period_yr,
+            host_mass_msun=self.host_mass_msun,
+            host=self.host,
+            fission_hours=self.fission_hours,
+            density_kg_m3=self.density_kg_m3,
+        )
+        return resolve(b, None, self.sigma)
