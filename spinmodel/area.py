@@ -20,8 +20,11 @@ import numpy as np
 import xarray as xr
 
 from . import fast
+from .bundled import bundled_path
 from .errors import ParameterError, check_count, check_real
+from .model import SpinModel
 from .provenance import provenance
+from .surrogates import Surrogate, open_store
 
 
 def theta_star_step(sur, theta, omega):
@@ -141,6 +144,41 @@ def det_map(
         mean_log_det=float(np.mean(np.log1p(dm1))),
     )
     return ds
+
+
+def area_source(body, e: float, sigma: float, *, exact: bool = False, surrogate=None):
+    """The store ``spinmodel area`` diagnoses: None for the exact map, else ``surrogate``
+    or the bundled theta-star store of ``body`` (a `spinmodel.bodies.Body`, by its
+    catalogue name; for a body given by its orbit, or None, the store of e).
+
+    Raises
+    ------
+    ParameterError
+        For ``exact`` together with a ``surrogate`` file.
+    StoreError
+        When no theta-star store is bundled for the model.
+    """
+    if exact:
+        if surrogate is not None:
+            raise ParameterError(
+                f"surrogate={str(surrogate)!r} with the exact map; accepted: one of them"
+            )
+        return None
+    if surrogate is not None:
+        return surrogate
+    name = body.catalogue_name if body is not None else None
+    return bundled_path(name, sigma, "theta-star", e=e)
+
+
+def det_map_of(
+    e: float, sigma: float, source=None, *, interpolation: str = "bicubic", **grid
+) -> xr.Dataset:
+    """`det_map` of the exact map (``source`` None) or of the theta-star store ``source``
+    (a path, interpolated with ``interpolation``); ``grid`` as for `det_map`."""
+    if source is None:
+        return det_map("exact", model=SpinModel(e, sigma), **grid)
+    sur = Surrogate(open_store(source, e=e, sigma=sigma, kind="theta-star"), method=interpolation)
+    return det_map("surrogate", sur=sur, **grid)
 
 
 def cumulative_contraction(sur, theta0: float, omega0: float, orbits: int) -> xr.Dataset:

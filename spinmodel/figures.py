@@ -23,8 +23,8 @@ from .errors import ParameterError, StoreError, check_count, check_real
 from .model import SpinModel
 from .provenance import provenance
 from .resonance import PAPER_OMEGA0, PAPER_THETA0, fixed_points_dataset, scan_fixed_points
-from .surrogates import open_store, surrogate_for
-from .walk import WalkSpec, capture_detector, run_ensemble
+from .surrogates import default_interpolation, open_store, surrogate_for
+from .walk import WalkSpec, capture_detector, run_ensemble, start_range
 
 #: The figures `make_figure` draws, with what each shows.
 FIGURES = {
@@ -213,6 +213,107 @@ def _exact_trace(model, theta0, omega0, orbits, body, bar_factory, desc, chunk: 
     return trace_dataset(np.concatenate(theta), np.concatenate(omega), amap, body=body)
 
 
+def plan_walk(
+    method: str,
+    body: bodies.Body | None,
+    e: float,
+    sigma: float,
+    chains: int,
+    orbits: int,
+    *,
+    seed: int = 0,
+    record_every: int | None = None,
+    omega0_min: float | None = None,
+    omega0_max: float = 970.0,
+    threshold: float = 1000.0,
+    capture_width: float = 2.0,
+    capture_delta_rad_day: float | None = None,
+    n_stuck: int = 200_000,
+    surrogate=None,
+    resolution: str = "fine",
+    interpolation: str | None = None,
+    tol: float = 1e-10,
+    delta_option: str = "capture_delta",
+):
+    """The ensemble a walk of ``method`` runs for a body (or an explicit model), and the
+    surrogate it runs on: the decisions of ``spinmodel walk`` and of the walk figures.
+
+    Parameters
+    ----------
+    method : str
+        A walk method (`spinmodel.walk.METHOD_CHOICES`).
+    body : Body or None
+        Sets the fission spin (`bodies.fission_spin`; none for an explicit model), the
+        capture detector's step (rad/day to n) and the bundled store (by catalogue name;
+        a body given by its orbit uses the store of its e).
+    e, sigma : float
+        The model.
+    chains, orbits : int
+        Ensemble size and the most orbits per chain.
+    record_every : int, optional
+        Decimation of the stored spins; default ``orbits // 1000`` (at least 1).
+    omega0_min, omega0_max : float
+        Start-spin range, n (omega0_min None: the surrogate kind's default,
+        `spinmodel.walk.start_range`).
+    capture_width, capture_delta_rad_day, n_stuck
+        The capture detector (`spinmodel.walk.capture_detector`; the step in rad/day).
+    surrogate : path, optional
+        A store file; default the bundled store (`spinmodel.surrogates.surrogate_for`).
+    resolution, interpolation : str
+        Which bundled random-theta store; the interpolation (default per kind).
+    tol : float
+        Tolerance of the exact method.
+    delta_option : str
+        The name the caller gives ``capture_delta_rad_day`` in error messages.
+
+    Returns
+    -------
+    spec : WalkSpec
+    surrogate : SurrogateMap or None
+        None for the exact method.
+    """
+    chains = check_count("chains", chains, minimum=1)
+    orbits = check_count("orbits", orbits, minimum=1)
+    if record_every is None:
+        record_every = max(1, orbits // 1000)
+    record_every = check_count("record_every", record_every, minimum=1)
+    detector = capture_detector(
+        body,
+        width=capture_width,
+        delta_rad_day=capture_delta_rad_day,
+        n_stuck=n_stuck,
+        option=delta_option,
+    )
+    sur = surrogate_for(
+        method,
+        body=body.catalogue_name if body is not None else None,
+        e=e,
+        sigma=sigma,
+        path=surrogate,
+        resolution=resolution,
+        interpolation=interpolation,
+    )
+    omega0_min, omega0_max = start_range(sur, omega0_min, omega0_max)
+    spec = WalkSpec(
+        method=method,
+        e=e,
+        sigma=sigma,
+        chains=chains,
+        orbits=orbits,
+        seed=seed,
+        record_every=record_every,
+        omega0_min=omega0_min,
+        omega0_max=omega0_max,
+        threshold=threshold,
+        fission_omega=bodies.fission_spin(body),
+        detector=detector,
+        interpolation=sur.interpolation if sur is not None else default_interpolation(method),
+        body=body.name if body is not None else "",
+        tol=tol,
+    )
+    return spec, sur
+
+
 def _walk(
     method,
     body_obj,
@@ -228,28 +329,20 @@ def _walk(
     resolution="fine",
     bar_factory=_null_bar,
 ):
-    sur = surrogate_for(
+    spec, sur = plan_walk(
         method,
-        body=body_obj.name if body_obj else None,
-        e=e,
-        sigma=sigma,
-        resolution=resolution,
-        interpolation="bicubic",
-    )
-    det = capture_detector(body_obj, **({} if n_stuck is None else {"n_stuck": n_stuck}))
-    spec = WalkSpec(
-        method=method,
-        e=e,
-        sigma=sigma,
-        chains=chains,
-        orbits=orbits,
+        body_obj,
+        e,
+        sigma,
+        chains,
+        orbits,
         seed=seed,
         record_every=record_every,
         omega0_min=omega0[0],
         omega0_max=omega0[1],
-        fission_omega=body_obj.fission_omega if body_obj else math.inf,
-        detector=det,
-        body=body_obj.name if body_obj else "",
+        resolution=resolution,
+        interpolation="bicubic",
+        **({} if n_stuck is None else {"n_stuck": n_stuck}),
     )
     with bar_factory(chains, "chain", f"walk {method}") as bar:
         return run_ensemble(spec, sur, progress=bar.update)
@@ -259,7 +352,7 @@ def figure_data(
     name: str,
     *,
     quick: bool = False,
-    body: str | None = None,
+    body: str | bodies.Body | None = None,
     e: float | None = None,
     sigma: float | None = None,
     size=None,
@@ -278,7 +371,8 @@ def figure_data(
     quick : bool
         Reduced sizes (`SIZES`), for tests and previews.
     body, e, sigma
-        The model, as for the CLI (`bodies.resolve`; default 2006 HY51, sigma = 0.2).
+        The model, as for the CLI (`bodies.resolve`; default 2006 HY51, sigma = 0.2);
+        ``body`` is a catalogue name or a `Body` (e.g. from `bodies.BodySpec.resolve`).
     size : optional
         Override of the figure's size entry in `SIZES` (orbits, or a tuple).
     datasets : sequence of Dataset
@@ -313,6 +407,7 @@ def figure_data(
     bar = progress or _null_bar
     b, e, sigma = bodies.resolve(body, e, sigma)
     bname = b.name if b else None
+    cname = b.catalogue_name if b else None  # bundled stores: by catalogue name, else by e
     model = SpinModel(e, sigma)
     n = size if size is not None else SIZES.get(name, (None, None))[1 if quick else 0]
     if name == "fig1":
@@ -324,13 +419,13 @@ def figure_data(
         out = [exact_update_curve(model, w, n, body=bname)]
         with contextlib.suppress(StoreError):  # the store is optional here
             out.append(
-                open_store(bundled_path(bname, sigma, "random-theta", "fine"), e=e, sigma=sigma)
+                open_store(bundled_path(cname, sigma, "random-theta", "fine"), e=e, sigma=sigma)
             )
         return out
     if name == "fig4":
         return [
             open_store(
-                bundled_path(bname, sigma, "random-theta", "paper" if quick else "fine"),
+                bundled_path(cname, sigma, "random-theta", "paper" if quick else "fine"),
                 e=e,
                 sigma=sigma,
             )
@@ -423,3 +518,70 @@ def figure_data(
     with bar(orbits, "orbit", "section") as pb:
         traces = section_traces(model, th0, om0, orbits, body=bname, callback=pb.update)
     return [points, traces]
+
+
+#: Figures whose size is a number of orbits (exact orbits, or walk orbits for fig5): the
+#: ones ``spinmodel plot --orbits`` resizes.
+ORBIT_SIZED = ("fig1", "fig2", "fig5", "fig6")
+
+
+def needs_data(name: str, datasets: Sequence[xr.Dataset] = ()) -> bool:
+    """True when figure ``name`` must compute data: none is given, or a ``section`` has a
+    resonance scan but no traces (its traces are computed from the scan's islands)."""
+    if not datasets:
+        return True
+    return name == "section" and not by_kind(
+        datasets, "section-traces", "trace", "resonance-verification"
+    )
+
+
+def datasets_for(
+    name: str,
+    datasets: Sequence[xr.Dataset] = (),
+    *,
+    quick: bool = False,
+    body: str | bodies.Body | None = None,
+    e: float | None = None,
+    sigma: float | None = None,
+    orbits: int | None = None,
+    progress=None,
+    omega: float | None = None,
+) -> list[xr.Dataset]:
+    """What figure ``name`` draws: the given ``datasets``, completed by `figure_data` where
+    they are not enough (`needs_data`); a resonance scan that seeded computed section
+    traces is replaced by the computed scan-and-traces pair.
+
+    Parameters
+    ----------
+    orbits : int, optional
+        Size of the orbit-sized figures (`ORBIT_SIZED`); ignored by the others.
+    quick, body, e, sigma, progress, omega
+        As for `figure_data`.
+    """
+    datasets = list(datasets)
+    if not needs_data(name, datasets):
+        return datasets
+    if orbits is not None:
+        orbits = check_count("orbits", orbits, minimum=1)
+    data = figure_data(
+        name,
+        quick=quick,
+        body=body,
+        e=e,
+        sigma=sigma,
+        size=orbits if name in ORBIT_SIZED else None,
+        datasets=datasets,
+        progress=progress,
+        omega=omega,
+    )
+    return [d for d in datasets if d.attrs.get("kind") != "resonances"] + data
+
+
+def draw_options(name: str, *, chain: int = 0, omega: float = FIG3_OMEGA) -> dict:
+    """The `spinmodel.plot.make_figure` options figure ``name`` takes: ``chain`` (fig5, the
+    position of the chain shown) and ``omega`` (fig3, units of n)."""
+    if name == "fig5":
+        return {"chain": chain}
+    if name == "fig3":
+        return {"omega": check_real("omega", omega)}
+    return {}

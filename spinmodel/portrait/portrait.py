@@ -191,6 +191,35 @@ def _sea_fraction(model, omega_min, omega_max, n_omega, n_theta, orbits, executo
     return ds["sea_fraction"], ds.attrs.get("indicator", "MEGNO")
 
 
+def barrier_bracket(
+    barrier_min: float | None,
+    barrier_max: float | None,
+    names: tuple[str, str] = ("barrier_min", "barrier_max"),
+) -> tuple[float, float] | None:
+    """The spin bracket of the barrier search, or None when it is not asked for.
+
+    Parameters
+    ----------
+    barrier_min, barrier_max : float or None
+        Spins (n) inside the chaotic sea and above the barrier; both or neither.
+    names : (str, str)
+        How the caller names them in the error message.
+
+    Raises
+    ------
+    ParameterError
+        When only one is given, or one is not a finite number.
+    """
+    if barrier_min is None and barrier_max is None:
+        return None
+    if barrier_min is None or barrier_max is None:
+        raise ParameterError(
+            f"{names[0]} and {names[1]} go together; accepted: both "
+            "(spins in n below and above the barrier) or neither"
+        )
+    return check_real(names[0], barrier_min), check_real(names[1], barrier_max)
+
+
 def portrait(
     e: float,
     sigma: float,
@@ -253,12 +282,13 @@ def portrait(
     max_period = check_count("max_period", max_period, minimum=1)
     if max_period > 12:
         raise ParameterError(f"max_period={max_period} is out of range; accepted: 1..12")
+    bracket = barrier_bracket(barrier_min, barrier_max)
     say = progress or (lambda s: None)
     say(f"periodic orbits of periods 1..{max_period} in {omega_min:g}..{omega_max:g} n")
     table = island_table(
         model, omega_min, omega_max, max_period, area=area, area_cycles=area_cycles
     )
-    if barrier_min is not None and barrier_max is not None:
+    if bracket is not None:
         say(f"barrier: Greene's test of noble circles in {barrier_min:g}..{barrier_max:g} n")
         bar = find_barrier(model, barrier_min, barrier_max, qmax=barrier_qmax, progress=say)
         wb, wb_err, tested = bar.omega, bar.err, len(bar.bands)
