@@ -6,14 +6,13 @@ from pathlib import Path
 
 import click
 
-from spinmodel import SpinModel, bodies
-from spinmodel.area import det_map
-from spinmodel.bundled import bundled_path
+from spinmodel.area import area_source, det_map_of
+from spinmodel.bodies import spin_text
 from spinmodel.interp import METHODS as INTERPOLATIONS
 from spinmodel.io import write_netcdf_atomic
-from spinmodel.surrogates import Surrogate, open_store
 
-from .common import claim_output, model_options, output_option, user_errors
+from .body_options import model_options, resolve
+from .common import claim_output, output_option, user_errors
 
 
 @click.command("area")
@@ -63,9 +62,7 @@ from .common import claim_output, model_options, output_option, user_errors
 @output_option("area.nc")
 @user_errors
 def area_cmd(
-    body,
-    e,
-    sigma,
+    body_spec,
     surrogate,
     exact,
     interpolation,
@@ -81,31 +78,25 @@ def area_cmd(
     A negative departure near an elliptic fixed point makes the surrogate map an attractor
     (spurious resonance capture). Prints where the departure is largest and its sign.
     """
-    b, e, sigma = bodies.resolve(body, e, sigma)
-    common = dict(
-        omega_min=omega_min,
-        omega_max=omega_max,
-        omega_points=omega_points,
-        theta_points=theta_points,
-    )
-    path = (
-        None
-        if exact
-        else (surrogate or bundled_path(b.name if b else None, sigma, "theta-star", e=e))
-    )
+    b, e, sigma = resolve(body_spec)
+    path = area_source(b, e, sigma, exact=exact, surrogate=surrogate)
     with claim_output(output, inputs=[("--surrogate", path)], overwrite=overwrite):
-        if exact:
-            ds = det_map("exact", model=SpinModel(e, sigma), **common)
-        else:
-            sur = Surrogate(
-                open_store(path, e=e, sigma=sigma, kind="theta-star"), method=interpolation
-            )
-            ds = det_map("surrogate", sur=sur, **common)
+        ds = det_map_of(
+            e,
+            sigma,
+            path,
+            interpolation=interpolation,
+            omega_min=omega_min,
+            omega_max=omega_max,
+            omega_points=omega_points,
+            theta_points=theta_points,
+        )
         write_netcdf_atomic(ds, output)
     a = ds.attrs
     click.echo(
         f"{a['map']}: max |det J - 1| = {a['max_abs_departure']:.3e} "
         f"({'expanding' if a['departure_sign'] > 0 else 'contracting'}) at omega = "
-        f"{a['worst_omega']:.3f} n, theta = {a['worst_theta']:.3f} rad; mean log det = "
-        f"{a['mean_log_det']:.3e} over {omega_min:g}..{omega_max:g} n; wrote {output}"
+        f"{spin_text(a['worst_omega'], b, '.3f')}, theta = {a['worst_theta']:.3f} rad; "
+        f"mean log det = {a['mean_log_det']:.3e} over {omega_min:g}..{omega_max:g} n; "
+        f"wrote {output}"
     )

@@ -33,46 +33,6 @@ def user_errors(func):
     return wrapper
 
 
-def _check_model_choice(func):
-    @functools.wraps(func)
-    def wrapper(*args, **kwargs):
-        if kwargs.get("body") is not None and kwargs.get("e") is not None:
-            raise UserError(
-                f"--body {kwargs['body']!r} with --e={kwargs['e']!r}: a catalogue "
-                "body has its own eccentricity; accepted: --body NAME, or --e with "
-                "--sigma for an explicit model"
-            )
-        return func(*args, **kwargs)
-
-    return wrapper
-
-
-def model_options(func):
-    """--body, --e, --sigma (--body and --e exclude each other)."""
-    func = _check_model_choice(func)
-    func = click.option(
-        "--sigma",
-        type=float,
-        default=None,
-        help="Triaxiality (B-A)/C in (0, 1); overrides the body's assumed value.",
-    )(func)
-    func = click.option(
-        "--e",
-        "e",
-        type=float,
-        default=None,
-        help="Eccentricity in (0, 1) of an explicit model, instead of a "
-        "catalogue body (not with --body).",
-    )(func)
-    func = click.option(
-        "--body",
-        default=None,
-        metavar="NAME",
-        help='Catalogue body (default "2006 HY51"; see `spinmodel bodies`).',
-    )(func)
-    return func
-
-
 def integrator_option(default: str = "cvodes"):
     return click.option(
         "--integrator",

@@ -7,7 +7,6 @@ from pathlib import Path
 
 import click
 
-from spinmodel import bodies
 from spinmodel.bundled import bundled_path
 from spinmodel.check import check_accuracy, check_symplectic, format_check, is_symplectic_file
 from spinmodel.executor import make_executor
@@ -15,11 +14,11 @@ from spinmodel.grid import DEFAULTS, GridBuild, GridSpec
 from spinmodel.surrogates import KINDS, open_store
 from spinmodel.symplectic import fit_generating_function, format_report, write_symplectic
 
+from .body_options import model_options, resolve
 from .common import (
     claim_output,
     executor_options,
     integrator_option,
-    model_options,
     notice,
     overwrite_option,
     user_errors,
@@ -90,9 +89,7 @@ from .progress import ResumableProgress, progress_bar
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of --check's sample.")
 @user_errors
 def grid_cmd(
-    body,
-    e,
-    sigma,
+    body_spec,
     kind,
     from_store,
     omega_min,
@@ -132,7 +129,7 @@ def grid_cmd(
             )
         click.echo(format_check(report))
         return
-    b, e, sigma = bodies.resolve(body, e, sigma)
+    b, e, sigma = resolve(body_spec)
     if kind == "symplectic":
         _symplectic(b, e, sigma, from_store, omega_min, omega_max, output, overwrite)
         return
@@ -171,7 +168,8 @@ def grid_cmd(
 def _symplectic(body, e, sigma, from_store, omega_min, omega_max, output, overwrite) -> None:
     """Fit the generating function of a theta-star store and write it."""
     output = output or Path("symplectic.nc")
-    src = from_store or bundled_path(body.name if body else None, sigma, "theta-star", e=e)
+    name = body.catalogue_name if body is not None else None
+    src = from_store or bundled_path(name, sigma, "theta-star", e=e)
     with claim_output(output, inputs=[("--from", src)], overwrite=overwrite):
         store = open_store(src, e=e, sigma=sigma, kind="theta-star")
         t = time.perf_counter()

@@ -9,10 +9,11 @@ import click
 
 from spinmodel import plot
 from spinmodel.errors import ParameterError, check_count, check_real
-from spinmodel.figures import FIGURES, by_kind
+from spinmodel.figures import FIGURES, datasets_for, draw_options, needs_data
 from spinmodel.io import open_checked
 
-from .common import claim_output, model_options, overwrite_option, user_errors
+from .body_options import model_options, resolve
+from .common import claim_output, overwrite_option, user_errors
 from .progress import progress_bar
 
 FIGURE_NAMES = tuple(FIGURES)
@@ -60,7 +61,7 @@ def _bar(total, unit, desc):
 )
 @overwrite_option
 @user_errors
-def plot_cmd(figure, datasets, body, e, sigma, quick, orbits, chain, omega, dpi, output, overwrite):
+def plot_cmd(figure, datasets, body_spec, quick, orbits, chain, omega, dpi, output, overwrite):
     """Draw FIGURE from DATASETS (netCDF files the toolkit wrote), or compute what it needs.
 
     \b
@@ -86,40 +87,29 @@ def plot_cmd(figure, datasets, body, e, sigma, quick, orbits, chain, omega, dpi,
             "supported; accepted: .png, .pdf, .svg"
         )
     with claim_output(output, inputs=[("DATASETS", p) for p in datasets], overwrite=overwrite):
-        _plot(figure, datasets, body, e, sigma, quick, orbits, chain, omega, dpi, output)
+        _plot(figure, datasets, body_spec, quick, orbits, chain, omega, dpi, output)
 
 
-def _plot(figure, datasets, body, e, sigma, quick, orbits, chain, omega, dpi, output):
+def _plot(figure, datasets, body_spec, quick, orbits, chain, omega, dpi, output):
     check_count("dpi", dpi, minimum=10)
     check_real("omega", omega)
     if orbits is not None:
         check_count("orbits", orbits, minimum=1)
     loaded = [open_checked(p) for p in datasets]
-    opts = {}
-    if figure == "fig5":
-        opts["chain"] = chain
-    if figure == "fig3":
-        opts["omega"] = omega
-    need_compute = not loaded or (
-        figure == "section"
-        and not by_kind(loaded, "section-traces", "trace", "resonance-verification")
+    b = e = sigma = None
+    if needs_data(figure, loaded):
+        b, e, sigma = resolve(body_spec)
+    loaded = datasets_for(
+        figure,
+        loaded,
+        quick=quick,
+        body=b,
+        e=e,
+        sigma=sigma,
+        orbits=orbits,
+        progress=_bar,
+        omega=omega,
     )
-    if need_compute:
-        size = None
-        if orbits is not None and figure in ("fig1", "fig2", "fig5", "fig6"):
-            size = orbits
-        data = plot.figure_data(
-            figure,
-            quick=quick,
-            body=body,
-            e=e,
-            sigma=sigma,
-            size=size,
-            datasets=loaded,
-            progress=_bar,
-            omega=omega,
-        )
-        loaded = [d for d in loaded if d.attrs.get("kind") != "resonances"] + data
-    fig = plot.make_figure(figure, loaded, **opts)
+    fig = plot.make_figure(figure, loaded, **draw_options(figure, chain=chain, omega=omega))
     plot.save_figure(fig, output, dpi=dpi)
     click.echo(f"{figure}: {FIGURES[figure]}; wrote {output}")

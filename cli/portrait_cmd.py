@@ -6,12 +6,12 @@ import math
 
 import click
 
-from spinmodel import bodies
-from spinmodel.errors import ParameterError
+from spinmodel.bodies import spin_text
 from spinmodel.io import write_netcdf_atomic
-from spinmodel.portrait.portrait import GREENE_QMAX, portrait
+from spinmodel.portrait.portrait import GREENE_QMAX, barrier_bracket, portrait
 
-from .common import claim_output, model_options, notice, output_option, user_errors
+from .body_options import model_options, resolve
+from .common import claim_output, notice, output_option, user_errors
 
 
 @click.command("portrait")
@@ -67,9 +67,7 @@ from .common import claim_output, model_options, notice, output_option, user_err
 @output_option("portrait.nc")
 @user_errors
 def portrait_cmd(
-    body,
-    e,
-    sigma,
+    body_spec,
     omega_min,
     omega_max,
     max_period,
@@ -86,12 +84,8 @@ def portrait_cmd(
     Writes a dataset with omega_barrier and omega_barrier_err (n), an island dimension
     (period, theta, omega, stability, residue, area) and sea_fraction over omega_line.
     """
-    b, e, sigma = bodies.resolve(body, e, sigma)
-    if (barrier_min is None) != (barrier_max is None):
-        raise ParameterError(
-            "--barrier-min and --barrier-max go together; accepted: both "
-            "(spins in n below and above the barrier) or neither"
-        )
+    b, e, sigma = resolve(body_spec)
+    barrier_bracket(barrier_min, barrier_max, ("--barrier-min", "--barrier-max"))
     with claim_output(output, overwrite=overwrite):
         ds = portrait(
             e,
@@ -111,7 +105,7 @@ def portrait_cmd(
     ell = int((ds["stability"] == "elliptic").sum())
     wb = float(ds["omega_barrier"])
     bar = (
-        f"barrier {wb:.2f} +- {float(ds['omega_barrier_err']):.2f} n"
+        f"barrier {spin_text(wb, b, '.2f')}, +- {float(ds['omega_barrier_err']):.2f} n"
         if math.isfinite(wb)
         else "barrier not searched"
     )

@@ -8,21 +8,23 @@ import time
 import click
 import numpy as np
 
-from spinmodel import SpinModel, bodies
+from spinmodel import SpinModel
 from spinmodel import resonance as res
+from spinmodel.bodies import spin_text, time_text
 from spinmodel.errors import check_count
 from spinmodel.io import open_checked, write_netcdf_atomic
 
-from .common import claim_output, model_options, output_option, user_errors
+from .body_options import model_options, resolve
+from .common import claim_output, output_option, user_errors
 from .progress import progress_bar
 
 
-def _model(body, e, sigma):
-    b, e, sigma = bodies.resolve(body, e, sigma)
-    return (b.name if b else None), SpinModel(e, sigma)
+def _model(body_spec):
+    b, e, sigma = resolve(body_spec)
+    return b, SpinModel(e, sigma)
 
 
-def _describe(fp: res.FixedPoint) -> str:
+def _describe(fp: res.FixedPoint, body=None) -> str:
     st = fp.stability
     ev = ", ".join(f"{z.real:+.6f}{z.imag:+.6f}i" for z in st.eigenvalues)
     extra = (
@@ -31,7 +33,7 @@ def _describe(fp: res.FixedPoint) -> str:
         else f", multiplier {st.multiplier:.4f}"
     )
     return (
-        f"theta={fp.theta:.8f} rad, omega={fp.omega:.6f} n, period {fp.period}, "
+        f"theta={fp.theta:.8f} rad, omega={spin_text(fp.omega, body, '.6f')}, period {fp.period}, "
         f"m={fp.half_turns}: {fp.kind} (trace {st.trace:+.6f}, eigenvalues {ev}, "
         f"residue {st.residue:+.4f}{extra}); Omega={fp.Omega:.4f} n "
         f"({'<' if fp.paper_criterion else '>='} 1/pi); residual {fp.residual:.2g}, "
@@ -99,9 +101,7 @@ def resonance_cmd() -> None:
 @output_option("resonance_find.nc")
 @user_errors
 def find_cmd(
-    body,
-    e,
-    sigma,
+    body_spec,
     theta0,
     omega0,
     half_turns,
@@ -115,7 +115,8 @@ def find_cmd(
 ) -> None:
     """Newton-refine a resonance (CasADi rootfinder, CVODES sensitivities) and classify it."""
     with claim_output(output, inputs=[("--from-walk", from_walk)], overwrite=overwrite):
-        name, model = _model(body, e, sigma)
+        b, model = _model(body_spec)
+        name = b.name if b else None
         check_count("max_iter", max_iter, minimum=1)
         check_count("island_orbits", island_orbits, minimum=1)
         t0 = time.perf_counter()
@@ -123,7 +124,7 @@ def find_cmd(
         if from_walk is None:
             fp = res.find_fixed_point(model, theta0, omega0, half_turns=half_turns, **kw)
             ds = res.fixed_points_dataset([fp], model, body=name, integrator="cvodes")
-            click.echo(_describe(fp))
+            click.echo(_describe(fp, b))
         else:
             walk = open_checked(from_walk, required=("theta_final", "omega_final", "captured"))
             n_cap = int(np.asarray(walk["captured"].values, dtype=bool).sum())
@@ -189,11 +190,12 @@ def find_cmd(
 @output_option("resonance_scan.nc")
 @user_errors
 def scan_cmd(
-    body, e, sigma, omega_min, omega_max, step, refine, island, island_orbits, output, overwrite
+    body_spec, omega_min, omega_max, step, refine, island, island_orbits, output, overwrite
 ) -> None:
     """All symmetric period-1 resonances in an omega band (theta = 0 and pi/2 lines)."""
     with claim_output(output, inputs=(), overwrite=overwrite):
-        name, model = _model(body, e, sigma)
+        b, model = _model(body_spec)
+        name = b.name if b else None
         check_count("island_orbits", island_orbits, minimum=1)
         t0 = time.perf_counter()
 
@@ -228,7 +230,7 @@ def scan_cmd(
         ell = [p for p in pts if p.kind == "elliptic"]
         agree, rest = res.criterion_agreement(pts)
         low = (
-            f"lowest elliptic omega {min(p.omega for p in ell):.4f} n"
+            f"lowest elliptic omega {spin_text(min(p.omega for p in ell), b, '.4f')}"
             if ell
             else "no elliptic point"
         )
@@ -273,14 +275,15 @@ def scan_cmd(
 )
 @output_option("resonance_verify.nc")
 @user_errors
-def verify_cmd(body, e, sigma, theta0, omega0, orbits, integrator, output, overwrite) -> None:
+def verify_cmd(body_spec, theta0, omega0, orbits, integrator, output, overwrite) -> None:
     """Integrate exact orbits from a start and measure its circulation around the resonance."""
     with claim_output(output, inputs=(), overwrite=overwrite):
-        name, model = _model(body, e, sigma)
+        b, model = _model(body_spec)
+        name = b.name if b else None
         check_count("orbits", orbits, minimum=1)
         t0 = time.perf_counter()
         fp = res.find_fixed_point(model, theta0, omega0)
-        click.echo("resonance: " + _describe(fp))
+        click.echo("resonance: " + _describe(fp, b))
         ds = res.verify_orbit(
             model, theta0, omega0, orbits, fixed_point=fp, backend=integrator, body=name
         )
@@ -288,7 +291,7 @@ def verify_cmd(body, e, sigma, theta0, omega0, orbits, integrator, output, overw
         a = ds.attrs
         circ = a.get("circulations", math.nan)
         click.echo(
-            f"{orbits} orbits with {integrator}: omega in [{a['omega_min']:.6f}, "
+            f"{time_text(orbits, b, 'd')} with {integrator}: omega in [{a['omega_min']:.6f}, "
             f"{a['omega_max']:.6f}] n (band {a['omega_max'] - a['omega_min']:.4f} n), "
             f"{circ:.2f} circulations ({a['mean_rotation']:.4f} per orbit vs rotation "
             f"number {fp.stability.rotation_number:.4f}), "

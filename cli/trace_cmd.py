@@ -3,20 +3,16 @@
 from __future__ import annotations
 
 import click
+import numpy as np
 
-from spinmodel import AphelionMap, SpinModel, bodies
+from spinmodel import AphelionMap, SpinModel
 from spinmodel.aphelion import run_trace
+from spinmodel.bodies import spin_text, time_text
 from spinmodel.errors import ParameterError
 from spinmodel.spin3d import SpinModel3D, run_trace3d
 
-from .common import (
-    claim_output,
-    integrator_option,
-    model_options,
-    notice,
-    output_option,
-    user_errors,
-)
+from .body_options import model_options, resolve
+from .common import claim_output, integrator_option, notice, output_option, user_errors
 from .progress import ResumableProgress
 
 
@@ -82,9 +78,7 @@ from .progress import ResumableProgress
 @output_option("trace.nc")
 @user_errors
 def trace_cmd(
-    body,
-    e,
-    sigma,
+    body_spec,
     theta0,
     omega0,
     orbits,
@@ -105,7 +99,7 @@ def trace_cmd(
     Long runs (e.g. --integrator fast --orbits 1000000) checkpoint to OUTPUT.parts/ and resume
     from there when rerun after an interruption.
     """
-    b, e, sigma = bodies.resolve(body, e, sigma)
+    b, e, sigma = resolve(body_spec)
     if model_kind == "3d":
         return _trace_3d(
             b,
@@ -149,9 +143,10 @@ def trace_cmd(
         )
     om = ds.omega.values
     click.echo(
-        f"{orbits} orbits of {b.name if b else 'e=' + str(e)} (e={e}, sigma={sigma}) "
-        f"with {amap.describe()}: omega from {om[0]:.3f} n to {om[-1]:.3f} n, "
-        f"range [{om.min():.3f}, {om.max():.3f}] n; wrote {output}"
+        f"{time_text(orbits, b, 'd')} of {b.name if b else 'e=' + str(e)} (e={e}, "
+        f"sigma={sigma}) with {amap.describe()}: omega from {spin_text(om[0], b, '.3f')} "
+        f"to {spin_text(om[-1], b, '.3f')}, range [{om.min():.3f}, {om.max():.3f}] n; "
+        f"wrote {output}"
     )
 
 
@@ -196,10 +191,10 @@ def _trace_3d(
             progress=bar.update,
         )
     wz = ds.omega_z.values
-    obl = ds.obliquity.values * 57.29577951308232
+    obl = np.degrees(ds.obliquity.values)
     click.echo(
-        f"{orbits} orbits of {b.name if b else 'e=' + str(e)} in 3D (e={e}, "
+        f"{time_text(orbits, b, 'd')} of {b.name if b else 'e=' + str(e)} in 3D (e={e}, "
         f"sigma={sigma}, rho={rho}) with {ds.attrs['integrator']}: omega_z from "
-        f"{wz[0]:.3f} n to {wz[-1]:.3f} n, obliquity from {obl[0]:.3f} to {obl[-1]:.3f} "
-        f"deg; wrote {output}"
+        f"{spin_text(wz[0], b, '.3f')} to {spin_text(wz[-1], b, '.3f')}, obliquity from "
+        f"{obl[0]:.3f} to {obl[-1]:.3f} deg; wrote {output}"
     )

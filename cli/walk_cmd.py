@@ -7,23 +7,15 @@ from pathlib import Path
 
 import click
 
-from spinmodel import bodies
+from spinmodel.bodies import time_text
 from spinmodel.bundled import RESOLUTIONS
-from spinmodel.errors import check_count
 from spinmodel.executor import make_executor
+from spinmodel.figures import plan_walk
 from spinmodel.interp import METHODS as INTERPOLATIONS
-from spinmodel.surrogates import default_interpolation, surrogate_for
-from spinmodel.walk import METHOD_CHOICES, WalkSpec, capture_detector, run_ensemble, start_range
+from spinmodel.walk import METHOD_CHOICES, run_ensemble
 
-from .common import (
-    UserError,
-    claim_output,
-    executor_options,
-    model_options,
-    notice,
-    output_option,
-    user_errors,
-)
+from .body_options import model_options, resolve
+from .common import claim_output, executor_options, notice, output_option, user_errors
 from .progress import ResumableProgress
 
 
@@ -104,12 +96,6 @@ from .progress import ResumableProgress
     help="Record the first orbit above this spin, n.",
 )
 @click.option(
-    "--fission-hours",
-    type=float,
-    default=None,
-    help="Fission rotation period, hours (default: the body's, 3 h).",
-)
-@click.option(
     "--capture-width",
     type=float,
     default=2.0,
@@ -139,9 +125,7 @@ from .progress import ResumableProgress
 @output_option("walk.nc")
 @user_errors
 def walk_cmd(
-    body,
-    e,
-    sigma,
+    body_spec,
     method,
     surrogate,
     resolution,
@@ -153,7 +137,6 @@ def walk_cmd(
     omega0_min,
     omega0_max,
     threshold,
-    fission_hours,
     capture_width,
     capture_delta,
     n_stuck,
@@ -169,54 +152,29 @@ def walk_cmd(
     (100 chains x 5e6 orbits) on the bundled surrogate. An interrupted run resumes from the
     chains it finished (kept in OUTPUT.parts/).
     """
-    b, e, sigma = bodies.resolve(body, e, sigma)
-    chains = check_count("chains", chains, minimum=1)
-    orbits = check_count("orbits", orbits, minimum=1)
-    if record_every is None:
-        record_every = max(1, orbits // 1000)
-    record_every = check_count("record_every", record_every, minimum=1)
-    detector = capture_detector(
-        b,
-        width=capture_width,
-        delta_rad_day=capture_delta,
-        n_stuck=n_stuck,
-        option="--capture-delta",
-    )
-    if fission_hours is not None:
-        if b is None:
-            raise UserError(
-                f"--fission-hours={fission_hours!r} needs a body (its mean motion "
-                "sets the fission spin in n); accepted: --fission-hours with --body"
-            )
-        b = b.with_fission_period(fission_hours)
-    sur = surrogate_for(
+    b, e, sigma = resolve(body_spec)
+    spec, sur = plan_walk(
         method,
-        body=b.name if b else None,
-        e=e,
-        sigma=sigma,
-        path=surrogate,
-        resolution=resolution,
-        interpolation=interpolation,
-    )
-    omega0_min, omega0_max = start_range(sur, omega0_min, omega0_max)
-    path = sur.ds.attrs["source_path"] if sur is not None else None
-    spec = WalkSpec(
-        method=method,
-        e=e,
-        sigma=sigma,
-        chains=chains,
-        orbits=orbits,
+        b,
+        e,
+        sigma,
+        chains,
+        orbits,
         seed=seed,
         record_every=record_every,
         omega0_min=omega0_min,
         omega0_max=omega0_max,
         threshold=threshold,
-        fission_omega=b.fission_omega if b is not None else math.inf,
-        detector=detector,
-        interpolation=sur.interpolation if sur is not None else default_interpolation(method),
-        body=b.name if b else "",
+        capture_width=capture_width,
+        capture_delta_rad_day=capture_delta,
+        n_stuck=n_stuck,
+        surrogate=surrogate,
+        resolution=resolution,
+        interpolation=interpolation,
         tol=tol,
+        delta_option="--capture-delta",
     )
+    path = sur.ds.attrs["source_path"] if sur is not None else None
     with (
         claim_output(
             output, inputs=[("--surrogate", path)], overwrite=overwrite, checkpointed=True
@@ -239,12 +197,18 @@ def walk_cmd(
 
 
 def format_summary(ds, body) -> str:
-    """The walk's statistics as a table (spins in n and as rotation periods)."""
+    """The walk's statistics as a table: spins in n (and, with a body, in rad/day and as
+    rotation periods), times in orbits (and years)."""
 
-    def period(w):
-        if body is None or not math.isfinite(w) or w == 0:
+    def physical(val, unit):
+        if body is None or not math.isfinite(val):
             return ""
-        return f"{body.spin_period_days(w):8.2f} d"
+        if unit == "n":
+            u = body.spin_units(val)
+            return f"= {u['rad_per_day']:.4g} rad/d, P_rot {u['period_hours']:.4g} h"
+        if unit == "orb":
+            return f"= {body.years(val):.3g} yr"
+        return ""
 
     def row(name, key, unit="n", fmt="{:10.1f}"):
         v = ds[key]
@@ -256,13 +220,12 @@ def format_summary(ds, body) -> str:
             if math.isfinite(lo) and math.isfinite(hi)
             else ""
         )
-        extra = period(val) if unit == "n" else ""
-        return f"  {name:<34} {text} {unit:<5} {extra:>11}  95% CI {ci}"
+        return f"  {name:<34} {text} {unit:<5} {physical(val, unit):<30}  95% CI {ci}"
 
     a = ds.attrs
     head = (
         f"{a['method']} walk: {a.get('body', 'explicit model')} e={a['e']} sigma={a['sigma']}, "
-        f"{a['chains']} chains x up to {a['orbits']:.3g} orbits, seed {a['seed']}"
+        f"{a['chains']} chains x up to {time_text(a['orbits'], body)}, seed {a['seed']}"
     )
     reasons = ds.stop_reason.attrs["flag_meanings"].split()
     counts = [int((ds.stop_reason.values == k).sum()) for k in range(len(reasons))]
@@ -286,7 +249,7 @@ def format_summary(ds, body) -> str:
         row("fission probability", "stat_fission_probability", "", "{:10.3g}")
         if body is not None
         else f"  {'fission probability':<34} {'n/a':>10}        (explicit model: no fission "
-        "spin; give --body)",
+        "spin; give --body or an orbit, --a/--q/--period-years)",
         f"  chains stopped: {stops}",
     ]
     return "\n".join(lines)
