@@ -8,11 +8,11 @@ from pathlib import Path
 import click
 
 from spinmodel.bundled import bundled_path
-from spinmodel.check import check_accuracy, check_symplectic, format_check, is_symplectic_file
+from spinmodel.check import check_file
 from spinmodel.executor import make_executor
 from spinmodel.grid import DEFAULTS, GridBuild, GridSpec
 from spinmodel.surrogates import KINDS, open_store
-from spinmodel.symplectic import fit_generating_function, format_report, write_symplectic
+from spinmodel.symplectic import fit_generating_function, write_symplectic
 
 from .body_options import model_options, resolve
 from .common import (
@@ -113,21 +113,17 @@ def grid_cmd(
     in OUTPUT.parts/ and only the rest is computed.
     """
     if check_path is not None:
-        if is_symplectic_file(check_path):
-            click.echo(
-                format_report(check_symplectic(check_path, from_store, samples=samples, seed=seed))
-            )
-            return
         with progress_bar(total=samples, unit="point", desc="check") as bar:
-            report = check_accuracy(
+            text = check_file(
                 check_path,
+                from_store,
                 samples=samples,
                 seed=seed,
                 integrator=integrator,
                 tol=tol,
                 progress=bar.update,
             )
-        click.echo(format_check(report))
+        click.echo(text)
         return
     b, e, sigma = resolve(body_spec)
     if kind == "symplectic":

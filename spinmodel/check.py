@@ -2,7 +2,7 @@
 
 `check_accuracy` (``spinmodel grid --check``; also under its former name `check_store`,
 not to be confused with `spinmodel.grid.check_store`, which validates a store's layout)
-and `check_symplectic` for the symplectic kind.
+and `check_symplectic` for the symplectic kind; `check_file` picks the one a file needs.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from .grid import compute_points, variables
 from .interp import METHODS
 from .model import SpinModel
 from .surrogate import Surrogate, open_store
-from .symplectic import SymplecticSurrogate, accuracy_report, open_symplectic
+from .symplectic import SymplecticSurrogate, accuracy_report, format_report, open_symplectic
 
 #: Points per exact-map call (one progress report).
 CHECK_CHUNK = 25
@@ -175,3 +175,49 @@ def is_symplectic_file(path) -> bool:
             return ds.attrs.get("kind") == "symplectic"
     except (OSError, ValueError):
         return False  # the regular check reports the unreadable file
+
+
+def check_file(
+    path,
+    source=None,
+    *,
+    samples: int = 200,
+    seed: int = 0,
+    integrator: str | None = None,
+    tol: float | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> str:
+    """Check any surrogate file against the exact map and describe the result as text.
+
+    A symplectic surrogate gets `check_symplectic` (beside ``source``, its theta-star
+    store; default the bundled one), a grid store `check_accuracy` (``integrator`` and
+    ``tol``; ``source`` is not used).
+
+    Parameters
+    ----------
+    path : path
+        The file to check.
+    source : path, optional
+        The theta-star store a symplectic surrogate was fitted to.
+    samples, seed : int
+        Random off-node points and the seed of their sample.
+    integrator, tol : optional
+        Exact backend and tolerance of a grid store's check (default: the store's own).
+    progress : callable, optional
+        Called with the number of points done (for a symplectic surrogate once, at the
+        end).
+
+    Returns
+    -------
+    str
+        `format_check` or `spinmodel.symplectic.format_report` of the report.
+    """
+    if is_symplectic_file(path):
+        text = format_report(check_symplectic(path, source, samples=samples, seed=seed))
+        if progress is not None:
+            progress(samples)
+        return text
+    report = check_accuracy(
+        path, samples=samples, seed=seed, integrator=integrator, tol=tol, progress=progress
+    )
+    return format_check(report)
