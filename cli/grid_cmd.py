@@ -7,8 +7,7 @@ from pathlib import Path
 
 import click
 
-from spinmodel.bundled import bundled_path
-from spinmodel.check import check_file
+from spinmodel.check import check_file, symplectic_source
 from spinmodel.executor import make_executor
 from spinmodel.grid import DEFAULTS, GridBuild, GridSpec
 from spinmodel.surrogates import KINDS, open_store
@@ -164,8 +163,7 @@ def grid_cmd(
 def _symplectic(body, e, sigma, from_store, omega_min, omega_max, output, overwrite) -> None:
     """Fit the generating function of a theta-star store and write it."""
     output = output or Path("symplectic.nc")
-    name = body.catalogue_name if body is not None else None
-    src = from_store or bundled_path(name, sigma, "theta-star", e=e)
+    src = symplectic_source(body, e, sigma, from_store)
     with claim_output(output, inputs=[("--from", src)], overwrite=overwrite):
         store = open_store(src, e=e, sigma=sigma, kind="theta-star")
         t = time.perf_counter()

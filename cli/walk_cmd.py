@@ -106,8 +106,8 @@ from .progress import ResumableProgress
     "--capture-delta",
     type=float,
     default=None,
-    help="Detector tracker step, rad/day (needs --body; default 1e-4 rad/day, the "
-    "authors' value; for an explicit model 0.0242 n, its value for 2006 HY51).",
+    help="Detector tracker step, rad/day (needs a body or an orbit; default 1e-4 rad/day, "
+    "the authors' value; for an explicit model 0.0242 n, its value for 2006 HY51).",
 )
 @click.option(
     "--n-stuck",

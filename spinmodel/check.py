@@ -137,6 +137,22 @@ def format_check(res: xr.Dataset) -> str:
     return "\n".join(lines)
 
 
+def symplectic_source(body, e: float, sigma: float, source=None):
+    """The theta-star store a symplectic surrogate is fitted to or checked beside:
+    ``source``, else the bundled theta-star store of ``body`` (a catalogue name or a
+    `spinmodel.bodies.Body`; a body given by its orbit, or None, uses the store of e).
+
+    Raises
+    ------
+    StoreError
+        When none is given and none is bundled for (body, e, sigma).
+    """
+    if source:
+        return source
+    name = getattr(body, "catalogue_name", body)
+    return bundled_path(name, sigma, "theta-star", e=e)
+
+
 def check_symplectic(path, source=None, *, samples: int = 200, seed: int = 0) -> dict:
     """Accuracy of a symplectic surrogate against the exact map, beside its source store.
 
@@ -157,7 +173,7 @@ def check_symplectic(path, source=None, *, samples: int = 200, seed: int = 0) ->
     """
     samples = check_count("samples", samples, minimum=10)
     sym = SymplecticSurrogate(open_symplectic(path))
-    src = source or bundled_path(sym.ds.attrs.get("body") or None, sym.sigma, "theta-star", e=sym.e)
+    src = symplectic_source(sym.ds.attrs.get("body") or None, sym.e, sym.sigma, source)
     store = open_store(src, e=sym.e, sigma=sym.sigma, kind="theta-star")
     want = sym.ds.attrs.get("source_checksum", "")
     if want and store.attrs.get("checksum") != want:

@@ -36,6 +36,41 @@ import xarray as xr
 from scipy.stats import beta
 
 from . import fast
+from ._walkkernel import (
+    _F_LAST_OMEGA,
+    _F_LAST_THETA,
+    _F_MAX,
+    _F_MIN,
+    _F_START_OMEGA,
+    _F_START_THETA,
+    _F_TRACK,
+    _I_ABOVE,
+    _I_CAPT,
+    _I_CAPT_ORBIT,
+    _I_COUNT,
+    _I_DONE,
+    _I_FISSION,
+    _I_RESET,
+    _I_STOP,
+    _P_DELTA,
+    _P_FISSION,
+    _P_HIST_BIN,
+    _P_HIST_LO,
+    _P_THRESHOLD,
+    _P_WIDTH,
+    _Q_N_STUCK,
+    _Q_RECORD_EVERY,
+    COMPLETED,
+    FAILED,
+    NF,
+    NI,
+    RUNNING,
+    _seed_stream,
+    obs_finish,
+    obs_start,
+    observe,
+    uniform,
+)
 from .errors import (
     MAX_SEED,
     IntegrationError,
@@ -50,11 +85,8 @@ from .interp import METHODS as INTERPOLATIONS
 from .io import write_netcdf_atomic
 from .parts import PartStore
 from .provenance import provenance, set_history
-from .surrogates import ALIASES, KINDS, canonical_kind, kind_class
-from .surrogates.base import STEP_RANDOM_THETA, STEP_SYMPLECTIC, KernelTables
-from .surrogates.random_theta import random_theta_update
-from .surrogates.theta_star import theta_star_update
-from .symplectic.kernels import symplectic_step
+from .surrogates import ALIASES, KINDS, REGISTRY, canonical_kind, kind_class
+from .surrogates.base import KernelTables
 
 EXACT = "exact"
 #: Walk methods: one per surrogate kind, and the exact map.
@@ -80,18 +112,6 @@ STOP_REASONS = (
     "left surrogate above",
     "integration failure",
 )
-(COMPLETED, CAPTURED, FISSION, LEFT_BELOW, LEFT_ABOVE, FAILED) = range(6)
-RUNNING = -1
-
-# observer state, per chain, as the kernels hold it (positions named here): floats ...
-_F_MIN, _F_MAX, _F_TRACK, _F_LAST_THETA, _F_LAST_OMEGA, _F_START_OMEGA, _F_START_THETA = range(7)
-# ... and integers
-_I_DONE, _I_COUNT, _I_CAPT, _I_CAPT_ORBIT, _I_ABOVE, _I_FISSION, _I_STOP, _I_RESET = range(8)
-NF, NI = 7, 8
-# observer parameters: floats (WalkSpec.params) ...
-_P_WIDTH, _P_DELTA, _P_FISSION, _P_THRESHOLD, _P_HIST_LO, _P_HIST_BIN = range(6)
-# ... and integers
-_Q_N_STUCK, _Q_RECORD_EVERY = range(2)
 #: The per-chain results a chunk returns, by name: (array, position) of the kernel state.
 _FIELDS = {
     "omega_start": ("f", _F_START_OMEGA),
@@ -107,8 +127,6 @@ _FIELDS = {
     "fission_orbit": ("i", _I_FISSION),
     "stop_reason": ("i", _I_STOP),
 }
-_INV_PI = 1.0 / math.pi
-_INV_2PI = 0.5 / math.pi
 
 
 #: The authors' tracker step, rad/day, and the mean motion of 2006 HY51 their notebook
@@ -195,42 +213,6 @@ def start_range(surrogate, omega0_min: float | None = None, omega0_max: float = 
     return surrogate.start_range(omega0_min, omega0_max)
 
 
-# ----------------------------------------------------------------------------- random streams
-@nb.njit(cache=True, inline="always")
-def _splitmix(x):
-    x = (x + np.uint64(0x9E3779B97F4A7C15)) & np.uint64(0xFFFFFFFFFFFFFFFF)
-    z = x
-    z = ((z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)) & np.uint64(0xFFFFFFFFFFFFFFFF)
-    z = ((z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)) & np.uint64(0xFFFFFFFFFFFFFFFF)
-    return x, z ^ (z >> np.uint64(31))
-
-
-@nb.njit(cache=True)
-def _seed_stream(seed, chain, s):
-    x = np.uint64(seed) ^ (np.uint64(chain) * np.uint64(0xD1B54A32D192ED03))
-    for k in range(4):
-        x, s[k] = _splitmix(x)
-
-
-@nb.njit(cache=True, inline="always")
-def _rotl(x, k):
-    return (x << np.uint64(k)) | (x >> np.uint64(64 - k))
-
-
-@nb.njit(cache=True, inline="always")
-def _uniform(s):
-    """xoshiro256** -> double in [0, 1)."""
-    result = _rotl(s[1] * np.uint64(5), 7) * np.uint64(9)
-    t = s[1] << np.uint64(17)
-    s[2] ^= s[0]
-    s[3] ^= s[1]
-    s[1] ^= s[2]
-    s[0] ^= s[3]
-    s[2] ^= t
-    s[3] = _rotl(s[3], 45)
-    return (result >> np.uint64(11)) * (1.0 / 9007199254740992.0)
-
-
 def chain_uniforms(seed: int, chain: int, n: int) -> np.ndarray:
     """The first ``n`` draws of a chain's stream (for tests and reproducibility)."""
     return _draws(np.uint64(seed), np.uint64(chain), n)
@@ -242,181 +224,8 @@ def _draws(seed, chain, n):
     _seed_stream(seed, chain, s)
     out = np.empty(n)
     for k in range(n):
-        out[k] = _uniform(s)
+        out[k] = uniform(s)
     return out
-
-
-# ----------------------------------------------------------------------------- the observer
-@nb.njit(cache=True, inline="always")
-def _hist_add(hist, omega, lo, width):
-    """Count omega in its bin: hist[1:-1] cover [lo, lo + width (hist.size - 2)), hist[0]
-    counts the states below and hist[-1] those above (never clipped into an edge bin)."""
-    x = (omega - lo) / width
-    n = hist.size - 2
-    if x < 0.0:
-        hist[0] += 1
-    elif x >= n:
-        hist[n + 1] += 1
-    else:
-        hist[int(math.floor(x)) + 1] += 1
-
-
-@nb.njit(cache=True, inline="always")
-def _obs(omega, orbit, wmin, wmax, track, count, reset, above, hist, pf, n_stuck):
-    """Observe the aphelion state after orbit ``orbit``: the one detector of every method.
-
-    pf: the float parameters (positions ``_P_*``). hist has a slot below its range (0) and
-    one above it (last). Returns the updated (wmin, wmax, track, count, reset, above) and
-    the stop code (RUNNING to go on).
-    """
-    if omega < wmin:
-        wmin = omega
-    if omega > wmax:
-        wmax = omega
-    _hist_add(hist, omega, pf[_P_HIST_LO], pf[_P_HIST_BIN])
-    if above < 0 and omega > pf[_P_THRESHOLD]:
-        above = orbit
-    code = RUNNING
-    if abs(omega) > pf[_P_FISSION]:  # a retrograde spin breaks the body up as well
-        code = FISSION
-    elif abs(omega - track) > pf[_P_WIDTH]:
-        track += pf[_P_DELTA] if omega > track else -pf[_P_DELTA]
-        count = 0
-        reset = orbit
-    else:
-        count += 1
-        if count > n_stuck:
-            code = CAPTURED
-    return wmin, wmax, track, count, reset, above, code
-
-
-@nb.njit(cache=True)
-def _obs_start(omega, theta, fs, is_, rec, hist, pf):
-    """Initial observer state of a chain that starts at (theta, omega)."""
-    fs[_F_MIN] = omega
-    fs[_F_MAX] = omega
-    fs[_F_TRACK] = omega
-    fs[_F_LAST_THETA] = theta
-    fs[_F_LAST_OMEGA] = omega
-    fs[_F_START_OMEGA] = omega
-    fs[_F_START_THETA] = theta
-    for k in range(NI):
-        is_[k] = 0
-    is_[_I_CAPT_ORBIT] = -1
-    is_[_I_ABOVE] = 0 if omega > pf[_P_THRESHOLD] else -1
-    is_[_I_FISSION] = -1
-    is_[_I_STOP] = RUNNING
-    rec[:] = np.nan
-    rec[0] = omega
-    _hist_add(hist, omega, pf[_P_HIST_LO], pf[_P_HIST_BIN])
-
-
-@nb.njit(cache=True)
-def _obs_finish(code, orbit, theta, omega, wmin, wmax, track, count, reset, above, fs, is_):
-    fs[_F_MIN] = wmin
-    fs[_F_MAX] = wmax
-    fs[_F_TRACK] = track
-    fs[_F_LAST_THETA] = theta
-    fs[_F_LAST_OMEGA] = omega
-    is_[_I_DONE] = orbit
-    is_[_I_COUNT] = count
-    is_[_I_RESET] = reset
-    is_[_I_ABOVE] = above
-    if code == CAPTURED:
-        is_[_I_CAPT] = 1
-        is_[_I_CAPT_ORBIT] = reset
-    elif code == FISSION:
-        is_[_I_FISSION] = orbit
-    is_[_I_STOP] = code
-
-
-# ----------------------------------------------------------------------------- surrogate kernels
-@nb.njit(cache=True)
-def _walk_kernel(
-    step,
-    P1,
-    P2,
-    n_w,
-    n_p,
-    w0,
-    dw,
-    method,
-    chains,
-    seed,
-    n_orbits,
-    start_lo,
-    start_hi,
-    given,
-    pf,
-    pi_,
-    out_f,
-    out_i,
-    rec,
-    hist,
-):
-    """Run chains of a surrogate map; ``step`` is the kind's step code (``STEP_*``)."""
-    s = np.empty(4, np.uint64)
-    n_stuck = pi_[_Q_N_STUCK]
-    rec_every = pi_[_Q_RECORD_EVERY]
-    pt = (pf[0], pf[1], pf[2], pf[3], pf[4], pf[5])  # in registers for the hot loop
-    for c in range(chains.size):
-        _seed_stream(seed, chains[c], s)
-        omega = start_lo + (start_hi - start_lo) * _uniform(s)
-        theta = math.pi * _uniform(s)
-        if given[c, 1] == given[c, 1]:  # an explicit start replaces the two draws
-            theta = given[c, 0]
-            omega = given[c, 1]
-        h = hist[c]
-        r = rec[c]
-        _obs_start(omega, theta, out_f[c], out_i[c], r, h, pf)
-        wmin = omega
-        wmax = omega
-        track = omega
-        count = 0
-        reset = 0
-        above = out_i[c, _I_ABOVE]
-        code = RUNNING
-        countdown = rec_every
-        slot = 0
-        orbit = 0
-        for i in range(n_orbits):
-            if step == STEP_RANDOM_THETA:
-                w1 = random_theta_update(P1, n_w, n_p, w0, dw, method, theta, omega)
-                if w1 != w1:
-                    code = LEFT_BELOW if omega < w0 else LEFT_ABOVE
-                    break
-                omega = w1
-                theta = math.pi * _uniform(s)
-            elif step == STEP_SYMPLECTIC:
-                th1, w1, ok = symplectic_step(P1, n_w, n_p, w0, dw, theta, omega)
-                if not ok:
-                    code = LEFT_BELOW if omega < w0 + 0.5 * (n_w - 1) * dw else LEFT_ABOVE
-                    break
-                theta = th1 - 2 * math.pi * math.floor(th1 * _INV_2PI)
-                omega = w1
-            else:  # STEP_THETA_STAR
-                th1, w1 = theta_star_update(P1, P2, n_w, n_p, w0, dw, method, theta, omega)
-                if w1 != w1:
-                    code = LEFT_BELOW if omega < w0 else LEFT_ABOVE
-                    break
-                theta = th1 - 2 * math.pi * math.floor(th1 * _INV_2PI)
-                omega = w1
-            orbit = i + 1
-            countdown -= 1
-            if countdown == 0:
-                slot += 1
-                r[slot] = omega
-                countdown = rec_every
-            wmin, wmax, track, count, reset, above, code = _obs(
-                omega, orbit, wmin, wmax, track, count, reset, above, h, pt, n_stuck
-            )
-            if code != RUNNING:
-                break
-        if code == RUNNING:
-            code = COMPLETED
-        _obs_finish(
-            code, orbit, theta, omega, wmin, wmax, track, count, reset, above, out_f[c], out_i[c]
-        )
 
 
 @nb.njit(cache=True)
@@ -435,13 +244,13 @@ def _observe_seq(omegas, thetas, first_orbit, fs, is_, rec, hist, pf, pi_):
         orbit = first_orbit + k
         if orbit % every == 0:
             rec[orbit // every] = omegas[k]
-        wmin, wmax, track, count, reset, above, code = _obs(
+        wmin, wmax, track, count, reset, above, code = observe(
             omegas[k], orbit, wmin, wmax, track, count, reset, above, hist, pf, pi_[_Q_N_STUCK]
         )
         used = k + 1
         if code != RUNNING:
             break
-    _obs_finish(
+    obs_finish(
         code,
         orbit,
         thetas[used - 1] if used else fs[_F_LAST_THETA],
@@ -523,10 +332,10 @@ class WalkSpec:
     def __post_init__(self) -> None:
         if self.method in ALIASES:
             object.__setattr__(self, "method", ALIASES[self.method])
-        if self.method not in METHODS:
+        if self.method != EXACT and self.method not in REGISTRY:  # the live registry
             raise ParameterError(
                 f"method={self.method!r} is unknown; accepted: "
-                + ", ".join(repr(m) for m in (*METHODS, *ALIASES))
+                + ", ".join(repr(m) for m in (*REGISTRY, EXACT, *ALIASES))
             )
         if self.capture not in CAPTURE_MODES:
             raise ParameterError(
@@ -643,8 +452,7 @@ def walk_chunk(spec: WalkSpec, tables: KernelTables | None, chains: np.ndarray) 
     if spec.method == EXACT:
         _exact_chains(spec, chains, out, pf, pi_)
     else:
-        _walk_kernel(
-            kind_class(spec.method).step_code,
+        kind_class(spec.method).walk_kernel(
             *tables,
             chains,
             np.uint64(spec.seed),
@@ -671,7 +479,7 @@ def _exact_chains(spec, chains, out, pf, pi_, segment: int = 20_000):
         if np.isfinite(given[c, 1]):
             theta, omega = given[c]
         fs, is_, rec, hist = out["f"][c], out["i"][c], out["rec"][c], out["hist"][c]
-        _obs_start(omega, theta, fs, is_, rec, hist, pf)
+        obs_start(omega, theta, fs, is_, rec, hist, pf)
         done, code = 0, RUNNING
         while done < spec.orbits and code == RUNNING:
             n = min(segment, spec.orbits - done)
@@ -849,7 +657,7 @@ def record_median(rec: np.ndarray) -> np.ndarray:
     return out
 
 
-def pooled_median(rec: np.ndarray, weights: np.ndarray | None = None, batch: int = 64):
+def pooled_median(rec: np.ndarray, weights: np.ndarray | None = None, block: int = 4096):
     """Median of the recorded spins pooled over chains, exact (inverted-CDF order statistic).
 
     Parameters
@@ -858,10 +666,20 @@ def pooled_median(rec: np.ndarray, weights: np.ndarray | None = None, batch: int
         Recorded spins (NaN after a chain stopped).
     weights : ndarray, shape (samples, chains), optional
         Integer multiplicities of the chains (bootstrap resamples); one median per row.
+    block : int
+        Records per block of the pooled order (a tuning knob of the weighted search; the
+        result does not depend on it).
 
     Returns
     -------
     float, or ndarray of shape (samples,) with ``weights``.
+
+    Notes
+    -----
+    With weights, the median of a row is the smallest pooled spin x_k whose weighted
+    count W(k) = sum_{j <= k} w[chain of j] reaches half the row's total. W at block ends is
+    one matrix product of the weights with the per-chain counts of each block (exact: all
+    terms are integers below 2**53); only the block where W crosses half is scanned.
     """
     rec = np.atleast_2d(rec)
     label = np.broadcast_to(np.arange(rec.shape[0])[:, None], rec.shape)
@@ -873,13 +691,23 @@ def pooled_median(rec: np.ndarray, weights: np.ndarray | None = None, batch: int
     x, lab = x[order], lab[order]
     if weights is None:
         return float(np.quantile(x, 0.5, method="inverted_cdf"))
-    out = np.empty(len(weights))
-    for lo in range(0, len(weights), batch):
-        w = weights[lo : lo + batch][:, lab]  # (batch, records) multiplicities
-        cum = np.cumsum(w, axis=1)
-        # smallest x with at least half of the pooled multiset at or below it
-        k = np.argmax(cum >= 0.5 * cum[:, -1:], axis=1)
-        out[lo : lo + batch] = np.where(cum[:, -1] > 0, x[k], np.nan)
+    w = np.asarray(weights, dtype=np.float64)
+    n_chain = rec.shape[0]
+    # at most ~1e7 block counts held, however many chains
+    block = max(block, -(-x.size * n_chain // 10_000_000))
+    n_block = -(-x.size // block)
+    counts = np.zeros((n_block, n_chain))
+    np.add.at(counts, (np.arange(x.size) // block, lab), 1.0)
+    ends = w @ np.cumsum(counts, axis=0).T  # (samples, blocks): W at each block's end
+    total = ends[:, -1]
+    half = 0.5 * total
+    first = np.argmax(ends >= half[:, None], axis=1)  # the block where W reaches half
+    out = np.full(len(w), np.nan)
+    for b in np.flatnonzero(total > 0):
+        j = first[b]
+        before = ends[b, j - 1] if j else 0.0
+        cum = before + np.cumsum(w[b, lab[j * block : (j + 1) * block]])
+        out[b] = x[j * block + int(np.argmax(cum >= half[b]))]
     return out
 
 

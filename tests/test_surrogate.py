@@ -97,15 +97,16 @@ def test_every_registered_kind_implements_the_interface():
     from spinmodel import surrogates as S
     from spinmodel.surrogates.base import SurrogateMap
 
-    codes = set()
+    kernels = set()
     for kind in S.KINDS:
         cls = S.kind_class(kind)
         assert cls.kind == kind
         for name in ("check_layout", "from_dataset", "kernel_tables", "update", "start_range"):
             assert callable(getattr(cls, name)), (kind, name)
         assert isinstance(cls.redraws_angle, bool)
-        codes.add(cls.step_code)
-    assert codes == {S.STEP_RANDOM_THETA, S.STEP_THETA_STAR, S.STEP_SYMPLECTIC}
+        assert hasattr(cls.walk_kernel, "py_func"), kind  # a compiled kernel
+        kernels.add(cls.walk_kernel)
+    assert len(kernels) == len(S.KINDS)  # one kernel per kind, none shared by accident
     assert S.kind_class("fast") is S.kind_class("random-theta")
     assert S.canonical_kind("fast") == "random-theta"
     with pytest.raises(ParameterError, match="kind='nope' is unknown"):
@@ -178,3 +179,38 @@ def test_open_store_and_the_factory_serve_every_bundled_kind():
         open_store(path, kind="theta-star")
     with pytest.raises(StoreError, match="not the requested sigma=0.4"):
         open_store(path, sigma=0.4)
+
+
+def test_a_new_kind_needs_only_its_module_and_a_registry_line(monkeypatch):
+    """tests/plugin_kind.py is a fourth kind with a compiled step of its own: registering
+    it is the only other change, and walks run it through the common chain loop."""
+    import math
+
+    import xarray as xr
+
+    from spinmodel import surrogates as S
+    from spinmodel.walk import STOP_REASONS, WalkSpec, run_ensemble
+
+    monkeypatch.setitem(S.REGISTRY, "constant-kick", "tests.plugin_kind:ConstantKick")
+    attrs = {"kind": "constant-kick", "e": 0.9684, "sigma": 0.2, "kick": 0.75, "omega_max": 200.0}
+    sur = S.load(xr.Dataset(attrs=attrs))
+    spec = WalkSpec(
+        method="constant-kick", e=0.9684, sigma=0.2, chains=3, orbits=400, record_every=1,
+        omega0_min=10.0, omega0_max=20.0, seed=4,
+    )  # fmt: skip
+    ds = run_ensemble(spec, sur)
+    assert spec.capture_active  # a deterministic kind: the detector runs
+    for c in range(3):
+        th, w = float(ds.theta_start[c]), float(ds.omega_start[c])
+        ref = [w]
+        while w + 0.75 <= 200.0:  # the closed form, iterated in Python
+            w1 = w + 0.75
+            th = th + math.pi * (w + w1)
+            th = th - 2 * math.pi * math.floor(th * (0.5 / math.pi))
+            w = w1
+            ref.append(w)
+        n = len(ref) - 1
+        assert int(ds.orbits_run[c]) == n
+        assert STOP_REASONS[int(ds.stop_reason[c])] == "left surrogate above"
+        assert np.array_equal(ds.omega.values[c, : n + 1], ref)
+        assert float(ds.theta_final[c]) == th

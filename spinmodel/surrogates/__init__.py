@@ -5,12 +5,11 @@ as ``"module:Class"`` (imported on first use). `open_store` opens and checks a f
 kind, `load` serves an opened store as its kind's surrogate, and `surrogate_for` picks the
 store for a body, sigma and walk method (a given file, else the bundled one).
 
-Adding a kind: write its module (the class, with ``kind``, ``step_code``,
+Adding a kind: write its module (the class, with ``kind``, ``walk_kernel``,
 ``redraws_angle``, ``check_layout``, ``from_dataset``, ``kernel_tables``, ``update`` and
-``start_range``) and add one line to `REGISTRY`. A kind with a one-orbit step of its own
-also needs a ``STEP_*`` code in `base.py` and the branch that calls its compiled step in
-`spinmodel.walk._walk_kernel` (numba cannot cache a kernel that takes the step as an
-argument, so the kernel is compiled once for all kinds).
+``start_range``) and add one line to `REGISTRY`. Its ``walk_kernel`` is three lines in the
+same module: its compiled one-orbit step passed to `spinmodel._walkkernel.walk_loop`
+(see that module), or a kernel of an existing kind when it reuses that kind's step.
 """
 
 from __future__ import annotations
@@ -24,9 +23,6 @@ from ..bundled import bundled_path
 from ..errors import ParameterError, StoreError
 from ..io import open_checked
 from .base import (
-    STEP_RANDOM_THETA,
-    STEP_SYMPLECTIC,
-    STEP_THETA_STAR,
     KernelTables,
     SurrogateMap,
 )
@@ -166,9 +162,6 @@ __all__ = [
     "KINDS",
     "OUTSIDE",
     "REGISTRY",
-    "STEP_RANDOM_THETA",
-    "STEP_SYMPLECTIC",
-    "STEP_THETA_STAR",
     "KernelTables",
     "RandomThetaSurrogate",
     "Surrogate",

@@ -1,22 +1,19 @@
 """The surrogate interface: what every kind of surrogate map offers walks and diagnostics.
 
 A surrogate kind is a class implementing `SurrogateMap`, registered by name in
-`spinmodel.surrogates.REGISTRY`. The walk kernels are compiled once for every kind: a
-kind's ``step_code`` selects its one-orbit step there (`STEP_RANDOM_THETA`,
-`STEP_THETA_STAR`, `STEP_SYMPLECTIC`), fed with the arrays of its `KernelTables`.
+`spinmodel.surrogates.REGISTRY`. Its ``walk_kernel`` is the compiled chain loop
+(`spinmodel._walkkernel.walk_loop`) with the kind's own one-orbit step plugged in, fed with
+the arrays of its `KernelTables`; it lives in the kind's module and is compiled for that
+kind alone.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 import xarray as xr
-
-#: Step codes of the compiled walk kernel (one per kind of one-orbit step).
-STEP_RANDOM_THETA = 0
-STEP_THETA_STAR = 1
-STEP_SYMPLECTIC = 2
 
 
 class KernelTables(NamedTuple):
@@ -45,8 +42,9 @@ class SurrogateMap(Protocol):
     ----------
     kind : str
         Registry name (also the ``kind`` attribute of its files).
-    step_code : int
-        Which compiled step the walk kernel runs (``STEP_*``).
+    walk_kernel : numba dispatcher
+        ``walk_kernel(*kernel_tables(), chains, seed, n_orbits, start_lo, start_hi, given,
+        pf, pi_, out_f, out_i, rec, hist)``: the kind's chains (`spinmodel._walkkernel`).
     redraws_angle : bool
         True when the map draws a fresh aphelion angle every orbit (random-theta): such a
         chain has no deterministic angle, so a quiet stretch of spin is not a resonance and
@@ -58,7 +56,7 @@ class SurrogateMap(Protocol):
     """
 
     kind: str
-    step_code: int
+    walk_kernel: Callable
     redraws_angle: bool
     interpolation: str
     ds: xr.Dataset

@@ -41,7 +41,8 @@ class Surrogate:
     """
 
     kind: ClassVar[str] = ""
-    step_code: ClassVar[int] = -1
+    #: the kind's compiled chains (`spinmodel._walkkernel`); set by each kind
+    walk_kernel: ClassVar = None
     redraws_angle: ClassVar[bool] = False
     #: Interpolation used when a caller leaves it open (`spinmodel.surrogates.surrogate_for`).
     default_interpolation: ClassVar[str] = "bicubic"

@@ -11,9 +11,9 @@ import math
 import numba as nb
 import numpy as np
 
+from .._walkkernel import LEFT_ABOVE, LEFT_BELOW, RUNNING, uniform, walk_loop
 from ..errors import ParameterError
 from ..interp import padded_eval
-from .base import STEP_RANDOM_THETA
 from .interpolated import Surrogate
 
 
@@ -21,6 +21,62 @@ from .interpolated import Surrogate
 def random_theta_update(P, n_w, n_p, w0, dw, method, theta, omega):
     """omega' of one orbit at aphelion angle theta in [0, pi), units of n (NaN outside)."""
     return omega + padded_eval(P, n_w, n_p, w0, dw, method, omega, theta)
+
+
+@nb.njit(cache=True, inline="always")
+def _walk_step(P1, P2, n_w, n_p, w0, dw, method, theta, omega, s):
+    """The walk's step: omega' from the store, then a fresh angle from the chain's stream."""
+    w1 = random_theta_update(P1, n_w, n_p, w0, dw, method, theta, omega)
+    if w1 != w1:
+        return theta, omega, LEFT_BELOW if omega < w0 else LEFT_ABOVE
+    return math.pi * uniform(s), w1, RUNNING
+
+
+@nb.njit(cache=True)
+def walk_kernel(
+    P1,
+    P2,
+    n_w,
+    n_p,
+    w0,
+    dw,
+    method,
+    chains,
+    seed,
+    n_orbits,
+    start_lo,
+    start_hi,
+    given,
+    pf,
+    pi_,
+    out_f,
+    out_i,
+    rec,
+    hist,
+):
+    """Chains of the random-theta map (`spinmodel._walkkernel.walk_loop`)."""
+    walk_loop(
+        _walk_step,
+        P1,
+        P2,
+        n_w,
+        n_p,
+        w0,
+        dw,
+        method,
+        chains,
+        seed,
+        n_orbits,
+        start_lo,
+        start_hi,
+        given,
+        pf,
+        pi_,
+        out_f,
+        out_i,
+        rec,
+        hist,
+    )
 
 
 @nb.njit(cache=True)
@@ -33,7 +89,7 @@ class RandomThetaSurrogate(Surrogate):
     """A random-theta store served to walks: the angle carries no memory between orbits."""
 
     kind = "random-theta"
-    step_code = STEP_RANDOM_THETA
+    walk_kernel = staticmethod(walk_kernel)
     redraws_angle = True
     #: linear: the convergence study shows it robust at low spin (docs/validation.md)
     default_interpolation = "linear"

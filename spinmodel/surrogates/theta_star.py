@@ -14,11 +14,12 @@ import math
 import numba as nb
 import numpy as np
 
+from .._walkkernel import LEFT_ABOVE, LEFT_BELOW, RUNNING, walk_loop
 from ..interp import padded_eval_pair
-from .base import STEP_THETA_STAR
 from .interpolated import Surrogate
 
 _INV_PI = 1.0 / math.pi
+_INV_2PI = 0.5 / math.pi
 
 
 @nb.njit(cache=True, inline="always")
@@ -36,6 +37,62 @@ def theta_star_update(P1, P2, n_w, n_p, w0, dw, method, theta, omega):
     return theta + math.pi * (omega + new) + dphi, new
 
 
+@nb.njit(cache=True, inline="always")
+def _walk_step(P1, P2, n_w, n_p, w0, dw, method, theta, omega, s):
+    """The walk's step: one orbit, theta' reduced to [0, 2 pi)."""
+    th1, w1 = theta_star_update(P1, P2, n_w, n_p, w0, dw, method, theta, omega)
+    if w1 != w1:
+        return theta, omega, LEFT_BELOW if omega < w0 else LEFT_ABOVE
+    return th1 - 2 * math.pi * math.floor(th1 * _INV_2PI), w1, RUNNING
+
+
+@nb.njit(cache=True)
+def walk_kernel(
+    P1,
+    P2,
+    n_w,
+    n_p,
+    w0,
+    dw,
+    method,
+    chains,
+    seed,
+    n_orbits,
+    start_lo,
+    start_hi,
+    given,
+    pf,
+    pi_,
+    out_f,
+    out_i,
+    rec,
+    hist,
+):
+    """Chains of the theta-star map (`spinmodel._walkkernel.walk_loop`)."""
+    walk_loop(
+        _walk_step,
+        P1,
+        P2,
+        n_w,
+        n_p,
+        w0,
+        dw,
+        method,
+        chains,
+        seed,
+        n_orbits,
+        start_lo,
+        start_hi,
+        given,
+        pf,
+        pi_,
+        out_f,
+        out_i,
+        rec,
+        hist,
+    )
+
+
 @nb.njit(cache=True)
 def _update_many(P1, P2, n_w, n_p, w0, dw, method, theta, omega, t_out, w_out):
     for k in range(theta.size):
@@ -46,7 +103,7 @@ class ThetaStarSurrogate(Surrogate):
     """A theta-star store served as a deterministic map of (theta_ap, omega)."""
 
     kind = "theta-star"
-    step_code = STEP_THETA_STAR
+    walk_kernel = staticmethod(walk_kernel)
     redraws_angle = False
     default_interpolation = "bicubic"
 

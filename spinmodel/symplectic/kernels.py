@@ -13,6 +13,7 @@ import math
 import numba as nb
 import numpy as np
 
+from .._walkkernel import LEFT_ABOVE, LEFT_BELOW, RUNNING, walk_loop
 from ..interp import bspline_derivatives, bspline_weights
 
 #: Newton on omega': stop when the step is below NEWTON_RTOL max(1, |omega'|).
@@ -29,6 +30,7 @@ NEWTON_QUAD_STEP = 1e-8
 #: leaving near-null modes; half a spacing off, V_q sees it and the fit is well posed.
 KNOT_OFFSET = 0.5
 _INV_PI = 1.0 / math.pi
+_INV_2PI = 0.5 / math.pi
 
 
 @nb.njit(cache=True, inline="always")
@@ -215,6 +217,63 @@ def symplectic_step(C, n_w, n_p, w0, dw, theta, omega):
     ) / dw
     # unreduced q keeps theta' on the exact map's branch (theta' ~ theta + 2 pi omega)
     return qf + vp + math.pi * P, P, True
+
+
+@nb.njit(cache=True, inline="always")
+def _walk_step(C, C2, n_w, n_p, w0, dw, method, theta, omega, s):
+    """The walk's step: one orbit, theta' reduced to [0, 2 pi); leaving the band (or a
+    failed solve) is below or above by the side of the band's middle omega is on."""
+    th1, w1, ok = symplectic_step(C, n_w, n_p, w0, dw, theta, omega)
+    if not ok:
+        return theta, omega, LEFT_BELOW if omega < w0 + 0.5 * (n_w - 1) * dw else LEFT_ABOVE
+    return th1 - 2 * math.pi * math.floor(th1 * _INV_2PI), w1, RUNNING
+
+
+@nb.njit(cache=True)
+def walk_kernel(
+    P1,
+    P2,
+    n_w,
+    n_p,
+    w0,
+    dw,
+    method,
+    chains,
+    seed,
+    n_orbits,
+    start_lo,
+    start_hi,
+    given,
+    pf,
+    pi_,
+    out_f,
+    out_i,
+    rec,
+    hist,
+):
+    """Chains of the symplectic map (`spinmodel._walkkernel.walk_loop`)."""
+    walk_loop(
+        _walk_step,
+        P1,
+        P2,
+        n_w,
+        n_p,
+        w0,
+        dw,
+        method,
+        chains,
+        seed,
+        n_orbits,
+        start_lo,
+        start_hi,
+        given,
+        pf,
+        pi_,
+        out_f,
+        out_i,
+        rec,
+        hist,
+    )
 
 
 @nb.njit(cache=True)

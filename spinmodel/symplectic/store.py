@@ -12,7 +12,7 @@ import xarray as xr
 from ..errors import ParameterError, StoreError, check_count, check_real
 from ..grid import content_checksum
 from ..io import open_checked, write_netcdf_atomic
-from ..surrogates.base import STEP_SYMPLECTIC, KernelTables
+from ..surrogates.base import KernelTables
 from .fit import KIND
 from .kernels import (
     _iterate,
@@ -20,6 +20,7 @@ from .kernels import (
     _step_many,
     pad_coefficients,
     symplectic_derivatives,
+    walk_kernel,
 )
 
 
@@ -70,7 +71,7 @@ class SymplecticSurrogate:
     """
 
     kind: ClassVar[str] = KIND
-    step_code: ClassVar[int] = STEP_SYMPLECTIC
+    walk_kernel = staticmethod(walk_kernel)
     redraws_angle: ClassVar[bool] = False
     #: V is a cubic B-spline; the walk records this as the interpolation
     interpolation: ClassVar[str] = "bicubic"
