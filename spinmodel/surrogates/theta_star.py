@@ -48,49 +48,14 @@ def _walk_step(P1, P2, n_w, n_p, w0, dw, method, theta, omega, s):
 
 @nb.njit(cache=True)
 def walk_kernel(
-    P1,
-    P2,
-    n_w,
-    n_p,
-    w0,
-    dw,
-    method,
-    chains,
-    seed,
-    n_orbits,
-    start_lo,
-    start_hi,
-    given,
-    pf,
-    pi_,
-    out_f,
-    out_i,
-    rec,
-    hist,
-):
+    P1, P2, n_w, n_p, w0, dw, method, chains, seed, n_orbits, start_lo, start_hi, given, pf,
+    pi_, out_f, out_i, rec, hist,
+):  # fmt: skip
     """Chains of the theta-star map (`spinmodel._walkkernel.walk_loop`)."""
     walk_loop(
-        _walk_step,
-        P1,
-        P2,
-        n_w,
-        n_p,
-        w0,
-        dw,
-        method,
-        chains,
-        seed,
-        n_orbits,
-        start_lo,
-        start_hi,
-        given,
-        pf,
-        pi_,
-        out_f,
-        out_i,
-        rec,
-        hist,
-    )
+        _walk_step, P1, P2, n_w, n_p, w0, dw, method, chains, seed, n_orbits, start_lo,
+        start_hi, given, pf, pi_, out_f, out_i, rec, hist,
+    )  # fmt: skip
 
 
 @nb.njit(cache=True)
