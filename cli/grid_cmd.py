@@ -9,7 +9,7 @@ import click
 
 from spinmodel.check import check_file, symplectic_source
 from spinmodel.executor import make_executor
-from spinmodel.grid import DEFAULTS, GridBuild, GridSpec
+from spinmodel.grid import GridBuild, GridSpec
 from spinmodel.surrogates import KINDS, open_store
 from spinmodel.symplectic import fit_generating_function, write_symplectic
 
@@ -128,15 +128,14 @@ def grid_cmd(
     if kind == "symplectic":
         _symplectic(b, e, sigma, from_store, omega_min, omega_max, output, overwrite)
         return
-    d = DEFAULTS[kind]
-    spec = GridSpec(
-        kind=kind,
-        e=e,
-        sigma=sigma,
-        omega_min=d["omega_min"] if omega_min is None else omega_min,
-        omega_max=d["omega_max"] if omega_max is None else omega_max,
-        omega_step=d["omega_step"] if omega_step is None else omega_step,
-        theta_points=d["theta_points"] if theta_points is None else theta_points,
+    spec = GridSpec.for_kind(
+        kind,
+        e,
+        sigma,
+        omega_min=omega_min,
+        omega_max=omega_max,
+        omega_step=omega_step,
+        theta_points=theta_points,
         integrator=integrator,
         tol=tol,
         body=b.name if b else "",

@@ -8,7 +8,7 @@ from pathlib import Path
 import click
 
 from spinmodel import plot
-from spinmodel.errors import ParameterError, check_count, check_real
+from spinmodel.errors import check_count, check_real
 from spinmodel.figures import FIGURES, datasets_for, draw_options, needs_data
 from spinmodel.io import open_checked
 
@@ -80,12 +80,7 @@ def plot_cmd(figure, datasets, body_spec, quick, orbits, chain, omega, dpi, outp
     compiled fast engine, walks on the bundled surrogate stores (capture: the theta-star
     store). For section a resonance scan alone is completed with fast-engine traces.
     """
-    output = output or Path(f"{figure}.png")
-    if output.suffix.lower() not in (".png", ".pdf", ".svg"):
-        raise ParameterError(
-            f"--output {str(output)!r}: extension {output.suffix!r} is not "
-            "supported; accepted: .png, .pdf, .svg"
-        )
+    output = plot.check_image_path(output or Path(f"{figure}.png"), "--output")
     with claim_output(output, inputs=[("DATASETS", p) for p in datasets], overwrite=overwrite):
         _plot(figure, datasets, body_spec, quick, orbits, chain, omega, dpi, output)
 

@@ -116,6 +116,15 @@ class GridSpec:
     tol: float = 1e-10
     body: str = ""
 
+    @classmethod
+    def for_kind(cls, kind: str, e: float, sigma: float, **given) -> GridSpec:
+        """The spec of a ``kind`` store, with the kind's `DEFAULTS` for every node setting
+        (omega_min, omega_max, omega_step, theta_points) that ``given`` leaves None."""
+        d = DEFAULTS[check_kind(kind)]
+        nodes = {k: d[k] if given.get(k) is None else given[k] for k in d}
+        rest = {k: v for k, v in given.items() if k not in d}
+        return cls(kind=kind, e=e, sigma=sigma, **nodes, **rest)
+
     def __post_init__(self) -> None:
         check_kind(self.kind)
         check_eccentricity(self.e)

@@ -781,13 +781,25 @@ def make_figure(name: str, datasets, **opts):
     return _draw(name, _as_list(datasets), **opts).figure
 
 
+#: Image formats `save_figure` writes, by file extension.
+IMAGE_SUFFIXES = (".png", ".pdf", ".svg")
+
+
+def check_image_path(path, option: str = "output") -> Path:
+    """``path`` as a Path if its extension is one of `IMAGE_SUFFIXES`, else a one-line
+    `ParameterError` naming it (``option``: the name the caller gave the path)."""
+    path = Path(path)
+    if path.suffix.lower() not in IMAGE_SUFFIXES:
+        raise ParameterError(
+            f"{option} {str(path)!r}: extension {path.suffix!r} is not supported; "
+            "accepted: " + ", ".join(IMAGE_SUFFIXES)
+        )
+    return path
+
+
 def save_figure(fig, path, *, dpi: int = 110) -> None:
     """Write a figure as PNG, PDF or SVG (chosen by the file extension) and close it."""
-    suffix = Path(path).suffix.lower()
-    if suffix not in (".png", ".pdf", ".svg"):
-        raise ParameterError(
-            f"output {str(path)!r} has extension {suffix!r}; accepted: .png, .pdf, .svg"
-        )
+    suffix = check_image_path(path).suffix.lower()
     fig.savefig(path, dpi=dpi, metadata={"Software": None} if suffix == ".png" else None)
     _pyplot().close(fig)
 
