@@ -490,7 +490,7 @@ def body_from(
         When a catalogue name is combined with orbit or host options (contradictory), or
         for any bad orbit description (see `from_orbit`).
     """
-    orbit = {"a": a_au, "e": e, "q": q_au, "period": period_yr}
+    orbit = {"a": a_au, "e": e, "q": q_au, "period-years": period_yr}
     if name is None:
         return from_orbit(
             a_au=a_au,
@@ -503,10 +503,10 @@ def body_from(
             fission_hours=fission_hours,
             density_kg_m3=density_kg_m3,
         )
-    clash = [k for k, v in orbit.items() if v is not None]
+    clash = [f"--{k}={v!r}" for k, v in orbit.items() if v is not None]
     if clash:
         raise ParameterError(
-            f"body {name!r} given together with orbit option(s) {', '.join(clash)}; "
+            f"--body {name!r} with {', '.join(clash)}: a catalogue body has its own orbit; "
             "accepted: a catalogue body or an orbit, not both"
         )
     if host_mass(host_mass_msun, host) != 1.0:
