@@ -29,6 +29,8 @@ SPIN = [sys.executable, "-m", "spinmodel.cli"]
 RNG = np.random.default_rng(20261216)
 KILLS = {"grid": 0, "walk": 0, "trace": 0}
 
+# 21 omega rows x 5 angles on CVODES: slow enough per piece for the kill points to land,
+# at low spins so that each node stays cheap.
 GRID = [
     "grid",
     "--integrator",
@@ -36,14 +38,16 @@ GRID = [
     "--block-rows",
     "1",
     "--omega-min",
-    "100",
-    "--omega-max",
-    "500",
-    "--omega-step",
     "20",
+    "--omega-max",
+    "100",
+    "--omega-step",
+    "4",
     "--theta-points",
     "5",
 ]
+#: Twice the rows of GRID: the first run must outlast the second's start-up (imports).
+GRID_LONG = [*GRID[: GRID.index("--omega-step") + 1], "2", *GRID[GRID.index("--omega-step") + 2 :]]
 WALK = ["walk", "--chains", "12", "--orbits", "1000000", "--seed", "7"]
 TRACE = ["trace", "--integrator", "fast", "--orbits", "20000", "--checkpoint-every", "1000"]
 
@@ -158,12 +162,12 @@ def test_zz_report_kill_points(capsys):
 
 # ----------------------------------------------------------------------------- concurrency
 def test_second_concurrent_run_is_refused_in_one_line(tmp_path):
-    first = start(GRID + ["-o", "g.nc"], tmp_path)
+    first = start(GRID_LONG + ["-o", "g.nc"], tmp_path)
     deadline = time.time() + 120
     while pieces(tmp_path / "g.nc.parts") < 1 and first.poll() is None and time.time() < deadline:
         time.sleep(0.02)
     second = subprocess.run(
-        SPIN + GRID + ["-o", "g.nc"], cwd=tmp_path, capture_output=True, text=True, timeout=300
+        SPIN + GRID_LONG + ["-o", "g.nc"], cwd=tmp_path, capture_output=True, text=True, timeout=300
     )
     out, err = first.communicate(timeout=600)
     assert first.returncode == 0, err
@@ -173,7 +177,7 @@ def test_second_concurrent_run_is_refused_in_one_line(tmp_path):
     lines = [ln for ln in second.stderr.splitlines() if ln.strip()]
     assert len(lines) == 1 and "being written by another spinmodel run" in lines[0], lines
     ref = tmp_path / "ref.nc"
-    assert invoke(*GRID, "-o", ref).exit_code == 0
+    assert invoke(*GRID_LONG, "-o", ref).exit_code == 0
     same_result(ref, tmp_path / "g.nc")
 
 
