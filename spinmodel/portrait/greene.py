@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
+from scipy.optimize import brentq
 
 from ..errors import ParameterError, check_count
 from .periodic import PeriodicOrbit, find_symmetric_orbits, standard_map
@@ -239,14 +240,7 @@ def critical_standard_map_K(
         return max(o.residue for o in orbs) - threshold
 
     a, b = float(lo), float(hi)
-    fa, fb = r(a), r(b)
-    if fa * fb > 0:
+    if r(a) * r(b) > 0:
         raise ParameterError(f"R_{q} - {threshold} does not change sign on K in [{lo}, {hi}]")
-    while b - a > xtol:
-        c = 0.5 * (a + b)
-        fc = r(c)
-        if fc * fa > 0:
-            a, fa = c, fc
-        else:
-            b, fb = c, fc
-    return 0.5 * (a + b)
+    # R_q is smooth in K: Brent's method needs about half the orbit searches of bisection
+    return float(brentq(r, a, b, xtol=xtol))
