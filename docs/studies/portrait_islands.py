@@ -3,6 +3,8 @@
 
     python docs/studies/portrait_islands.py SIGMA OMEGA_MIN OMEGA_MAX K
 
+K: the largest period (periods 1..K), or KMIN:KMAX for periods KMIN..KMAX only.
+
 2006 HY51; finite-difference Jacobians (fast engine tol 1e-12); island areas from
 `islands.island_area` (200 cycles, 6 bisections).
 """
@@ -17,11 +19,12 @@ from spinmodel.portrait import islands as I
 sig = float(sys.argv[1])
 lo = float(sys.argv[2])
 hi = float(sys.argv[3])
-K = int(sys.argv[4])
+K_MIN, _, K_MAX = sys.argv[4].rpartition(":")
+K_MIN, K_MAX = int(K_MIN or 1), int(K_MAX)
 m = SpinModel(0.9684, sig)
 pm = I.spin_map(m, jacobian="fd")
 t = time.time()
-for k in range(1, K + 1):
+for k in range(K_MIN, K_MAX + 1):
     for o in I.symmetric_orbits(pm, lo, hi, k):
         a = hw = math.nan
         if o.stability.kind == "elliptic":
