@@ -10,9 +10,8 @@ import click
 from spinmodel.bodies import time_text
 from spinmodel.bundled import RESOLUTIONS
 from spinmodel.executor import make_executor
-from spinmodel.figures import plan_walk
 from spinmodel.interp import METHODS as INTERPOLATIONS
-from spinmodel.walk import METHOD_CHOICES, run_ensemble
+from spinmodel.walk import METHOD_CHOICES, plan_walk, run_ensemble
 
 from .body_options import model_options, resolve
 from .common import claim_output, executor_options, notice, output_option, user_errors

@@ -66,7 +66,7 @@ from .settings import IntegratorSettings
 from .spin3d import AphelionMap3D, SpinModel3D, run_trace3d
 from .surrogates import Surrogate, load, open_store, surrogate_for
 from .symplectic import SymplecticSurrogate
-from .walk import CaptureDetector, WalkSpec, capture_detector, run_ensemble
+from .walk import CaptureDetector, WalkSpec, capture_detector, plan_walk, run_ensemble
 
 __version__ = package_version()
 
@@ -124,6 +124,7 @@ __all__ = [
     "WalkSpec",
     "CaptureDetector",
     "capture_detector",
+    "plan_walk",
     "run_ensemble",
     "exact_verdict",
     # errors

@@ -35,7 +35,7 @@ import numpy as np
 import xarray as xr
 from scipy.stats import beta
 
-from . import fast
+from . import bodies, fast
 from ._walkkernel import (
     _F_LAST_OMEGA,
     _F_LAST_THETA,
@@ -85,7 +85,15 @@ from .interp import METHODS as INTERPOLATIONS
 from .io import write_netcdf_atomic
 from .parts import PartStore
 from .provenance import provenance, set_history
-from .surrogates import ALIASES, KINDS, REGISTRY, canonical_kind, kind_class
+from .surrogates import (
+    ALIASES,
+    KINDS,
+    REGISTRY,
+    canonical_kind,
+    default_interpolation,
+    kind_class,
+    surrogate_for,
+)
 from .surrogates.base import KernelTables
 
 EXACT = "exact"
@@ -497,6 +505,107 @@ def _exact_chains(spec, chains, out, pf, pi_, segment: int = 20_000):
 
 
 # ----------------------------------------------------------------------------- the ensemble
+def plan_walk(
+    method: str,
+    body: bodies.Body | None,
+    e: float,
+    sigma: float,
+    chains: int,
+    orbits: int,
+    *,
+    seed: int = 0,
+    record_every: int | None = None,
+    omega0_min: float | None = None,
+    omega0_max: float = 970.0,
+    threshold: float = 1000.0,
+    capture_width: float = 2.0,
+    capture_delta_rad_day: float | None = None,
+    n_stuck: int = 200_000,
+    surrogate=None,
+    resolution: str = "fine",
+    interpolation: str | None = None,
+    tol: float = 1e-10,
+    delta_option: str = "capture_delta",
+):
+    """The ensemble a walk of ``method`` runs for a body (or an explicit model), and the
+    surrogate it runs on: the decisions of ``spinmodel walk`` and of the walk figures.
+
+    Parameters
+    ----------
+    method : str
+        A walk method (`spinmodel.walk.METHOD_CHOICES`).
+    body : Body or None
+        Sets the fission spin (`bodies.fission_spin`; none for an explicit model), the
+        capture detector's step (rad/day to n) and the bundled store (by catalogue name;
+        a body given by its orbit uses the store of its e).
+    e, sigma : float
+        The model.
+    chains, orbits : int
+        Ensemble size and the most orbits per chain.
+    record_every : int, optional
+        Decimation of the stored spins; default ``orbits // 1000`` (at least 1).
+    omega0_min, omega0_max : float
+        Start-spin range, n (omega0_min None: the surrogate kind's default,
+        `spinmodel.walk.start_range`).
+    capture_width, capture_delta_rad_day, n_stuck
+        The capture detector (`spinmodel.walk.capture_detector`; the step in rad/day).
+    surrogate : path, optional
+        A store file; default the bundled store (`spinmodel.surrogates.surrogate_for`).
+    resolution, interpolation : str
+        Which bundled random-theta store; the interpolation (default per kind).
+    tol : float
+        Tolerance of the exact method.
+    delta_option : str
+        The name the caller gives ``capture_delta_rad_day`` in error messages.
+
+    Returns
+    -------
+    spec : WalkSpec
+    surrogate : SurrogateMap or None
+        None for the exact method.
+    """
+    chains = check_count("chains", chains, minimum=1)
+    orbits = check_count("orbits", orbits, minimum=1)
+    if record_every is None:
+        record_every = max(1, orbits // 1000)
+    record_every = check_count("record_every", record_every, minimum=1)
+    detector = capture_detector(
+        body,
+        width=capture_width,
+        delta_rad_day=capture_delta_rad_day,
+        n_stuck=n_stuck,
+        option=delta_option,
+    )
+    sur = surrogate_for(
+        method,
+        body=body.catalogue_name if body is not None else None,
+        e=e,
+        sigma=sigma,
+        path=surrogate,
+        resolution=resolution,
+        interpolation=interpolation,
+    )
+    omega0_min, omega0_max = start_range(sur, omega0_min, omega0_max)
+    spec = WalkSpec(
+        method=method,
+        e=e,
+        sigma=sigma,
+        chains=chains,
+        orbits=orbits,
+        seed=seed,
+        record_every=record_every,
+        omega0_min=omega0_min,
+        omega0_max=omega0_max,
+        threshold=threshold,
+        fission_omega=bodies.fission_spin(body),
+        detector=detector,
+        interpolation=sur.interpolation if sur is not None else default_interpolation(method),
+        body=body.name if body is not None else "",
+        tol=tol,
+    )
+    return spec, sur
+
+
 def surrogate_tables(surrogate, method: str) -> KernelTables:
     """The kernel tables of ``surrogate`` after checking that it is of ``method``'s kind."""
     need = canonical_kind(method)
