@@ -1,6 +1,7 @@
 """Accuracy of spinmodel.fast at e -> 1 against heyoka (Taylor, tol 1e-15, deviation variables).
 
 Run: python docs/studies/breakup_engine_accuracy.py [--quick] > table.txt
+     python docs/studies/breakup_engine_accuracy.py --case E OMEGA [THETA ...]   (one point)
 Prints one row per (e, omega, theta): the one-orbit kick, the relative omega error
 |omega'_fast - omega'_ref| / |omega|, the theta error (rad), and the errors of fast at
 tol 1e-12 (self-convergence). The reference integrates u = theta - theta_free(E),
@@ -60,16 +61,16 @@ CASES = [
 QUICK = [(0.9999, [1e3, 1e4])]
 
 
-def main(quick: bool = False) -> None:
+def main(quick: bool = False, cases=None, thetas=(0.3, 1.9)) -> None:
     sigma = 0.2
     print(
         "e omega theta kick ref_seconds rel_w_err theta_err rel_w_err_tol1e-12 theta_err_tol1e-12",
         flush=True,
     )
-    for e, omegas in QUICK if quick else CASES:
+    for e, omegas in cases or (QUICK if quick else CASES):
         ta = reference_integrator(e, sigma)
         for w in omegas:
-            for th in (0.3, 1.9):
+            for th in thetas:
                 t0 = time.perf_counter()
                 th_ref, w_ref = reference_map(ta, th, w)
                 dt = time.perf_counter() - t0
@@ -84,4 +85,9 @@ def main(quick: bool = False) -> None:
 
 
 if __name__ == "__main__":
-    main(quick="--quick" in sys.argv)
+    if "--case" in sys.argv:
+        k = sys.argv.index("--case")
+        e, w, *ths = (float(x) for x in sys.argv[k + 1 :])
+        main(cases=[(e, [w])], thetas=tuple(ths) or (0.3, 1.9))
+    else:
+        main(quick="--quick" in sys.argv)
