@@ -51,8 +51,12 @@ is within the omega extent of the chain's point whose island it is nearest.
 Control: exact starts at (theta_p, omega_p +- hw/2) of every period-2 chain that is the
 nearest island of a capture, --control-orbits orbits (default 1e5): they must stay inside.
 
-Prints every case as it goes and writes BAND_DIR/capture_islands.nc (one row per case)
-after every case.
+With --walk FILE ..., the captures of those walk files (``spinmodel walk --method
+theta-star`` on the bundled store, uncut) at spins above --walk-min (default 900 n) are tested
+instead of the band datasets.
+
+Prints every case as it goes and writes BAND_DIR/OUT (--out, default capture_islands.nc; one
+row per case) after every case.
 """
 
 from __future__ import annotations
@@ -349,6 +353,17 @@ def main():
     ap.add_argument("--above", type=int, default=3)
     ap.add_argument("--limit", type=float, default=963.5)
     ap.add_argument(
+        "--walk",
+        nargs="*",
+        default=[],
+        help="test the captures of these walk files (spinmodel walk on the bundled store) "
+        "instead of BAND_DIR's band datasets; SYMPLECTIC.nc is then not read",
+    )
+    ap.add_argument(
+        "--walk-min", type=float, default=900.0, help="only captures at spins above this (n)"
+    )
+    ap.add_argument("--out", default="capture_islands.nc", help="output file in BAND_DIR")
+    ap.add_argument(
         "--leads",
         type=int,
         nargs="*",
@@ -358,7 +373,7 @@ def main():
     args = ap.parse_args()
     orbits, c_orbits = int(args.orbits), int(args.control_orbits)
     leads = sorted(set(args.leads), reverse=True)
-    sym = SymplecticSurrogate(open_symplectic(args.symplectic))
+    out_nc = args.band_dir / args.out
     band_dir = args.band_dir
     table = read_table(args.islands)
     t_lo, t_hi = args.table_band
@@ -372,8 +387,17 @@ def main():
         )
     local = band_dir / "islands_local.txt"
     store = open_store(bundled_path("2006 HY51", SIGMA, "theta-star"))
-    lo, hi = sym.omega_min, sym.omega_max
-    band = store.isel(omega=(store.omega.values >= lo) & (store.omega.values <= hi))
+    if args.walk:
+        # walks on the whole bundled store (spinmodel walk): high-spin captures only
+        sources = [(Path(w).stem, xr.open_dataset(w).load(), store) for w in args.walk]
+    else:
+        sym = SymplecticSurrogate(open_symplectic(args.symplectic))
+        lo, hi = sym.omega_min, sym.omega_max
+        band = store.isel(omega=(store.omega.values >= lo) & (store.omega.values <= hi))
+        sources = [
+            (label, xr.open_dataset(band_dir / f"band_{label.replace(' ', '_')}.nc").load(), band)
+            for label in ("theta-star bicubic", "theta-star linear")
+        ]
     pm = I.spin_map(SpinModel(E, SIGMA), jacobian="fd")
     cache: dict[tuple, Island] = {}
     attrs = dict(
@@ -381,7 +405,10 @@ def main():
         command="python docs/studies/capture_islands.py "
         + " ".join(str(a) for a in (args.symplectic, band_dir, args.islands))
         + f" --table-band {t_lo:g} {t_hi:g} --orbits {orbits} --control-orbits {c_orbits}"
-        f" --above {args.above} --limit {args.limit:g} --leads " + " ".join(str(x) for x in leads),
+        f" --above {args.above} --limit {args.limit:g} --leads "
+        + " ".join(str(x) for x in leads)
+        + (" --walk " + " ".join(args.walk) if args.walk else "")
+        + f" --walk-min {args.walk_min:g} --out {args.out}",
         e=E,
         sigma=SIGMA,
         tol=TOL,
@@ -440,11 +467,11 @@ def main():
     cases = []
     t0 = time.perf_counter()
     todo = []
-    for label in ("theta-star bicubic", "theta-star linear"):
-        ds = xr.open_dataset(band_dir / f"band_{label.replace(' ', '_')}.nc").load()
+    for label, ds, st in sources:
         spec = spec_from_walk(ds)
-        sur = Surrogate(band, method=spec.interpolation, outside="nan")
+        sur = Surrogate(st, method=spec.interpolation, outside="nan")
         cap = ds.captured.values.astype(bool) & (ds.capture_orbit.values > 0)
+        cap &= ds.omega_final.values >= args.walk_min
         idx = np.flatnonzero(cap)
         below = [c for c in idx if ds.omega_final.values[c] < args.limit]
         above = [c for c in idx if ds.omega_final.values[c] >= args.limit][: args.above]
@@ -515,7 +542,7 @@ def main():
                 f"[{time.perf_counter() - tt:.0f} s]",
                 flush=True,
             )
-            save(cases, band_dir / "capture_islands.nc", attrs)
+            save(cases, out_nc, attrs)
     print("\ncontrols: exact starts at omega_p +- hw/2 of the period-2 islands used above")
     used = {r["island"] for r in cases}
     for isl in cache.values():
@@ -555,7 +582,7 @@ def main():
                 f"[{time.perf_counter() - tt:.0f} s]",
                 flush=True,
             )
-            save(cases, band_dir / "capture_islands.nc", attrs)
+            save(cases, out_nc, attrs)
     print(f"\n{len(cases)} cases in {time.perf_counter() - t0:.0f} s")
 
 
