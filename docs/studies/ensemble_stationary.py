@@ -3,7 +3,8 @@
     python docs/studies/ensemble_stationary.py CHAOS.nc OMEGA_LOW OMEGA_HIGH BURN_IN \
         WALK.nc [WALK.nc ...]
 
-CHAOS.nc is a chaos map (docs/studies/chaos_map_run.py); OMEGA_LOW and OMEGA_HIGH the
+CHAOS.nc is a chaos map (docs/studies/chaos_map_run.py), or - to skip the prediction
+(docs/validation.md A2 gives it with its own command); OMEGA_LOW and OMEGA_HIGH the
 sea's lower edge and upper barrier (n); BURN_IN the orbits dropped at the start of every
 chain, or BURN_IN:UNTIL to use only the records from BURN_IN to UNTIL orbits (to compare
 ensembles of different lengths over the same horizon).  Each WALK.nc is a `spinmodel
@@ -78,7 +79,6 @@ def analyse(path: str, burn_in: int, until: int | None = None, hi: float = np.in
 
 
 def main(argv):
-    chaos = xr.open_dataset(argv[0])
     lo, hi = float(argv[1]), float(argv[2])
     burn_s, _, until_s = argv[3].partition(":")
     burn = int(float(burn_s))
@@ -101,7 +101,9 @@ def main(argv):
                 f"  q{p:4.2f} {st['values'][i]:8.1f} n  [{c[0]:7.1f}, {c[1]:7.1f}] | "
                 f"[{b[0]:7.1f}, {b[1]:7.1f}]"
             )
-    pred = predict(chaos, lo, hi, probs=PROBS)
+    if argv[0] == "-":
+        return
+    pred = predict(xr.open_dataset(argv[0]), lo, hi, probs=PROBS)
     print(f"\nuniform measure on the sea {lo:g}..{hi:g} n ({argv[0]}):")
     print(pred.table())
 
