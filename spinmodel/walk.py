@@ -360,12 +360,6 @@ class WalkSpec:
         if not (self.fission_omega == math.inf or math.isfinite(self.fission_omega)):
             check_real("fission_omega", self.fission_omega)
         check_real("tol", self.tol, lo=0.0)
-        check_size(
-            "stored records (chains x records per chain)",
-            self.chains * (self.orbits // self.record_every + 1),
-            MAX_RECORDS,
-            "fewer --chains or a larger --record-every",
-        )
         check_size("chains", self.chains, MAX_CHAINS, "fewer --chains")
         if self.omega0_max < self.omega0_min:
             raise ParameterError(
@@ -381,6 +375,17 @@ class WalkSpec:
                 f"interpolation={self.interpolation!r} is unknown; accepted: "
                 + ", ".join(repr(m) for m in sorted(INTERPOLATIONS))
             )
+
+    def check_records(self, n_chains: int | None = None) -> None:
+        """Refuse more stored records than `MAX_RECORDS` for ``n_chains`` chains (default
+        the whole ensemble; a chunk, or a rerun of one chain, holds only its own)."""
+        n = self.chains if n_chains is None else n_chains
+        check_size(
+            "stored records (chains x records per chain)",
+            n * self.n_records,
+            MAX_RECORDS,
+            "fewer --chains or a larger --record-every",
+        )
 
     @property
     def n_records(self) -> int:
@@ -455,6 +460,7 @@ def walk_chunk(spec: WalkSpec, tables: KernelTables | None, chains: np.ndarray) 
     spins), ``hist`` (histogram with below/above slots) and ``chains``.
     """
     chains = np.asarray(chains, dtype=np.int64)
+    spec.check_records(chains.size)
     out = _alloc(spec, chains.size)
     pf, pi_ = spec.params()
     if spec.method == EXACT:
@@ -603,6 +609,7 @@ def plan_walk(
         body=body.name if body is not None else "",
         tol=tol,
     )
+    spec.check_records()
     return spec, sur
 
 
@@ -670,6 +677,7 @@ def run_ensemble(
         Per-chain summaries on ``chain``, decimated ``omega`` on (chain, orbit), the pooled
         histogram on ``omega_bin``, and ensemble statistics in attrs and ``stat`` variables.
     """
+    spec.check_records()
     executor = executor or SerialExecutor()
     tables = None
     if spec.method != EXACT:

@@ -390,3 +390,17 @@ def test_pooled_median_weights_chains_by_their_multiplicity():
             [np.repeat(r[np.isfinite(r)], k) for r, k in zip(rec, row, strict=True)]
         )
         assert m == np.quantile(pool, 0.5, method="inverted_cdf")
+
+
+def test_the_record_limit_holds_for_what_is_stored_not_for_one_chain_of_a_large_ensemble():
+    """A rerun of one chain of a large spec (the studies' continue-after-capture) is small;
+    the whole ensemble is refused before anything runs."""
+    from spinmodel.walk import surrogate_tables, walk_chunk
+
+    sur = Surrogate(closed_form_store(lambda T, W: triangle(T, 20.0) - 0.001 * (W - 1000)))
+    big = spec(chains=8192, orbits=100_000, record_every=1)  # 8.2e8 records in all
+    one = walk_chunk(big, surrogate_tables(sur, big.method), np.array([4321]))
+    assert one["rec"].shape == (1, 100_001)
+    assert int(one["orbits_run"][0]) > 0
+    with pytest.raises(ParameterError, match=r"stored records .* = 8\.19e\+08 is more than"):
+        run_ensemble(big, sur)
