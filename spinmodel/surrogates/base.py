@@ -42,7 +42,7 @@ class SurrogateMap(Protocol):
     ----------
     kind : str
         Registry name (also the ``kind`` attribute of its files).
-    walk_kernel : numba dispatcher
+    walk_kernel : compiled function
         ``walk_kernel(*kernel_tables(), chains, seed, n_orbits, start_lo, start_hi, given,
         pf, pi_, out_f, out_i, rec, hist)``: the kind's chains (`spinmodel._walkkernel`).
     redraws_angle : bool
