@@ -33,7 +33,8 @@ from .progress import ResumableProgress
     "--checkpoint-every",
     type=int,
     default=None,
-    help="Orbits per checkpoint piece, >= 1 (default 10000 fast, 50 CasADi).",
+    help="Orbits per checkpoint piece, >= 1 (default 10000 fast, 50 CasADi; "
+    "with --model 3d: 20 fast, 10 CasADi).",
 )
 @click.option(
     "--tol", type=float, default=1e-10, show_default=True, help="Tolerance of the fast engine."
@@ -97,7 +98,7 @@ def trace_cmd(
 
     Defaults reproduce the setting of the paper's Fig. 1 (2006 HY51, sigma = 0.2, 400 orbits).
     Long runs (e.g. --integrator fast --orbits 1000000) checkpoint to OUTPUT.parts/ and resume
-    from there when rerun after an interruption.
+    from there when rerun after an interruption; so do 3D traces (--model 3d).
     """
     b, e, sigma = resolve(body_spec)
     if model_kind == "3d":
@@ -168,14 +169,11 @@ def _trace_3d(
     overwrite,
 ) -> None:
     """`trace --model 3d`: the 3D rigid body from a tilted start (spinmodel.spin3d)."""
-    if checkpoint_every is not None:
-        raise ParameterError(
-            f"--checkpoint-every {checkpoint_every} with --model 3d; "
-            "accepted: no checkpoints (3D traces are written at the end)"
-        )
     model = SpinModel3D(e, sigma, rho)
-    with claim_output(output, overwrite=overwrite), ResumableProgress("orbit", "trace") as bar:
-        bar.on_start(orbits, 0)
+    with (
+        claim_output(output, overwrite=overwrite, checkpointed=True),
+        ResumableProgress("orbit", "trace") as bar,
+    ):
         ds = run_trace3d(
             model,
             theta0,
@@ -188,7 +186,11 @@ def _trace_3d(
             tol=tol,
             body=b.name if b else None,
             output=output,
+            checkpoint_every=checkpoint_every,
             progress=bar.update,
+            on_start=bar.on_start,
+            notice=notice,
+            overwrite=overwrite,
         )
     wz = ds.omega_z.values
     obl = np.degrees(ds.obliquity.values)

@@ -6,7 +6,8 @@ differing settings), ``meta.json`` (provenance fixed at the first start, so a re
 writes the same attributes, plus the CF ``history`` line of every run that contributed) and
 one ``part_KEY.npz`` per finished piece. Every file is written to a temporary name, flushed
 to disk and renamed. A piece that cannot be read back (a truncated or damaged file) is
-removed and recomputed, with a one-line notice.
+removed and recomputed, with a one-line notice. `run_chain` runs the pieces of a chained
+run (a trace: each piece continues from the last state of the one before).
 """
 
 from __future__ import annotations
@@ -233,3 +234,56 @@ class PartStore:
         except BaseException:
             Path(tmp).unlink(missing_ok=True)
             raise
+
+
+def run_chain(
+    store: PartStore | None,
+    sizes: list[int],
+    piece: Callable[[int, dict | None], dict[str, np.ndarray]],
+    *,
+    validate: Callable[[int, dict], bool] | None = None,
+    progress: Callable[[int], None] | None = None,
+    on_start: Callable[[int, int], None] | None = None,
+) -> list[dict[str, np.ndarray]]:
+    """The pieces of a chained run, each continuing from the one before; resumes from ``store``.
+
+    Parameters
+    ----------
+    store : PartStore or None
+        Opened checkpoint folder (None: nothing kept). Its longest contiguous prefix of
+        readable pieces that ``validate`` accepts is loaded instead of computed; a damaged
+        piece is removed and recomputed (`PartStore.load_valid`).
+    sizes : list of int
+        Work units (e.g. orbits) of each piece, for the progress counts.
+    piece : callable
+        ``piece(k, previous)`` computes piece ``k`` from the arrays of piece ``k - 1``
+        (None for the first) and returns its arrays, which are saved before the next starts.
+    progress : callable, optional
+        Receives the size of each piece as it finishes.
+    on_start : callable, optional
+        ``on_start(total, done)`` once, before any work (``done``: units resumed).
+
+    Returns
+    -------
+    list of dict
+        The arrays of every piece, in order.
+    """
+    pieces: list[dict[str, np.ndarray]] = []
+    if store is not None:
+        for k, arrays in sorted(store.load_valid(range(len(sizes)), validate).items()):
+            if k == len(pieces):  # only a contiguous prefix is usable
+                pieces.append(arrays)
+    if on_start is not None:
+        on_start(sum(sizes), sum(sizes[: len(pieces)]))
+    try:
+        for k in range(len(pieces), len(sizes)):
+            arrays = piece(k, pieces[-1] if pieces else None)
+            if store is not None:
+                store.save(k, arrays)
+            pieces.append(arrays)
+            if progress is not None:
+                progress(sizes[k])
+    finally:
+        if store is not None:
+            store.discard_if_empty()
+    return pieces

@@ -27,9 +27,11 @@ from collections.abc import Callable
 import numpy as np
 import xarray as xr
 
-from ..errors import IntegrationError, ParameterError, check_count, check_real
+from ..aphelion import MAX_SEGMENTS
+from ..errors import IntegrationError, ParameterError, check_count, check_real, check_size
 from ..io import write_netcdf_atomic
-from ..provenance import provenance
+from ..parts import PartStore, run_chain
+from ..provenance import provenance, set_history
 from ..settings import IntegratorSettings
 from . import fast as fast3d
 from .model import (
@@ -360,6 +362,13 @@ def trace_dataset3d(
     )
 
 
+#: Default orbits per checkpoint piece of `run_trace3d`. A piece costs ~10 ms to save, and
+#: Ctrl-C reaches Python only between calls of the compiled engine, i.e. after a piece:
+#: 20 orbits are 0.2 s at 200 n and 2-6 s at 0.1-0.3 s per orbit (a chaotic 1000 n orbit);
+#: CVODES (~0.2 s per orbit at 200 n) and IDAS (~1.7 s) see Ctrl-C after each orbit.
+CHECKPOINT_EVERY_3D = {"fast": 20, "cvodes": 10, "idas": 10}
+
+
 def run_trace3d(
     model: SpinModel3D,
     theta0: float,
@@ -374,9 +383,19 @@ def run_trace3d(
     record_every: int = 1,
     body: str | None = None,
     output=None,
+    checkpoint_every: int | None = None,
     progress: Callable[[int], None] | None = None,
+    on_start: Callable[[int, int], None] | None = None,
+    notice: Callable[[str], None] | None = None,
+    overwrite: bool = False,
 ) -> xr.Dataset:
     """A 3D trace from planar-like start values (the library side of ``trace --model 3d``).
+
+    Runs in pieces of ``checkpoint_every`` orbits, each continuing from the last state of the
+    one before (phi reduced, quaternion renormalised, as `AphelionMap3D.iterate` continues
+    from orbit to orbit), so the result is bit-identical to one `AphelionMap3D.iterate` call.
+    With ``output`` the finished pieces are kept in ``OUTPUT.parts/`` (a
+    `spinmodel.parts.PartStore`) until the trace is complete, and a rerun resumes there.
 
     Parameters
     ----------
@@ -390,8 +409,21 @@ def run_trace3d(
         Tilt of the C axis from the orbit normal, azimuth of the tilt axis, angle between
         w and C, all in degrees (see `SpinModel3D.state`).
     backend : {"fast", "cvodes", "idas"}
+    record_every : int
+        Keep every ``record_every``-th aphelion.
     output : path, optional
-        netCDF file, written atomically.
+        netCDF file, written atomically at the end.
+    checkpoint_every : int, optional
+        Orbits per piece, a multiple of ``record_every`` (default `CHECKPOINT_EVERY_3D`
+        for the backend, rounded up to a multiple of ``record_every``).
+    progress : callable, optional
+        Receives the orbits of each finished piece.
+    on_start : callable, optional
+        ``on_start(orbits, resumed_orbits)`` before any work.
+    notice : callable, optional
+        Receives one-line notices (a damaged piece recomputed, a partial run discarded).
+    overwrite : bool
+        Discard a partial run of other settings in ``OUTPUT.parts/`` instead of refusing it.
 
     Returns
     -------
@@ -401,6 +433,10 @@ def run_trace3d(
     obl = check_real("obliquity", obliquity_deg, lo=0.0, hi=180.0, lo_open=False, hi_open=False)
     node = check_real("node", node_deg)
     wob = check_real("wobble", wobble_deg, lo=0.0, hi=180.0, lo_open=False, hi_open=False)
+    theta0 = check_real("theta0", theta0)
+    omega0 = check_real("omega0", omega0)
+    orbits = check_count("orbits", orbits)
+    record_every = check_count("record_every", record_every)
     x0 = model.state(
         theta0,
         omega0,
@@ -409,22 +445,77 @@ def run_trace3d(
         wobble=math.radians(wob),
     )
     amap = AphelionMap3D(model, backend, tol=tol)
-    states, info = amap.iterate(x0, orbits, record_every=record_every, callback=progress)
-    ds = trace_dataset3d(
-        states,
-        info,
-        amap,
-        body=body,
-        extra_attrs={
-            "theta0": float(theta0),
-            "omega0": float(omega0),
-            "obliquity0_deg": obl,
-            "node_deg": node,
-            "wobble_deg": wob,
-        },
-    )
+    if checkpoint_every is None:
+        checkpoint_every = record_every * math.ceil(CHECKPOINT_EVERY_3D[backend] / record_every)
+    every = check_count("checkpoint_every", checkpoint_every)
+    if every % record_every:
+        raise ParameterError(
+            f"checkpoint_every={every} with record_every={record_every}; accepted: "
+            f"a multiple of record_every (a piece must end on a recorded state)"
+        )
+    n_pieces = math.ceil(orbits / every)
+    check_size("checkpoint pieces", n_pieces, MAX_SEGMENTS, "a larger --checkpoint-every")
+    sizes = [min(every, orbits - k * every) for k in range(n_pieces)]
+    start = {
+        "theta0": theta0,
+        "omega0": omega0,
+        "obliquity0_deg": obl,
+        "node_deg": node,
+        "wobble_deg": wob,
+    }
+    store = None
     if output is not None:
+        m = amap.model
+        spec = {
+            "kind": "trace3d",
+            "e": m.e,
+            "sigma": m.sigma,
+            "rho": m.rho,
+            "kappa": m.kappa,
+            "integrator": amap.describe(),
+            **start,
+            "orbits": orbits,
+            "record_every": record_every,
+            "checkpoint_every": every,
+            "body": body or "",
+            "parts_layout": 1,
+        }
+        store = PartStore(output, spec, notice=notice)
+        store.resume("3D trace", discard_other=overwrite)
+
+    def valid(k, arrays):
+        n = sizes[k] // record_every
+        shapes = {"state": (n, NX), "turns": (n,), "quat_drift": (n,), "orbit": (n,)}
+        return all(name in arrays and arrays[name].shape == s for name, s in shapes.items())
+
+    def piece(k, previous):
+        # Pieces before the last end on a recorded state (every % record_every == 0): the
+        # next continues from it exactly, with the turns and orbits counted on.
+        if previous is None:
+            x, turns, first = x0, 0.0, 0
+        else:
+            x, turns = previous["state"][-1], float(previous["turns"][-1])
+            first = int(previous["orbit"][-1])
+        states, info = amap.iterate(x, sizes[k], record_every=record_every)
+        return {
+            "state": states[1:],
+            "turns": turns + info["turns"][1:],
+            "quat_drift": info["quat_drift"][1:],
+            "orbit": first + info["orbit"][1:],
+        }
+
+    pieces = run_chain(store, sizes, piece, validate=valid, progress=progress, on_start=on_start)
+    # record 0 is the start: no turns removed, no drift, orbit 0
+    first = {"state": x0[None, :], "turns": [0.0], "quat_drift": [0.0], "orbit": [0]}
+    cat = {name: np.concatenate([row] + [p[name] for p in pieces]) for name, row in first.items()}
+    cat["orbit"] = cat["orbit"].astype(np.int64)
+    states = cat.pop("state")
+    info = cat
+    ds = trace_dataset3d(states, info, amap, body=body, extra_attrs=start)
+    if store is not None:
+        set_history(ds.attrs, store.meta())
         write_netcdf_atomic(ds, output)
+        store.remove()
     return ds
 
 
