@@ -1,5 +1,6 @@
-"""Generic periodic-orbit finder: standard map closed forms, symmetric vs 2-D Newton, and
-the aphelion map on every exact backend (fast, CVODES, IDAS) cross-checked."""
+"""Generic periodic-orbit finder: standard map closed forms (on Fix(I0), on Fix(I1) and
+asymmetric), symmetric vs 2-D Newton, and the aphelion map on every exact backend (fast,
+CVODES, IDAS) cross-checked."""
 
 import math
 
@@ -57,6 +58,152 @@ def test_symmetric_orbits_against_two_dimensional_newton():
             assert n.residual < 1e-12
 
 
+def _bisect(f, a, b, n=200):
+    """Plain bisection (independent of the module's root finders)."""
+    fa = f(a)
+    for _ in range(n):
+        c = 0.5 * (a + b)
+        if (f(c) > 0) == (fa > 0):
+            a, fa = c, f(c)
+        else:
+            b = c
+    return 0.5 * (a + b)
+
+
+def _has(orbs, x, L=2 * math.pi, tol=1e-9):
+    """Some orbit in orbs has the point x (angle modulo L)."""
+    for o in orbs:
+        p = np.asarray(o.points)
+        d0 = np.abs((p[:, 0] - x[0] + L / 2) % L - L / 2)
+        if np.any((d0 < tol) & (np.abs(p[:, 1] - x[1]) < tol)):
+            return o
+    return None
+
+
+def _closes(pm, o, tol):
+    """|Phi^k(x_0) - x_0 - (m L, 0)| recomputed here with pm.advance."""
+    X = np.asarray([o.points[0]], dtype=float)
+    Y = X.copy()
+    for _ in range(o.period):
+        Y = pm.advance(Y)
+    g = Y[0] - X[0] - np.array([o.winding * pm.angle_period, 0.0])
+    return np.max(np.abs(g)) < tol
+
+
+def test_second_symmetry_line_of_the_standard_map_closed_form():
+    # x' = x + y', y' = y + K sin x with I0(x, y) = (-x, y + K sin x): I1 = Phi I0 is
+    # (x, y) -> (y - x, y), so Fix(I1) = {x = y/2} and {x = y/2 + pi} (mod 2 pi)
+    pm = P.standard_map(K)
+    curves = P.trace_fix_curve(pm, -4.0, 4.0, step=0.05)
+    assert len(curves) == 2
+    for c in curves:
+        for X in (c.nodes, c(np.linspace(0, c.nodes.shape[0] - 1, 777))):
+            r = np.mod(X[:, 0] - X[:, 1] / 2 + 1, math.pi) - 1
+            assert np.max(np.abs(r)) < 1e-10
+        assert c.nodes[:, 1].min() <= -4.0 and c.nodes[:, 1].max() > 4.0
+    offsets = sorted(float(np.mod(c.nodes[0, 0] - c.nodes[0, 1] / 2, 2 * math.pi)) for c in curves)
+    assert offsets == pytest.approx([0.0, math.pi], abs=1e-10) or offsets == pytest.approx(
+        [math.pi, 2 * math.pi], abs=1e-10
+    )
+
+
+def test_period_two_on_the_second_family_closed_form():
+    # Period 2, winding 1 (Lagrangian x_{n+1} - 2 x_n + x_{n-1} = K sin x_n): x_1 = 3pi/2 + v,
+    # x_0 = pi/2 - v with 4 v = K cos v; on Fix(I1): y_0 = pi - 2 v = 2 x_0. The monodromy of
+    # J(x) = [[1 + c, 1], [c, 1]], c = K cos x, gives tr = 2 + 4 c + c^2 with c = K sin v.
+    pm = P.standard_map(K)
+    v = _bisect(lambda t: 4 * t - K * math.cos(t), 0.0, 1.0)
+    found = []
+    for c in P.trace_fix_curve(pm, 0.0, 2 * math.pi, step=0.05):
+        found += P.find_symmetric_orbits(pm, c, c.s_grid, 2, family=1, winding=1)
+    o = _has(found, (math.pi / 2 - v, math.pi - 2 * v))
+    assert o is not None and o.symmetry == "I1"
+    assert _has([o], (3 * math.pi / 2 + v, math.pi + 2 * v)) is o
+    cv = K * math.sin(v)
+    assert o.stability.trace == pytest.approx(2 + 4 * cv + cv**2, abs=1e-10)
+    assert P.orbit_symmetry(pm, o) == "I1" and _closes(pm, o, 1e-9)
+    # the lines x = 0, pi (Fix(I0)) do not carry it
+    on_i0 = P.find_symmetric_orbits(pm, _line(0.0), np.linspace(0, 2 * math.pi, 801), 2)
+    on_i0 += P.find_symmetric_orbits(pm, _line(math.pi), np.linspace(0, 2 * math.pi, 801), 2)
+    assert _has(on_i0, (math.pi / 2 - v, math.pi - 2 * v)) is None
+    assert all(q.symmetry == "I0" for q in on_i0)
+
+
+#: Past the pitchfork at K = 2 pi of the winding-0 period-2 orbit on Fix(I1).
+K_ASYM = 6.4
+
+
+def test_asymmetric_period_two_orbits_of_the_standard_map_closed_form():
+    # Winding 0, period 2: sin x_1 = -sin x_0, so x_1 = x_0 + pi or x_1 = 2 pi - x_0.
+    # (a) x_1 = x_0 + pi: sin x_0 = 2 pi/K, y_0 = -pi, y_1 = pi; for K > 2 pi the two orbits
+    #     x_0 = a = arcsin(2 pi/K) and pi - a are asymmetric, each the I0 image of the other,
+    #     with c_1 = -c_0 = -K cos a: tr = 2 - K^2 cos^2 a = 2 - (K^2 - 4 pi^2) (elliptic for
+    #     2 pi < K < (4 pi^2 + 4)^(1/2) = 6.594).
+    # (b) x_1 = 2 pi - x_0 = pi + u: 4 u = K sin u, y_0 = -2 u: symmetric on Fix(I1),
+    #     tr = 2 + 4 c + c^2 with c = -K cos u (hyperbolic past the pitchfork).
+    # These are all the minimal period-2 orbits of winding 0.
+    Kv = K_ASYM
+    pm = P.standard_map(Kv)
+    orbs = P.find_orbits_in_box(pm, 2, (0.0, 2 * math.pi), (-4.0, 4.0), (128, 128))
+    assert orbs
+    for o in orbs:
+        assert _closes(pm, o, 1e-9)
+        assert o.symmetry == P.orbit_symmetry(pm, o)
+        assert o.symmetric == (o.symmetry != "asymmetric")
+    zero = [o for o in orbs if o.winding == 0]
+    assert len(zero) == 3
+    a = math.asin(2 * math.pi / Kv)
+    asym = []
+    for x0 in (a, math.pi - a):
+        o = _has(zero, (x0, -math.pi))
+        assert o is not None and o.symmetry == "asymmetric" and not o.symmetric
+        assert _has([o], (x0 + math.pi, math.pi)) is o
+        assert o.stability.trace == pytest.approx(2 - (Kv**2 - 4 * math.pi**2), abs=1e-9)
+        assert o.stability.kind == "elliptic"
+        asym.append(o)
+    # partners: the I0 image of each is the other, found by the scan independently
+    for o, other in ((asym[0], asym[1]), (asym[1], asym[0])):
+        R = pm.reversor(np.asarray(o.points))
+        assert all(_has([other], r) is other for r in R)
+        assert P.partner_orbit(pm, o).same_as(other, 2 * math.pi, tol=1e-9)
+    u = _bisect(lambda t: 4 * t - Kv * math.sin(t), 1.0, 3.0)
+    s = _has(zero, (math.pi - u, -2 * u))
+    assert s is not None and s.symmetry == "I1" and s.stability.kind == "hyperbolic"
+    c = -Kv * math.cos(u)
+    assert s.stability.trace == pytest.approx(2 + 4 * c + c**2, abs=1e-9)
+    # the Fix(I1) search finds the symmetric one and only it
+    found = []
+    for cv in P.trace_fix_curve(pm, -4.0, 4.0, step=0.05):
+        found += P.find_symmetric_orbits(pm, cv, cv.s_grid, 2, family=1, winding=0)
+    assert found and all(o.same_as(s, 2 * math.pi, tol=1e-9) for o in found)
+
+
+def test_box_scan_finds_no_asymmetric_orbit_below_the_pitchfork():
+    # K < 2 pi: arcsin(2 pi/K) does not exist, so winding-0 period-2 orbits are only (b)
+    Kv = 5.5
+    pm = P.standard_map(Kv)
+    orbs = P.find_orbits_in_box(pm, 2, (0.0, 2 * math.pi), (-4.0, 4.0), (128, 128), winding=0)
+    u = _bisect(lambda t: 4 * t - Kv * math.sin(t), 1.0, 3.0)
+    assert len(orbs) == 1 and orbs[0].symmetry == "I1"
+    assert _has(orbs, (math.pi - u, -2 * u)) is not None
+    c = -Kv * math.cos(u)
+    assert orbs[0].stability.trace == pytest.approx(2 + 4 * c + c**2, abs=1e-9)
+
+
+def test_box_scan_with_partners_completes_a_half_box():
+    # a box holding theta in [0, pi/2] (+ margin) sees one member of the pair (x_0 = a or
+    # its second point); partners=True adds the I0 image, which must close
+    pm = P.standard_map(K_ASYM)
+    a = math.asin(2 * math.pi / K_ASYM)
+    orbs = P.find_orbits_in_box(
+        pm, 2, (a - 0.1, a + 0.1), (-3.3, -3.0), (24, 24), winding=0, partners=True
+    )
+    assert len(orbs) == 2 and {o.symmetry for o in orbs} == {"asymmetric"}
+    assert _has(orbs, (a, -math.pi)) is not None
+    assert _has(orbs, (math.pi - a, -math.pi)) is not None
+    assert all(_closes(pm, o, 1e-9) for o in orbs)
+
+
 def test_asymmetric_newton_fails_loudly():
     pm = P.standard_map(0.9)
     with pytest.raises(P.PeriodicOrbitError):
@@ -100,3 +247,34 @@ def test_spin_map_fd_jacobian_matches_variational(low_spin_point):
     _, Jv = I.spin_map(model, jacobian="variational").step(X)
     _, Jf = I.spin_map(model, jacobian="fd").step(X)
     assert np.max(np.abs(Jv - Jf)) < 1e-4 * max(1.0, np.max(np.abs(Jv)))
+
+
+def test_spin_map_orbits_off_the_lines_near_912_75n():
+    # Below 913 n the symmetric period-2 chain around each restoring point is hyperbolic
+    # (docs/portrait.md, "Islands"); the scan finds the orbits beside it.
+    model = SpinModel(0.9684, 0.2)
+    pm = I.spin_map(model, jacobian="variational")
+    box = I.box_orbits(pm, 912.6, 912.9, 2)
+    L = math.pi
+    for o in box:
+        assert _closes(pm, o, 1e-7), o
+    asym = [o for o in box if o.symmetry == "asymmetric"]
+    assert len(asym) >= 2
+    for o in asym:
+        R = pm.reversor(np.asarray(o.points))
+        partners = [q for q in asym if all(_has([q], r, L=L, tol=1e-6) is q for r in R)]
+        assert len(partners) == 1 and partners[0] is not o
+    # Fix(Phi R) traced where the map has no twist: its nodes are fixed by I1 = Phi R
+    (curve, *_) = P.trace_fix_curve(pm, 912.6, 912.9, step=1 / 24)
+    X = curve.nodes
+    Y = pm.advance(pm.reversor(X))
+    assert np.max(np.abs(np.mod(Y[:, 0] - X[:, 0] + L / 2, L) - L / 2)) < 1e-7
+    assert np.max(np.abs(Y[:, 1] - X[:, 1])) < 1e-7
+    # the line search on Fix(Phi R) and the box scan agree on the orbits symmetric about
+    # pericentre, which the lines theta = 0, pi/2 do not carry
+    peri = I.pericentre_orbits(pm, 912.6, 912.9, 2)
+    assert peri and all(o.symmetry == "I1" for o in peri)
+    for o in peri:
+        assert any(o.same_as(q, L, tol=1e-6) for q in box if q.symmetry == "I1")
+    lines = I.symmetric_orbits(pm, 912.5, 913.0, 2)
+    assert not any(o.same_as(q, L, tol=1e-6) for o in peri + asym for q in lines)

@@ -28,13 +28,22 @@ from ..aphelion import AphelionMap
 from ..errors import IntegrationError, ParameterError, check_count, check_real
 from ..model import SpinModel, sensitivity_functions
 from . import greene as G
-from .periodic import PeriodicOrbit, ReversibleMap, find_symmetric_orbits, refine_orbit
+from .periodic import (
+    PeriodicOrbit,
+    ReversibleMap,
+    find_orbits_in_box,
+    find_symmetric_orbits,
+    refine_orbit,
+    trace_fix_curve,
+)
 
 __all__ = [
     "BandTest",
     "SYMMETRY_LINES",
     "band_circles",
+    "box_orbits",
     "island_area",
+    "pericentre_orbits",
     "spin_map",
     "symmetric_orbits",
 ]
@@ -191,7 +200,8 @@ def symmetric_orbits(
     list of PeriodicOrbit
         Distinct orbits, sorted by the omega of their first point. Symmetric even-period
         orbits whose two symmetric points both lie on Fix(Phi R) (the aphelion states whose
-        orbit is symmetric about pericentre) and none on theta = 0, pi/2 are not found here.
+        orbit is symmetric about pericentre) and none on theta = 0, pi/2 are not found here:
+        `pericentre_orbits` finds those, `box_orbits` asymmetric ones.
     """
     pm = model if isinstance(model, ReversibleMap) else spin_map(model, backend, jacobian=jacobian)
     period = check_count("period", period, minimum=1)
@@ -216,6 +226,128 @@ def symmetric_orbits(
                 out.append(orb)
     out.sort(key=lambda o: o.points[0][1])
     return out
+
+
+def pericentre_orbits(
+    model: SpinModel | ReversibleMap,
+    omega_min: float,
+    omega_max: float,
+    period: int,
+    *,
+    step: float | None = None,
+    winding: int | Sequence[int] | None = None,
+    closure_tol: float = 1e-6,
+    backend: str = "fast",
+    jacobian: str = "fd",
+) -> list[PeriodicOrbit]:
+    """Symmetric period-k orbits with a point on Fix(Phi R): symmetric about pericentre.
+
+    Fix(Phi R) = {x : Phi(-theta, omega) = (theta, omega)} (mod pi): the aphelion states
+    whose orbit from the previous aphelion is the mirror image of itself about pericentre.
+    It is traced by `periodic.trace_fix_curve` across the band (it is not a graph over
+    theta or omega where the map has no twist) and searched with ``family=1``. Odd-period
+    orbits are found by `symmetric_orbits` as well; even-period ones with two points on
+    Fix(Phi R) only here.
+
+    Parameters
+    ----------
+    model : SpinModel or ReversibleMap
+    omega_min, omega_max : float
+        Band of aphelion spin, n.
+    period : int
+    step : float, optional
+        Largest arclength step along the curve (rad, n); default 1/(12 k) (the curve
+        advances ~pi rad per n, so ~1/(40 k) n per step, the grid of `symmetric_orbits`).
+    winding, closure_tol, backend, jacobian
+        As in `symmetric_orbits`.
+
+    Returns
+    -------
+    list of PeriodicOrbit
+        Distinct orbits with x_0 (on Fix(Phi R)) in the band, sorted by its omega;
+        ``symmetry`` "I1" (even k) or "I0+I1" (odd k).
+    """
+    pm = model if isinstance(model, ReversibleMap) else spin_map(model, backend, jacobian=jacobian)
+    period = check_count("period", period, minimum=1)
+    omega_min = check_real("omega_min", omega_min)
+    omega_max = check_real("omega_max", omega_max)
+    if omega_max <= omega_min:
+        raise ParameterError(f"omega_max={omega_max} is not above omega_min={omega_min}")
+    step = 1.0 / (12 * period) if step is None else check_real("step", step, lo=0.0)
+    out: list[PeriodicOrbit] = []
+    for curve in trace_fix_curve(pm, omega_min, omega_max, step=step):
+        for orb in find_symmetric_orbits(
+            pm, curve, curve.s_grid, period, winding=winding, closure_tol=closure_tol, family=1
+        ):
+            if not omega_min <= orb.points[0][1] <= omega_max:
+                continue
+            if not any(orb.same_as(o, math.pi, tol=1e-5) for o in out):
+                out.append(orb)
+    out.sort(key=lambda o: o.points[0][1])
+    return out
+
+
+def box_orbits(
+    model: SpinModel | ReversibleMap,
+    omega_min: float,
+    omega_max: float,
+    period: int,
+    *,
+    omega_step: float | None = None,
+    theta_points: int = 33,
+    winding: int | Sequence[int] | None = None,
+    tol: float = 1e-9,
+    backend: str = "fast",
+    jacobian: str = "variational",
+    progress: Callable[[int], None] | None = None,
+) -> list[PeriodicOrbit]:
+    """Every period-k orbit of the aphelion map that a 2-D grid scan finds in a band.
+
+    `periodic.find_orbits_in_box` on theta in [-0.02, pi/2 + 0.02] (every orbit or its R
+    image has a point with theta in [0, pi/2] mod pi, as R(theta) = -theta) and omega in
+    [omega_min, omega_max], with the R images (partners) of the asymmetric orbits added.
+
+    Parameters
+    ----------
+    model : SpinModel or ReversibleMap
+    omega_min, omega_max : float
+        Band of aphelion spin, n.
+    period : int
+    omega_step : float, optional
+        Grid spacing in omega (n); default 1/(50 k).
+    theta_points : int
+        Grid points in theta.
+    winding : int or sequence of int, optional
+    tol : float
+        Newton tolerance (rad, n).
+    backend, jacobian : str
+        See `spin_map` (the Newton steps use the Jacobian).
+
+    Returns
+    -------
+    list of PeriodicOrbit
+        Symmetric (``symmetry`` "I0", "I1", "I0+I1") and asymmetric orbits, sorted by the
+        omega of their first point.
+    """
+    pm = model if isinstance(model, ReversibleMap) else spin_map(model, backend, jacobian=jacobian)
+    period = check_count("period", period, minimum=1)
+    omega_min = check_real("omega_min", omega_min)
+    omega_max = check_real("omega_max", omega_max)
+    if omega_max <= omega_min:
+        raise ParameterError(f"omega_max={omega_max} is not above omega_min={omega_min}")
+    dw = 1.0 / (50 * period) if omega_step is None else check_real("omega_step", omega_step, lo=0)
+    ny = int(math.ceil((omega_max - omega_min) / dw)) + 1
+    return find_orbits_in_box(
+        pm,
+        period,
+        (-0.02, math.pi / 2 + 0.02),
+        (omega_min, omega_max),
+        (check_count("theta_points", theta_points, minimum=2), ny),
+        winding=winding,
+        tol=tol,
+        partners=True,
+        progress=progress,
+    )
 
 
 # ---------------------------------------------------------------- invariant circles

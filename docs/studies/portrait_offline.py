@@ -1,0 +1,131 @@
+# ruff: noqa: E501
+"""Periodic orbits off the symmetry lines theta = 0, pi/2: on Fix(Phi R) and asymmetric.
+
+    python docs/studies/portrait_offline.py SIGMA OMEGA_MIN OMEGA_MAX K [THETA_POINTS [OMEGA_STEP]]
+
+K: the largest period (periods 1..K), or KMIN:KMAX. 2006 HY51 (e = 0.9684), fast engine tol
+1e-12. For each period:
+
+1. the symmetric orbits on theta = 0, pi/2 (`islands.symmetric_orbits`, as
+   docs/studies/portrait_islands.py) and on Fix(Phi R), the orbits symmetric about
+   pericentre (`islands.pericentre_orbits`);
+2. the 2-D scan `islands.box_orbits` (theta in [-0.02, pi/2 + 0.02] on THETA_POINTS points,
+   default 33; omega step OMEGA_STEP, default 1/(50 k) n; Newton with variational
+   Jacobians), which finds symmetric and asymmetric orbits alike;
+3. the check of the scan: every line orbit with a point in the band that the scan missed;
+4. every orbit off theta = 0, pi/2 (symmetry "I1" or "asymmetric") printed, with
+   `islands.island_area` (200 cycles, 6 bisections, as portrait_islands.py) for the
+   elliptic ones (once per asymmetric pair: the partner R x has the same area).
+
+Each stage prints its wall time and number of map evaluations (one orbit of one start).
+"""
+
+import math
+import sys
+import time
+from collections import Counter
+
+import numpy as np
+
+from spinmodel import SpinModel
+from spinmodel.portrait import islands as I
+from spinmodel.portrait.periodic import ReversibleMap, partner_orbit
+
+sig = float(sys.argv[1])
+lo = float(sys.argv[2])
+hi = float(sys.argv[3])
+K_MIN, _, K_MAX = sys.argv[4].rpartition(":")
+K_MIN, K_MAX = int(K_MIN or 1), int(K_MAX)
+THETA_POINTS = int(sys.argv[5]) if len(sys.argv) > 5 else 33
+OMEGA_STEP = float(sys.argv[6]) if len(sys.argv) > 6 else None
+model = SpinModel(0.9684, sig)
+count = [0]
+
+
+def counted(pm):
+    def advance(X):
+        count[0] += np.asarray(X).shape[0]
+        return pm.advance(X)
+
+    def step(X):
+        count[0] += np.asarray(X).shape[0]
+        return pm.step(X)
+
+    return ReversibleMap(advance, step, pm.reversor, pm.angle_period, pm.name)
+
+
+fd = counted(I.spin_map(model, jacobian="fd"))
+var = counted(I.spin_map(model, jacobian="variational"))
+t_all = time.time()
+
+
+def stage(name, f):
+    count[0] = 0
+    t = time.time()
+    out = f()
+    print(
+        f"# {name}: {len(out)} orbits, {time.time() - t:.0f} s, {count[0]} map evaluations (Jacobian steps counted once)",
+        flush=True,
+    )
+    return out
+
+
+def row(o, extra=""):
+    p = np.asarray(o.points)
+    return f"k={o.period} {o.symmetry} theta={p[0, 0]:.5f} omega={p[0, 1]:.5f} m={o.winding} tr={o.stability.trace:+.4f} R={o.residue:+.4f} {o.stability.kind}{' refl' if o.stability.reflection else ''} pts={[(round(float(a), 4), round(float(b), 5)) for a, b in p]}{extra}"
+
+
+for k in range(K_MIN, K_MAX + 1):
+    print(f"## period {k}, {lo}-{hi} n", flush=True)
+    lines = stage(
+        "symmetric_orbits (theta = 0, pi/2)", lambda k=k: I.symmetric_orbits(fd, lo, hi, k)
+    )
+    peri = stage("pericentre_orbits (Fix(Phi R))", lambda k=k: I.pericentre_orbits(fd, lo, hi, k))
+    box = stage(
+        f"box_orbits (theta points {THETA_POINTS}, omega step {OMEGA_STEP or 1 / (50 * k):.4g} n)",
+        lambda k=k: I.box_orbits(var, lo, hi, k, omega_step=OMEGA_STEP, theta_points=THETA_POINTS),
+    )
+    print(
+        "# box: "
+        + ", ".join(
+            f"{s} {kind}: {n}"
+            for (s, kind), n in sorted(Counter((o.symmetry, o.stability.kind) for o in box).items())
+        )
+    )
+    for name, ref in (("theta = 0, pi/2", lines), ("Fix(Phi R)", peri)):
+        inband = [o for o in ref if any(lo <= w <= hi for _, w in o.points)]
+        miss = [o for o in inband if not any(o.same_as(q, math.pi, 1e-5) for q in box)]
+        print(
+            f"# line orbits on {name} with a point in the band: {len(inband)}, missed by the box scan: {len(miss)}"
+        )
+        for o in miss:
+            print("#   missed " + row(o))
+    extra = [o for o in peri if not any(o.same_as(q, math.pi, 1e-5) for q in box)]
+    done = []
+    count[0] = 0
+    t = time.time()
+    for o in sorted(box + extra, key=lambda o: o.points[0][1]):
+        if o.symmetry not in ("I1", "asymmetric"):
+            continue
+        note = ""
+        if o.stability.kind == "elliptic":
+            partner = next(
+                (
+                    q
+                    for q in done
+                    if o.symmetry == "asymmetric" and partner_orbit(fd, q).same_as(o, math.pi, 1e-5)
+                ),
+                None,
+            )
+            if partner is None:
+                a, hw = I.island_area(fd, o, cycles=200, bisections=6)
+                note = f" area={a:.4g} halfwidth={hw:.4g}"
+                done.append(o)
+            else:
+                note = f" (R image of the orbit at omega={partner.points[0][1]:.5f}: same area)"
+        print(row(o, note), flush=True)
+    print(
+        f"# off-line orbits and island areas: {time.time() - t:.0f} s, {count[0]} map evaluations",
+        flush=True,
+    )
+print(f"# total {time.time() - t_all:.0f} s", flush=True)
