@@ -18,7 +18,7 @@ from .errors import IntegrationError, ParameterError, check_count, check_real, c
 from .io import write_netcdf_atomic
 from .model import SpinModel, integrator, sensitivity_functions
 from .orbit import cos_sin_true_anomaly, mean_anomaly, r_over_a, solve_kepler, true_anomaly
-from .parts import PartStore
+from .parts import PartStore, run_chain
 from .provenance import provenance, set_history
 from .settings import BACKENDS, IntegratorSettings, default_settings
 
@@ -416,8 +416,8 @@ def run_trace(
     )
     n_seg = math.ceil(orbits / every)
     check_size("checkpoint segments", n_seg, MAX_SEGMENTS, "a larger --checkpoint-every")
+    sizes = [min(every, orbits - k * every) for k in range(n_seg)]
     store = None
-    segments: dict[int, dict] = {}
     if output is not None:
         spec = {
             "kind": "trace",
@@ -434,41 +434,22 @@ def run_trace(
         store = PartStore(output, spec, notice=notice)
         store.resume("trace", discard_other=overwrite)
 
-        def valid(k, seg):
-            n = min(every, orbits - k * every)
-            return 0 <= k < n_seg and all(
-                name in seg and seg[name].shape == (n,)
-                for name in ("theta_reduced", "omega", "turns")
-            )
+    def valid(k, seg):
+        names = ("theta_reduced", "omega", "turns")
+        return all(name in seg and seg[name].shape == (sizes[k],) for name in names)
 
-        for k, seg in sorted(store.load_valid(range(n_seg), valid).items()):
-            if k == len(segments):  # only a contiguous prefix is usable
-                segments[k] = seg
-    done = sum(seg["omega"].size for seg in segments.values())
-    if on_start is not None:
-        on_start(orbits, done)
-    # Segments continue from the last state with theta reduced to [0, 2 pi) (the map is
-    # 2 pi-periodic in theta) and keep count of the removed turns, so that precision does not
-    # decay over long traces; `theta` in the dataset is reduced + 2 pi turns.
-    th, om, turns = theta0, omega0, 0.0
-    if segments:
-        last = segments[len(segments) - 1]
-        th, om = float(last["theta_reduced"][-1]), float(last["omega"][-1])
-        turns = float(last["turns"][-1])
-    try:
-        for k in range(len(segments), n_seg):
-            n = min(every, orbits - k * every)
-            t_red, w_seg, t_turns = amap.iterate_reduced(th, om, n)
-            seg = {"theta_reduced": t_red[1:], "omega": w_seg[1:], "turns": turns + t_turns[1:]}
-            if store is not None:
-                store.save(k, seg)
-            segments[k] = seg
-            th, om, turns = float(t_red[-1]), float(w_seg[-1]), float(seg["turns"][-1])
-            if progress is not None:
-                progress(n)
-    finally:
-        if store is not None:
-            store.discard_if_empty()
+    def piece(k, previous):
+        # Segments continue from the last state with theta reduced to [0, 2 pi) (the map is
+        # 2 pi-periodic in theta) and keep count of the removed turns, so that precision does
+        # not decay over long traces; `theta` in the dataset is reduced + 2 pi turns.
+        th, om, turns = theta0, omega0, 0.0
+        if previous is not None:
+            th, om = float(previous["theta_reduced"][-1]), float(previous["omega"][-1])
+            turns = float(previous["turns"][-1])
+        t_red, w_seg, t_turns = amap.iterate_reduced(th, om, sizes[k])
+        return {"theta_reduced": t_red[1:], "omega": w_seg[1:], "turns": turns + t_turns[1:]}
+
+    segments = run_chain(store, sizes, piece, validate=valid, progress=progress, on_start=on_start)
     theta = np.concatenate(
         [[theta0]]
         + [segments[k]["theta_reduced"] + 2 * math.pi * segments[k]["turns"] for k in range(n_seg)]
