@@ -1,7 +1,7 @@
 # ruff: noqa: E501
 """Periodic orbits off the symmetry lines theta = 0, pi/2: on Fix(Phi R) and asymmetric.
 
-    python docs/studies/portrait_offline.py SIGMA OMEGA_MIN OMEGA_MAX K [THETA_POINTS [OMEGA_STEP]]
+    python docs/studies/portrait_offline.py SIGMA OMEGA_MIN OMEGA_MAX K [THETA_POINTS [OMEGA_STEP [CYCLES [BISECTIONS]]]]
 
 K: the largest period (periods 1..K), or KMIN:KMAX. 2006 HY51 (e = 0.9684), fast engine tol
 1e-12. For each period:
@@ -14,8 +14,11 @@ K: the largest period (periods 1..K), or KMIN:KMAX. 2006 HY51 (e = 0.9684), fast
    Jacobians), which finds symmetric and asymmetric orbits alike;
 3. the check of the scan: every line orbit with a point in the band that the scan missed;
 4. every orbit off theta = 0, pi/2 (symmetry "I1" or "asymmetric") printed, with
-   `islands.island_area` (200 cycles, 6 bisections, as portrait_islands.py) for the
-   elliptic ones (once per asymmetric pair: the partner R x has the same area).
+   `islands.island_area` (200 cycles, BISECTIONS bisections, default 6 as in
+   portrait_islands.py: half-width resolved to 0.25/k/2^BISECTIONS n) for the elliptic ones (once per asymmetric pair: the partner R x has the same area);
+5. with CYCLES > 0, for each island of nonzero area: the starts x_0 + (0, +-hw/2) (hw its
+   half-width) iterated CYCLES times under Phi^k, and how many of the two stay trapped
+   (within 0.25/k n and pi/2 rad of x_0, the test of `island_area`).
 
 Each stage prints its wall time and number of map evaluations (one orbit of one start).
 """
@@ -37,7 +40,9 @@ hi = float(sys.argv[3])
 K_MIN, _, K_MAX = sys.argv[4].rpartition(":")
 K_MIN, K_MAX = int(K_MIN or 1), int(K_MAX)
 THETA_POINTS = int(sys.argv[5]) if len(sys.argv) > 5 else 33
-OMEGA_STEP = float(sys.argv[6]) if len(sys.argv) > 6 else None
+OMEGA_STEP = float(sys.argv[6]) if len(sys.argv) > 6 and sys.argv[6] != "-" else None
+CYCLES = int(float(sys.argv[7])) if len(sys.argv) > 7 else 0
+BISECTIONS = int(sys.argv[8]) if len(sys.argv) > 8 else 6
 model = SpinModel(0.9684, sig)
 count = [0]
 
@@ -118,8 +123,14 @@ for k in range(K_MIN, K_MAX + 1):
                 None,
             )
             if partner is None:
-                a, hw = I.island_area(fd, o, cycles=200, bisections=6)
+                a, hw = I.island_area(fd, o, cycles=200, bisections=BISECTIONS)
                 note = f" area={a:.4g} halfwidth={hw:.4g}"
+                if CYCLES > 0 and hw > 0:
+                    x0, w0 = o.points[0]
+                    alive, _ = I._trapped_cycles(
+                        fd, o, [[x0, w0 + hw / 2], [x0, w0 - hw / 2]], CYCLES, 0.25 / k, math.pi / 2
+                    )
+                    note += f" trapped {CYCLES} cycles from +-hw/2: {int(alive.sum())}/2"
                 done.append(o)
             else:
                 note = f" (R image of the orbit at omega={partner.points[0][1]:.5f}: same area)"
