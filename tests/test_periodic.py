@@ -278,3 +278,9 @@ def test_spin_map_orbits_off_the_lines_near_912_75n():
         assert any(o.same_as(q, L, tol=1e-6) for q in box if q.symmetry == "I1")
     lines = I.symmetric_orbits(pm, 912.5, 913.0, 2)
     assert not any(o.same_as(q, L, tol=1e-6) for o in peri + asym for q in lines)
+    # an elliptic asymmetric orbit is one of the CasADi CVODES map too (independent integrator)
+    o = next(q for q in asym if q.stability.kind == "elliptic")
+    c = I.refine_spin_orbit(model, o.x, 2, winding=o.winding, backend="cvodes", tol=1e-8)
+    assert c.same_as(o, L, tol=1e-6)
+    assert c.stability.kind == "elliptic"
+    assert c.stability.trace == pytest.approx(o.stability.trace, abs=1e-4)
