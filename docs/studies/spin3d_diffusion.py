@@ -83,6 +83,16 @@ def boot(values, n=2000, seed=1):
     return [float(v.mean()), float(np.percentile(means, 2.5)), float(np.percentile(means, 97.5))]
 
 
+def paired_ratio(a, b, n=2000, seed=2):
+    """mean(a)/mean(b) over the same chains, with a bootstrap 95 % interval that resamples
+    the chains jointly (the pairing removes the start-to-start variance both share)."""
+    rng = np.random.default_rng(seed)
+    a, b = np.asarray(a), np.asarray(b)
+    idx = rng.integers(0, a.size, (n, a.size))
+    r = a[idx].mean(axis=1) / b[idx].mean(axis=1)
+    return [float(a.mean() / b.mean()), float(np.percentile(r, 2.5)), float(np.percentile(r, 97.5))]
+
+
 def rates(series):
     return {f"D_lag{lag}": boot(msd(series, lag)) for lag in LAGS if lag < np.shape(series)[1]}
 
@@ -94,6 +104,24 @@ def load_case(out: Path, obl, rho):
         z = np.load(f)
         rows.append(derived(z["states"], SIGMA, rho, z["turns"]) | {"drift": z["drift"]})
     return rows
+
+
+def onsets(rows, b_over_c):
+    """Chains that ever tumble (L^2/(2 T C) < B/C), and the ranges over them of the orbit
+    of the first tumbling record and of |L|/C (n) there."""
+    first = [
+        (int(k[0]), float(r["spin_l"][k[0]]))
+        for r in rows
+        if (k := np.nonzero(r["energy_ratio"] < b_over_c)[0]).size
+    ]
+    if not first:
+        return {"chains": 0}
+    orb, spin = zip(*first, strict=True)
+    return {
+        "chains": len(first),
+        "orbit": [min(orb), max(orb)],
+        "spin_l": [min(spin), max(spin)],
+    }
 
 
 def summary(out: Path, orbits, planar_starts):
@@ -115,12 +143,21 @@ def summary(out: Path, orbits, planar_starts):
                 "omega_z": rates([r["omega_z"] for r in rows]),
                 "spin_l": rates([r["spin_l"] for r in rows]),
                 "planar_same_starts": rates(om[:n]),
+                "spin_l_over_planar": {
+                    f"D_lag{lag}": paired_ratio(
+                        msd([r["spin_l"] for r in rows], lag), msd(om[:n], lag)
+                    )
+                    for lag in LAGS
+                    if lag < om.shape[1]
+                },
+                "cos8": math.cos(math.radians(obl) / 2) ** 8,
                 "fraction_ever_tumbling": float(
                     np.mean([r["energy_ratio"].min() < b / c for r in rows])
                 ),
                 "fraction_tumbling_at_end": float(
                     np.mean([r["energy_ratio"][-1] < b / c for r in rows])
                 ),
+                "tumbling_onsets": onsets(rows, b / c),
                 "nutation_deg_median_end": deg(float(np.median([r["nutation"][-1] for r in rows]))),
                 "nutation_deg_max": deg(max(float(r["nutation"].max()) for r in rows)),
                 "energy_ratio_min": min(float(r["energy_ratio"].min()) for r in rows),
