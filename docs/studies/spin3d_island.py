@@ -129,7 +129,16 @@ def summary(out: Path):
                 "obliquity_deg_max": math.degrees(float(d["obliquity"][sel].max())),
                 "obliquity_deg_min_all": math.degrees(float(d["obliquity"].min())),
                 "obliquity_deg_max_all": math.degrees(float(d["obliquity"].max())),
+                "c_axis_obliquity_deg_max_all": math.degrees(float(d["obliquity_c"].max())),
                 "nutation_deg_max": math.degrees(float(d["nutation"].max())),
+                # first orbit at which |omega_z - OMEGA_FP| exceeds each deviation (n)
+                "first_beyond": {
+                    f"{dev:g}": (
+                        int(d["orbit"][k[0]]) if (k := np.nonzero(off > dev)[0]).size else None
+                    )
+                    for off in [np.abs(d["omega_z"] - OMEGA_FP)]
+                    for dev in (0.06, 0.1, 0.168, 0.3, 1.0, 2.0)
+                },
                 "max_abs_quat_drift": float(np.abs(d["drift"]).max()),
                 "cpu_s": d["seconds"],
             }
@@ -144,6 +153,8 @@ def figure(out: Path, path: Path):
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
+    for ax in axes:  # one colour per case (the default cycle repeats after 10)
+        ax.set_prop_cycle(color=plt.get_cmap("tab20").colors)
     for name, obl, wob, rho in CASES:
         d = load(out, name, rho)
         if d is None:
