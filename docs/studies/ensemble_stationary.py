@@ -12,8 +12,8 @@ walk` output with records (``--record-every``).
 
 Prints, per walk: chains, orbits used after burn-in, pooled 5/25/50/75/95 % quantiles of
 the recorded aphelion spin with 95 % intervals from resampling whole chains and from a
-moving-block bootstrap (blocks of 2e4 orbits, longer than the integrated autocorrelation
-time printed beside it), the fraction of retrograde records and of records above
+moving-block bootstrap (blocks of max(2e4 orbits, 5 times the integrated
+autocorrelation time printed beside it)), the fraction of retrograde records and of records above
 OMEGA_HIGH, the highest spin, and chains that stopped early (captured or left the
 surrogate); then the prediction of the uniform measure on the sea with its threshold /
 resolution / edge uncertainties.
@@ -61,9 +61,12 @@ def analyse(path: str, burn_in: int, until: int | None = None, hi: float = np.in
     every *= thin
     keep = np.isfinite(x).sum(axis=1) > 0
     x = x[keep]
-    block = max(1, min(BLOCK_ORBITS // every, x.shape[1] // 4))
-    st = sample_statistics(x, PROBS, block=block, n_boot=200)
     tau = autocorrelation_time(x, x.shape[1] // 2)
+    # blocks of at least BLOCK_ORBITS and at least 5 autocorrelation times (Sokal's rule):
+    # shorter blocks cut correlated stretches apart and understate the uncertainty
+    block_orbits = max(BLOCK_ORBITS, 5 * tau * every)
+    block = max(1, min(int(block_orbits // every), x.shape[1] // 4))
+    st = sample_statistics(x, PROBS, block=block, n_boot=200)
     stopped = int((ds.stop_reason.values != 0).sum())
     return {
         "name": f"{ds.attrs['method']} {ds.attrs.get('interpolation', '')}".strip(),
@@ -71,6 +74,7 @@ def analyse(path: str, burn_in: int, until: int | None = None, hi: float = np.in
         "orbits": int(np.isfinite(x).sum()) * every,
         "st": st,
         "tau_orbits": tau * every,
+        "block_orbits": block * every,
         "retro": float(np.nanmean(x < 0)),
         "above": float(np.nanmean(x > hi)),
         "max": float(np.nanmax(rec)),
@@ -85,7 +89,7 @@ def main(argv):
     until = int(float(until_s)) if until_s else None
     print(
         f"burn-in {burn} orbits, records up to {until or 'the end'}; quantiles {PROBS}; "
-        f"95 % CI: chains | blocks of {BLOCK_ORBITS} orbits"
+        f"95 % CI: chains | moving blocks (length per walk below)"
     )
     for path in argv[4:]:
         r = analyse(path, burn, until, hi)
@@ -93,7 +97,8 @@ def main(argv):
         print(
             f"\n{path}: {r['name']}, {r['chains']} chains, {r['orbits']:.3g} orbits after "
             f"burn-in, tau_int ~ {r['tau_orbits']:.3g} orbits, retrograde {r['retro']:.3f}, "
-            f"above {hi:g} n {r['above']:.4f}, max {r['max']:.1f} n, stopped early {r['stopped']}"
+            f"above {hi:g} n {r['above']:.4f}, max {r['max']:.1f} n, stopped early {r['stopped']}, "
+            f"blocks of {r['block_orbits']:.3g} orbits"
         )
         for i, p in enumerate(PROBS):
             c, b = st["ci_chain"][i], st["ci_block"][i]
