@@ -258,7 +258,10 @@ def test_workers_exit_when_the_parent_dies(tmp_path, sig):
 
 def test_ctrl_c_says_what_was_kept_and_how_to_resume(tmp_path):
     parts = tmp_path / "t.nc.parts"
-    proc = start(TRACE + ["-o", "t.nc"], tmp_path)
+    # 400 pieces (not TRACE's 20): on a loaded machine the test process can sleep for
+    # seconds, and a run that ends before the signal arrives exits 0 (seen in CI)
+    long_trace = [*TRACE[:-4], "--orbits", "400000", "--checkpoint-every", "1000"]
+    proc = start(long_trace + ["-o", "t.nc"], tmp_path)
     deadline = time.time() + 240
     while pieces(parts) < 2 and proc.poll() is None and time.time() < deadline:
         time.sleep(0.02)
