@@ -35,6 +35,9 @@ from scipy.stats import chi2
 sys.path.insert(0, str(Path(__file__).parent))
 from sticking_times import DELTA, WIDTH, episodes  # noqa: E402
 
+#: The authors' detector length (orbits), for files whose walk ran no detector.
+AUTHORS_N_STUCK = 200_000.0
+
 #: Capture rates per 1e9 in-band orbits (472-1600 n) of the band study in docs/validation.md
 #: (`python docs/studies/band_capture.py sym_450.nc OUT 8192 2e7`): (rate, lower, upper).
 SURROGATE_RATES = {
@@ -58,13 +61,38 @@ def main(argv):
     inband = np.isfinite(rec) & (rec >= lo) & (rec <= hi)
     n_band = int(inband.sum()) * every
     n_all = int(np.isfinite(rec).sum()) * every
-    capt = ds.captured.values.astype(bool)
-    at0 = capt & (ds.capture_orbit.values == 0)
-    sea_capt = int((capt & ~at0).sum())
+    # sticking episodes of the authors' detector replayed on the decimated records
+    lengths, cens, starts = [], [], []
+    for c in range(rec.shape[0]):
+        w = rec[c][np.isfinite(rec[c])]
+        if w.size < 3:
+            continue
+        for first, length, wm, censored in episodes(w, WIDTH, DELTA * every):
+            if lo <= wm <= hi:
+                lengths.append(length * every)
+                cens.append(bool(censored))
+                starts.append(first * every)
+    L = np.array(lengths, float)
+    C = np.array(cens, bool)
+    S = np.array(starts, float)
+    # the walk's own detector length; files whose walk ran no detector (n_stuck 0, e.g.
+    # docs/studies/ensemble_exact.py) are judged at the authors' N_stuck, with captures
+    # counted from the replayed episodes (a replayed episode is at most one record
+    # spacing longer than the detector's)
+    n_stuck = float(ds.attrs["n_stuck"]) or AUTHORS_N_STUCK
+    if ds.attrs["n_stuck"]:
+        capt = ds.captured.values.astype(bool)
+        at0 = capt & (ds.capture_orbit.values == 0)
+        n_capt, n_at0, how = int(capt.sum()), int(at0.sum()), "the walk's detector"
+    else:
+        long_ = L >= n_stuck
+        n_capt, n_at0 = int(long_.sum()), int((long_ & (S == 0)).sum())
+        how = "replayed episodes"
+    sea_capt = n_capt - n_at0
     print(
         f"{argv[0]}: {rec.shape[0]} chains, {n_all:.3g} exact orbits recorded, "
-        f"{n_band:.3g} in {lo:g}..{hi:g} n; detector N_stuck = {ds.attrs['n_stuck']}: "
-        f"{int(capt.sum())} captured, {int(at0.sum())} of them at orbit 0"
+        f"{n_band:.3g} in {lo:g}..{hi:g} n; N_stuck = {n_stuck:.0f} ({how}): "
+        f"{n_capt} captured, {n_at0} of them at orbit 0"
     )
     up = poisson_upper(sea_capt) / n_band * 1e9
     print(
@@ -80,18 +108,6 @@ def main(argv):
             f"{p:.3f} (at its lower bound {plo:.3f}); 95 % power needs {need:.3g} in-band "
             f"orbits"
         )
-    # sticking tail from the decimated records
-    lengths, cens = [], []
-    for c in range(rec.shape[0]):
-        w = rec[c][np.isfinite(rec[c])]
-        if w.size < 3:
-            continue
-        for _, length, wm, censored in episodes(w, WIDTH, DELTA * every):
-            if lo <= wm <= hi:
-                lengths.append(length * every)
-                cens.append(bool(censored))
-    L = np.array(lengths, float)
-    C = np.array(cens, bool)
     print(
         f"\nsticking episodes in the band (decimated detector, {L.size} episodes, "
         f"{int(C.sum())} still running at the end):"
@@ -103,7 +119,6 @@ def main(argv):
         # maximum-likelihood power law P(tau > t) ~ (t / t0)^-gamma above t0 = 2e3
         gamma = tail.size / np.log(tail / 2e3).sum()
         gerr = gamma / math.sqrt(tail.size)
-        n_stuck = float(ds.attrs["n_stuck"])
         expect = tail.size * (n_stuck / 2e3) ** (-gamma)
         print(
             f"power-law tail above 2e3 orbits: gamma = {gamma:.2f} +- {gerr:.2f} "
