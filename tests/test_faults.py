@@ -63,6 +63,14 @@ def pieces(parts: Path) -> int:
         return 0
 
 
+def _default_sigint():
+    # A shell that starts a job in the background without job control (`cmd &` in a
+    # script, as a CI runner may) sets SIGINT to ignored, children inherit that, and Python
+    # then installs no KeyboardInterrupt handler: restore the disposition a user's
+    # terminal gives, so that the Ctrl-C test tests the command, not its launcher.
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def start(args, cwd, **kw):
     return subprocess.Popen(
         SPIN + [str(a) for a in args],
@@ -70,6 +78,7 @@ def start(args, cwd, **kw):
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        preexec_fn=_default_sigint,
         **kw,
     )
 
@@ -258,10 +267,7 @@ def test_workers_exit_when_the_parent_dies(tmp_path, sig):
 
 def test_ctrl_c_says_what_was_kept_and_how_to_resume(tmp_path):
     parts = tmp_path / "t.nc.parts"
-    # 400 pieces (not TRACE's 20): on a loaded machine the test process can sleep for
-    # seconds, and a run that ends before the signal arrives exits 0 (seen in CI)
-    long_trace = [*TRACE[:-4], "--orbits", "400000", "--checkpoint-every", "1000"]
-    proc = start(long_trace + ["-o", "t.nc"], tmp_path)
+    proc = start(TRACE + ["-o", "t.nc"], tmp_path)
     deadline = time.time() + 240
     while pieces(parts) < 2 and proc.poll() is None and time.time() < deadline:
         time.sleep(0.02)
