@@ -160,6 +160,17 @@ def _line(theta_s: float):
     return line
 
 
+def _band_search(model, omega_min, omega_max, period, backend, jacobian):
+    """The map and the checked band and period of a periodic-orbit search in a spin band."""
+    pm = model if isinstance(model, ReversibleMap) else spin_map(model, backend, jacobian=jacobian)
+    period = check_count("period", period, minimum=1)
+    omega_min = check_real("omega_min", omega_min)
+    omega_max = check_real("omega_max", omega_max)
+    if omega_max <= omega_min:
+        raise ParameterError(f"omega_max={omega_max} is not above omega_min={omega_min}")
+    return pm, period, omega_min, omega_max
+
+
 def symmetric_orbits(
     model: SpinModel | ReversibleMap,
     omega_min: float,
@@ -203,12 +214,9 @@ def symmetric_orbits(
         orbit is symmetric about pericentre) and none on theta = 0, pi/2 are not found here:
         `pericentre_orbits` finds those, `box_orbits` asymmetric ones.
     """
-    pm = model if isinstance(model, ReversibleMap) else spin_map(model, backend, jacobian=jacobian)
-    period = check_count("period", period, minimum=1)
-    omega_min = check_real("omega_min", omega_min)
-    omega_max = check_real("omega_max", omega_max)
-    if omega_max <= omega_min:
-        raise ParameterError(f"omega_max={omega_max} is not above omega_min={omega_min}")
+    pm, period, omega_min, omega_max = _band_search(
+        model, omega_min, omega_max, period, backend, jacobian
+    )
     step = 1.0 / (40 * period) if step is None else check_real("step", step, lo=0.0)
     grid = np.arange(omega_min, omega_max + step / 2, step)
     out: list[PeriodicOrbit] = []
@@ -267,12 +275,9 @@ def pericentre_orbits(
         Distinct orbits with x_0 (on Fix(Phi R)) in the band, sorted by its omega;
         ``symmetry`` "I1" (even k) or "I0+I1" (odd k).
     """
-    pm = model if isinstance(model, ReversibleMap) else spin_map(model, backend, jacobian=jacobian)
-    period = check_count("period", period, minimum=1)
-    omega_min = check_real("omega_min", omega_min)
-    omega_max = check_real("omega_max", omega_max)
-    if omega_max <= omega_min:
-        raise ParameterError(f"omega_max={omega_max} is not above omega_min={omega_min}")
+    pm, period, omega_min, omega_max = _band_search(
+        model, omega_min, omega_max, period, backend, jacobian
+    )
     step = 1.0 / (12 * period) if step is None else check_real("step", step, lo=0.0)
     out: list[PeriodicOrbit] = []
     for curve in trace_fix_curve(pm, omega_min, omega_max, step=step):
@@ -329,12 +334,9 @@ def box_orbits(
         Symmetric (``symmetry`` "I0", "I1", "I0+I1") and asymmetric orbits, sorted by the
         omega of their first point.
     """
-    pm = model if isinstance(model, ReversibleMap) else spin_map(model, backend, jacobian=jacobian)
-    period = check_count("period", period, minimum=1)
-    omega_min = check_real("omega_min", omega_min)
-    omega_max = check_real("omega_max", omega_max)
-    if omega_max <= omega_min:
-        raise ParameterError(f"omega_max={omega_max} is not above omega_min={omega_min}")
+    pm, period, omega_min, omega_max = _band_search(
+        model, omega_min, omega_max, period, backend, jacobian
+    )
     dw = 1.0 / (50 * period) if omega_step is None else check_real("omega_step", omega_step, lo=0)
     ny = int(math.ceil((omega_max - omega_min) / dw)) + 1
     return find_orbits_in_box(
