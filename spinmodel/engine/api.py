@@ -65,6 +65,7 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 from numba import njit, prange
 
@@ -80,6 +81,7 @@ from .farfield import (
     _to_mean,
     far_dev,
 )
+from .lanes import LANES, OMEGA_FAR_MIN, run_lanes
 from .status import (
     STATUS_MESSAGES,
     STATUS_NONFINITE,
@@ -93,11 +95,11 @@ __all__ = [
     "map_nodes",
     "map_nodes_jacobian",
     "iterate",
+    "iterate_chains",
     "warmup",
+    "LANES",
 ]
 
-#: Far field is tried only for |omega| >= this (units of n); below, plain Taylor is cheap.
-OMEGA_FAR_MIN = 30.0
 #: Local Runge-Kutta error per step is held to RK_TOL_FACTOR * tol (global error of one
 #: orbit grows over the steps; the omega error turns into theta error over the orbit).
 RK_TOL_FACTOR = 0.03
@@ -262,6 +264,85 @@ def _map_nodes_kernel_par(theta, omega, e, sig, tol_t, tol_rk, tol, mode, max_st
         status[i] = st
         steps[i] = ns
     return th_out, w_out, status, steps
+
+
+@njit(cache=True)
+def _lanes_nodes(theta, omega, e, sig, tol_t, tol, far, max_steps):
+    """One orbit per node, LANES nodes at a time (spinmodel/engine/lanes.py)."""
+    n = theta.shape[0]
+    th_h = np.empty((n, 2))
+    w_h = np.empty((n, 2))
+    turns = np.empty((n, 2))
+    orb = np.empty((n, 2), dtype=np.int64)
+    nrec = np.empty(n, dtype=np.int64)
+    status = np.empty(n, dtype=np.int64)
+    done = np.empty(n, dtype=np.int64)
+    steps = np.empty(n, dtype=np.int64)
+    run_lanes(
+        theta,
+        omega,
+        e,
+        sig,
+        tol_t,
+        tol,
+        far,
+        1,
+        1,
+        math.inf,
+        -1.0,
+        max_steps,
+        False,
+        th_h,
+        w_h,
+        turns,
+        orb,
+        nrec,
+        status,
+        done,
+        steps,
+    )
+    return th_h[:, 1].copy(), w_h[:, 1].copy(), status, steps
+
+
+@njit(cache=True, parallel=True)
+def _lanes_nodes_par(theta, omega, e, sig, tol_t, tol, far, max_steps, blocks):
+    """_lanes_nodes with the nodes split into ``blocks`` contiguous blocks over threads."""
+    n = theta.shape[0]
+    th_h = np.empty((n, 2))
+    w_h = np.empty((n, 2))
+    turns = np.empty((n, 2))
+    orb = np.empty((n, 2), dtype=np.int64)
+    nrec = np.empty(n, dtype=np.int64)
+    status = np.empty(n, dtype=np.int64)
+    done = np.empty(n, dtype=np.int64)
+    steps = np.empty(n, dtype=np.int64)
+    for b in prange(blocks):
+        i0 = (n * b) // blocks
+        i1 = (n * (b + 1)) // blocks
+        run_lanes(
+            theta[i0:i1],
+            omega[i0:i1],
+            e,
+            sig,
+            tol_t,
+            tol,
+            far,
+            1,
+            1,
+            math.inf,
+            -1.0,
+            max_steps,
+            False,
+            th_h[i0:i1],
+            w_h[i0:i1],
+            turns[i0:i1],
+            orb[i0:i1],
+            nrec[i0:i1],
+            status[i0:i1],
+            done[i0:i1],
+            steps[i0:i1],
+        )
+    return th_h[:, 1].copy(), w_h[:, 1].copy(), status, steps
 
 
 @njit(cache=True, inline="always")
@@ -522,6 +603,12 @@ def _check_common(e, sigma, tol, method):
     return e, sigma, tol, _MODES[method]
 
 
+def _check_lanes(lanes):
+    if isinstance(lanes, bool) or lanes not in (1, LANES):
+        raise ParameterError(f"lanes={lanes!r} is not supported; accepted: {LANES} or 1")
+    return int(lanes)
+
+
 def _as_nodes(theta, omega):
     th = np.atleast_1d(np.asarray(theta, dtype=np.float64))
     w = np.atleast_1d(np.asarray(omega, dtype=np.float64))
@@ -574,6 +661,7 @@ def map_nodes(
     parallel=False,
     max_steps=DEFAULT_MAX_STEPS,
     return_steps=False,
+    lanes=LANES,
 ):
     """One aphelion-to-aphelion orbit for many independent nodes.
 
@@ -604,6 +692,11 @@ def map_nodes(
         Spread nodes over numba threads.
     max_steps : int
         Runge-Kutta steps allowed per orbit.
+    lanes : {4, 1}
+        4 (default): the Taylor near field advances four nodes at once in SIMD lanes
+        (spinmodel/engine/lanes.py); 1: one node at a time (the engine before the lanes;
+        the same method, with sums in another order, so results differ at rounding
+        level).  method="rk" always runs one node at a time.
 
     Returns
     -------
@@ -616,19 +709,22 @@ def map_nodes(
     """
     e, sigma, tol, mode = _check_common(e, sigma, tol, method)
     max_steps = check_count("max_steps", max_steps, minimum=1)
+    lanes = _check_lanes(lanes)
     th, w = _as_nodes(theta, omega)
-    kern = _map_nodes_kernel_par if parallel else _map_nodes_kernel
-    th1, w1, status, steps = kern(
-        th,
-        w,
-        e,
-        sigma,
-        tol * TAYLOR_TOL_FACTOR,
-        tol * RK_TOL_FACTOR,
-        tol,
-        mode,
-        max_steps,
-    )
+    if mode == _MODE_RK or lanes == 1:
+        kern = _map_nodes_kernel_par if parallel else _map_nodes_kernel
+        th1, w1, status, steps = kern(
+            th, w, e, sigma, tol * TAYLOR_TOL_FACTOR, tol * RK_TOL_FACTOR, tol, mode, max_steps
+        )
+    elif parallel:
+        blocks = max(1, min(numba.get_num_threads(), th.size // LANES))
+        th1, w1, status, steps = _lanes_nodes_par(
+            th, w, e, sigma, tol * TAYLOR_TOL_FACTOR, tol, mode == _MODE_AUTO, max_steps, blocks
+        )
+    else:
+        th1, w1, status, steps = _lanes_nodes(
+            th, w, e, sigma, tol * TAYLOR_TOL_FACTOR, tol, mode == _MODE_AUTO, max_steps
+        )
     if raise_on_fail:
         _raise_failed(status, th, w)
     if return_steps:
@@ -733,13 +829,7 @@ def iterate(
     n_orbits = check_count("n_orbits", n_orbits, minimum=1)
     record_every = check_count("record_every", record_every, minimum=1)
     max_steps = check_count("max_steps", max_steps, minimum=1)
-    sa = math.inf if stop_above is None else check_real("stop_above", stop_above, lo=0.0)
-    sb = -1.0 if stop_below is None else check_real("stop_below", stop_below, lo=0.0, lo_open=False)
-    if sb >= sa:
-        raise ParameterError(
-            f"stop_below={stop_below!r} is not below stop_above="
-            f"{stop_above!r}; accepted: stop_below < stop_above"
-        )
+    sa, sb = _stops(stop_above, stop_below)
     th_h, w_h, orb, turns, status, done = _iterate_kernel(
         th0,
         w0,
@@ -772,6 +862,116 @@ def iterate(
             {"orbit": orb, "orbits_done": int(done), "stopped": stopped, "turns": turns},
         )
     return th_h, w_h, status
+
+
+def iterate_chains(
+    theta0,
+    omega0,
+    e,
+    sigma,
+    n_orbits,
+    tol=1e-10,
+    record_every=1,
+    *,
+    stop_above=None,
+    stop_below=None,
+    wrap=True,
+    method="auto",
+    max_steps=DEFAULT_MAX_STEPS,
+    lanes=LANES,
+):
+    """`iterate` along many independent chains at once, LANES chains advancing together
+    in SIMD lanes (spinmodel/engine/lanes.py): the exact ensemble's workload.
+
+    Each chain's orbits are those of ``map_nodes(..., lanes=lanes)`` applied repeatedly,
+    bit for bit, whatever the other chains hold; with ``lanes=1`` (or method="rk") each
+    chain is ``iterate``.  Parameters as `iterate`, with theta0, omega0 1-D arrays (or
+    scalars) of start states.  A failed chain stops there (its status says why); nothing
+    is raised.
+
+    Returns
+    -------
+    theta_hist, omega_hist : numpy.ndarray, shape (chains, n_orbits // record_every + 2)
+        Recorded states; chain c's records are ``[c, :info["records"][c]]``.
+    status : numpy.ndarray of int, shape (chains,)
+    info : dict
+        ``records`` (records per chain), ``orbit`` and ``turns`` (as `iterate`, per
+        record), ``orbits_done`` (per chain).
+    """
+    e, sigma, tol, mode = _check_common(e, sigma, tol, method)
+    th0, w0 = _as_nodes(theta0, omega0)
+    n_orbits = check_count("n_orbits", n_orbits, minimum=1)
+    record_every = check_count("record_every", record_every, minimum=1)
+    max_steps = check_count("max_steps", max_steps, minimum=1)
+    lanes = _check_lanes(lanes)
+    sa, sb = _stops(stop_above, stop_below)
+    nch = th0.size
+    width = n_orbits // record_every + 2
+    th_h = np.empty((nch, width))
+    w_h = np.empty((nch, width))
+    turns = np.zeros((nch, width))
+    orb = np.zeros((nch, width), dtype=np.int64)
+    nrec = np.zeros(nch, dtype=np.int64)
+    status = np.zeros(nch, dtype=np.int64)
+    done = np.zeros(nch, dtype=np.int64)
+    if mode == _MODE_RK or lanes == 1:
+        for c in range(nch):
+            a, b, o, t, st, d = _iterate_kernel(
+                th0[c],
+                w0[c],
+                e,
+                sigma,
+                tol * TAYLOR_TOL_FACTOR,
+                tol * RK_TOL_FACTOR,
+                tol,
+                mode,
+                n_orbits,
+                record_every,
+                sa,
+                sb,
+                max_steps,
+                bool(wrap),
+            )
+            k = a.size
+            th_h[c, :k], w_h[c, :k], orb[c, :k], turns[c, :k] = a, b, o, t
+            nrec[c], status[c], done[c] = k, st, d
+    else:
+        steps = np.zeros(nch, dtype=np.int64)
+        run_lanes(
+            th0,
+            w0,
+            e,
+            sigma,
+            tol * TAYLOR_TOL_FACTOR,
+            tol,
+            mode == _MODE_AUTO,
+            n_orbits,
+            record_every,
+            sa,
+            sb,
+            max_steps,
+            bool(wrap),
+            th_h,
+            w_h,
+            turns,
+            orb,
+            nrec,
+            status,
+            done,
+            steps,
+        )
+    return th_h, w_h, status, {"records": nrec, "orbit": orb, "turns": turns, "orbits_done": done}
+
+
+def _stops(stop_above, stop_below):
+    sa = math.inf if stop_above is None else check_real("stop_above", stop_above, lo=0.0)
+    sb = -1.0 if stop_below is None else check_real("stop_below", stop_below, lo=0.0, lo_open=False)
+    if sb >= sa:
+        raise ParameterError(
+            f"stop_below={stop_below!r} is not below stop_above="
+            f"{stop_above!r}; accepted: stop_below < stop_above"
+        )
+    return sa, sb
 
 
 def warmup():
