@@ -32,11 +32,11 @@ import numpy as np
 
 from .engine.api import (
     DEFAULT_MAX_STEPS,
+    LANES,
     OMEGA_FAR_MIN,
     OMEGA_SCALE_CAP,
     RK_TOL_FACTOR,
     TAYLOR_TOL_FACTOR,
-    LANES,
     iterate,
     iterate_chains,
     map_nodes,

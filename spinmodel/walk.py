@@ -73,7 +73,6 @@ from ._walkkernel import (
 )
 from .errors import (
     MAX_SEED,
-    IntegrationError,
     ParameterError,
     StoreError,
     check_count,
@@ -484,30 +483,48 @@ def walk_chunk(spec: WalkSpec, tables: KernelTables | None, chains: np.ndarray) 
     return _named(out, chains)
 
 
-def _exact_chains(spec, chains, out, pf, pi_, segment: int = 20_000):
+def _exact_chains(spec, chains, out, pf, pi_, segment: int = 20_000, budget: int = 2_000_000):
+    """The exact map along a chunk's chains: all of them advance together through
+    `fast.iterate_chains` (SIMD lanes) in segments of at most ``segment`` orbits (fewer
+    when chains x segment would pass ``budget`` stored states); after each segment every
+    chain's states go to its observer, and chains that stopped drop out.  A chain whose
+    integration fails stops as FAILED at the start of that segment."""
     given = spec.given_starts(chains)
+    nch = chains.size
+    theta = np.empty(nch)
+    omega = np.empty(nch)
     for c, chain in enumerate(chains):
         u = chain_uniforms(spec.seed, int(chain), 2)
-        omega = spec.omega0_min + (spec.omega0_max - spec.omega0_min) * u[0]
-        theta = math.pi * u[1]
+        omega[c] = spec.omega0_min + (spec.omega0_max - spec.omega0_min) * u[0]
+        theta[c] = math.pi * u[1]
         if np.isfinite(given[c, 1]):
-            theta, omega = given[c]
-        fs, is_, rec, hist = out["f"][c], out["i"][c], out["rec"][c], out["hist"][c]
-        obs_start(omega, theta, fs, is_, rec, hist, pf)
-        done, code = 0, RUNNING
-        while done < spec.orbits and code == RUNNING:
-            n = min(segment, spec.orbits - done)
-            try:
-                th, om, _ = fast.iterate(theta, omega, spec.e, spec.sigma, n, tol=spec.tol)
-            except IntegrationError:
-                code = FAILED
-                break
-            code, used = _observe_seq(om[1:], th[1:], done + 1, fs, is_, rec, hist, pf, pi_)
-            theta, omega = th[used], om[used]
-            done += used
-        is_[_I_STOP] = COMPLETED if code == RUNNING else code
-        fs[_F_LAST_THETA] = theta
-        fs[_F_LAST_OMEGA] = omega
+            theta[c], omega[c] = given[c]
+        obs_start(omega[c], theta[c], out["f"][c], out["i"][c], out["rec"][c], out["hist"][c], pf)
+    done = np.zeros(nch, dtype=np.int64)
+    code = np.full(nch, RUNNING, dtype=np.int64)
+    step = max(1, min(segment, budget // max(1, nch)))
+    live = np.arange(nch)
+    while live.size:
+        n = int(min(step, spec.orbits - done[live[0]]))
+        th, om, status, info = fast.iterate_chains(
+            theta[live], omega[live], spec.e, spec.sigma, n, tol=spec.tol
+        )
+        for idx, c in enumerate(live):
+            if status[idx] != fast.STATUS_OK:
+                code[c] = FAILED
+                continue
+            fs, is_, rec, hist = out["f"][c], out["i"][c], out["rec"][c], out["hist"][c]
+            code[c], used = _observe_seq(
+                om[idx, 1 : n + 1], th[idx, 1 : n + 1], done[c] + 1, fs, is_, rec, hist, pf, pi_
+            )
+            theta[c], omega[c] = th[idx, used], om[idx, used]
+            done[c] += used
+        live = live[(code[live] == RUNNING) & (done[live] < spec.orbits)]
+    for c in range(nch):
+        is_ = out["i"][c]
+        is_[_I_STOP] = COMPLETED if code[c] == RUNNING else code[c]
+        out["f"][c][_F_LAST_THETA] = theta[c]
+        out["f"][c][_F_LAST_OMEGA] = omega[c]
 
 
 # ----------------------------------------------------------------------------- the ensemble

@@ -222,12 +222,16 @@ def test_fission_time_theta_star_walks_agree_with_exact_walks_and_the_test_has_p
     # e = 0.9, sigma = 0.4, started at 20 n above the slow layer, fission at 69.52 n (0.4 x
     # the barrier 173.8 n; docs/breakup.md section 4). Method 1: exact walks (fast.iterate).
     # Method 2: walks on a theta-star store built here from the exact map at nodes only
-    # (a coarse one: 0.5 n x 17 angles), which keep the phase correlations. Their first-
-    # passage distributions must agree (two-sample KS; each quartile of the surrogate inside
-    # the exact walks' order-statistic 95 % interval). Power: the same KS test rejects the
-    # Fokker-Planck distribution (reflecting at 0, D from the store's exact nodes), which
-    # section 4 finds ~35 % too fast.
-    from scipy.stats import binom, ks_2samp, kstest
+    # (0.25 n x 33 angles; a 0.5 n x 17 store is ~15 % slow in the tail, pooled KS p = 0.015:
+    # docs/studies/breakup_store_resolution.py), which keep the phase correlations. Their first-
+    # passage distributions must agree: two-sample KS, and at each quartile of the pooled
+    # sample a two-sample (Fisher) test of the fractions below it, Bonferroni over the three.
+    # Both samples are random, so both enter the quartile test (150 exact chains and the
+    # surrogate quartile taken as exact, as before, flipped the median check when the store
+    # moved at rounding level: the surrogate walks are chaotic). Power: the same KS test
+    # rejects the Fokker-Planck distribution (reflecting at 0, D from the store's exact
+    # nodes), which section 4 finds ~35 % too fast.
+    from scipy.stats import fisher_exact, ks_2samp, kstest
 
     from spinmodel.executor import SerialExecutor
     from spinmodel.grid import GridBuild, GridSpec
@@ -241,8 +245,8 @@ def test_fission_time_theta_star_walks_agree_with_exact_walks_and_the_test_has_p
         sigma=sigma,
         omega_min=-45.0,
         omega_max=72.0,
-        omega_step=0.5,
-        theta_points=17,
+        omega_step=0.25,
+        theta_points=33,
     )
     store = GridBuild(spec, tmp_path / "ts.nc", block_rows=64).run(SerialExecutor())
     walk = WalkSpec(
@@ -261,14 +265,15 @@ def test_fission_time_theta_star_walks_agree_with_exact_walks_and_the_test_has_p
     )
     fo = run_ensemble(walk, Surrogate(store)).fission_orbit.values.astype(float)
     ts = np.where(fo >= 0, fo, np.inf)
-    ex = breakup.walk_times(e, sigma, wf, omega0=w0, n_chains=150, n_max=cap, seed=5).times
+    ex = breakup.walk_times(e, sigma, wf, omega0=w0, n_chains=1000, n_max=cap, seed=5).times
     assert np.mean(np.isfinite(ts)) > 0.99 and np.mean(np.isfinite(ex)) > 0.98
     assert ks_2samp(ts, ex).pvalue > 0.01
-    srt = np.sort(ex)
+    pooled = np.concatenate([ts, ex])
     for q in (0.25, 0.5, 0.75):
-        lo = srt[int(binom.ppf(0.025, srt.size, q)) - 1]
-        hi = srt[int(binom.ppf(0.975, srt.size, q))]
-        assert lo <= np.quantile(ts, q) <= hi
+        m = np.quantile(pooled[np.isfinite(pooled)], q)
+        a, b = int(np.sum(ts <= m)), int(np.sum(ex <= m))
+        table = [[a, ts.size - a], [b, ex.size - b]]
+        assert fisher_exact(table).pvalue > 0.01 / 3, (q, m, table)
     # power: the diffusion from the same exact kicks is rejected by the same data
     w = store.omega.values
     msq = np.mean(store.d_omega.values[:, :-1] ** 2, axis=1)

@@ -122,11 +122,15 @@ def test_exact_method_equals_the_fast_engine_trace():
         WalkSpec(method="exact", e=0.9684, sigma=0.2, chains=2, orbits=30, record_every=1, seed=1),
         None,
     )
+    # the walk runs its chains in lanes: each chain is iterate_chains' (= map_nodes'), and
+    # iterate_chains with lanes=1 is iterate
+    th, om, _, info = fast.iterate_chains(
+        ds.theta_start.values, ds.omega_start.values, 0.9684, 0.2, 30
+    )
     for c in range(2):
-        th, om, _ = fast.iterate(
-            float(ds.theta_start[c]), float(ds.omega_start[c]), 0.9684, 0.2, 30
-        )
-        assert np.array_equal(ds.omega.values[c], om)
+        assert np.array_equal(ds.omega.values[c], om[c, :31])
+        one = fast.iterate(float(ds.theta_start[c]), float(ds.omega_start[c]), 0.9684, 0.2, 5)
+        assert np.abs(one[1] - om[c, :6]).max() < 1e-6
 
 
 def test_capture_detector_and_its_orbit():
