@@ -134,13 +134,32 @@ def _jet(E0, wbar, e, sig, sqe):
     pref = 1.5 * sig * 1.0j * ipp[0]
     Cw = pref * Sw[0]
     Ct = pref * St
-    # second order: signed a b = (1.5 sigma q^-2)^2 q / psi'^3 and the relative size r of
-    # the terms neglected beyond it (adiabatic ratio and the next order in the torque)
-    a = 1.5 * sig * g[0] * ipp[0]
-    b = a * q[0] * ipp[0]
-    ab = a * b
-    r = (6.0 * e * abs(math.sin(E0)) + 1.0) * abs(ipp[0]) / q[0] + 4.0 * q[0] * abs(b)
+    ab, r = _second_order(E0, g[0], q[0], ipp[0], e, sig)
     return Cw, Ct, est_w, est_t, ab, r
+
+
+@njit(cache=True, inline="always")
+def _second_order(E0, g0, q0, ipp0, e, sig):
+    """Second order: the signed a b = (1.5 sigma q^-2)^2 q / psi'^3 and the relative size r
+    of the terms neglected beyond it (adiabatic ratio and the next order in the torque),
+    from q^-2, q and 1/psi' at E0."""
+    a = 1.5 * sig * g0 * ipp0
+    b = a * q0 * ipp0
+    r = (6.0 * e * abs(math.sin(E0)) + 1.0) * abs(ipp0) / q0 + 4.0 * q0 * abs(b)
+    return a * b, r
+
+
+@njit(cache=True)
+def _second_order_at(E0, wbar, e, sig, sqe):
+    """(ab, r) of `_jet` at E0 without the series: the same operations on the leading
+    coefficients, so the same bits."""
+    q0 = -e * math.cos(E0)
+    q0 += 1.0
+    iq = 1.0 / q0
+    g0 = 0.0 * iq
+    g0 += iq * iq
+    ipp0 = 1.0 / (2.0 * wbar * q0 - 2.0 * sqe * iq)
+    return _second_order(E0, g0, q0, ipp0, e, sig)
 
 
 @njit(cache=True, inline="always", fastmath=_FM)
@@ -227,14 +246,56 @@ def _est_ok(Ec, wbar, e, sig, sqe, tol, ibp_w, ibp_t, e2, r, incoming):
 
 
 @njit(cache=True)
+def _far_maybe(Ec, wbar, e, sig, sqe, tol, e2_ap, incoming):
+    """A necessary condition of `_far_ok` from its cheap terms only (the spin condition,
+    r and the second-order term e2; no series): False means _far_ok is False."""
+    qc = 1.0 - e * math.cos(Ec)
+    if wbar > 0.0 and wbar * qc * qc < 4.0 * sqe:
+        return False
+    ab, r = _second_order_at(Ec, wbar, e, sig, sqe)
+    if r > _R_MAX:
+        return False
+    limw = tol * max(1.0, abs(wbar))
+    if incoming:
+        tc = Ec - e * math.sin(Ec)
+        limw = min(limw, tol / max(tc, 1e-12))
+    # _est_ok fails when ibp_w + e2 > limw, and ibp_w >= 0
+    return not (4.0 * abs(ab) * r + e2_ap > limw)
+
+
+@njit(cache=True)
 def _choose(cand, wbar, e, sig, sqe, tol, est_ap_w, est_ap_t, e2_ap, lo, incoming):
-    """Smallest candidate index >= lo that passes (binary search), or -1."""
+    """Smallest candidate index >= lo that passes `_far_ok`, or -1.
+
+    The candidates are taken to pass from some index on (as a binary search over them
+    assumes).  Then the answer is found with one or two evaluations of _far_ok in most
+    cases: a binary search over the cheap necessary condition `_far_maybe` finds an index
+    jc with _far_maybe false just below it (so _far_ok false there too, hence the answer
+    is >= jc); if _far_ok passes at jc that is the answer, otherwise a binary search of
+    _far_ok over (jc, last] finds it.  Under that assumption the result is the one of a
+    binary search of _far_ok over all candidates, whatever _far_maybe does.
+    """
     nc = cand.shape[0]
     if lo >= nc:
         return -1
-    if not _far_ok(cand[nc - 1], wbar, e, sig, sqe, tol, est_ap_w, est_ap_t, e2_ap, incoming):
+    if not _far_maybe(cand[nc - 1], wbar, e, sig, sqe, tol, e2_ap, incoming):
         return -1
     left = lo
+    right = nc - 1  # _far_maybe passes
+    while left < right:
+        mid = (left + right) // 2
+        if _far_maybe(cand[mid], wbar, e, sig, sqe, tol, e2_ap, incoming):
+            right = mid
+        else:
+            left = mid + 1
+    jc = right
+    if _far_ok(cand[jc], wbar, e, sig, sqe, tol, est_ap_w, est_ap_t, e2_ap, incoming):
+        return jc
+    if jc == nc - 1 or not _far_ok(
+        cand[nc - 1], wbar, e, sig, sqe, tol, est_ap_w, est_ap_t, e2_ap, incoming
+    ):
+        return -1
+    left = jc + 1
     right = nc - 1  # passes
     while left < right:
         mid = (left + right) // 2
