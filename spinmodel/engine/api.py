@@ -71,17 +71,8 @@ from numba import njit, prange
 
 from ..errors import IntegrationError, ParameterError, check_count, check_real
 from .dop853 import OMEGA_SCALE_CAP, _rk, _rk_var
-from .farfield import (
-    _candidates,
-    _choose,
-    _est_ok,
-    _from_mean,
-    _jet,
-    _secular,
-    _to_mean,
-    far_dev,
-)
-from .lanes import LANES, OMEGA_FAR_MIN, run_lanes
+from .farfield import OMEGA_FAR_MIN, _candidates, _choose, far_dev, far_in, far_out
+from .lanes import LANES, run_lanes
 from .status import (
     STATUS_MESSAGES,
     STATUS_NONFINITE,
@@ -137,85 +128,45 @@ def _map_one(th, w, e, sig, tol_t, tol_rk, tol, mode, cand, max_steps):
     th, k0 = shift(th)
     if mode == _MODE_AUTO and abs(w) >= OMEGA_FAR_MIN:
         nc = cand.shape[0]
-        # ---- incoming arc: aphelion -> -E_c
-        tb, wb, ewa, eta, aba, ra = _to_mean(-pi, th, w, e, sig, sqe, tol)
-        e2a = 4.0 * abs(aba) * ra
-        j1 = _choose(cand, wb, e, sig, sqe, tol, ewa, eta, e2a, 0, True)
+        # ---- incoming arc: aphelion -> -E_c, then the near field to pericentre
+        j1, th1, w1, ewa, eta, e2a = far_in(th, w, e, sig, sqe, tol, cand)
         if j1 >= 0:
-            # propagate mean motion and transform back at -E_c (with checked estimate)
-            th1 = th
-            w1 = w
-            ok = False
-            while j1 < nc:
-                Ec = cand[j1]
-                tbc = tb + wb * ((-Ec + e * math.sin(Ec)) + pi) - _secular(Ec, wb, e, sig, sqe)
-                th1, w1, ew, et, ab, r = _from_mean(-Ec, tbc, wb, e, sig, sqe, tol)
-                if _est_ok(
-                    Ec, wb, e, sig, sqe, tol, ew + ewa, et + eta, 4.0 * abs(ab) * r + e2a, r, True
-                ):
-                    ok = True
-                    break
-                j1 += 1
-            if ok:
-                Ec1 = cand[j1]
-                th1, k1 = shift(th1)
-                k0 += k1
+            th1, k1 = shift(th1)
+            k0 += k1
+            th1, k1, w1, st, steps = taylor_arc(
+                -cand[j1], 0.0, th1, w1, e, sig, sqe, tol_t, n, math.inf, max_steps, steps
+            )
+            k0 += k1
+            if st != STATUS_OK:
+                return unshift(th1, k0), w1, st, steps
+            # ---- outgoing arc: choose E_c2 with the pericentre spin
+            j2 = -1
+            if abs(w1) >= OMEGA_FAR_MIN:
+                j2 = _choose(cand, w1, e, sig, sqe, tol, ewa, eta, e2a, 0, False)
+            Eprev = 0.0
+            while j2 >= 0:
+                Ec2 = cand[j2]
                 th1, k1, w1, st, steps = taylor_arc(
-                    -Ec1, 0.0, th1, w1, e, sig, sqe, tol_t, n, math.inf, max_steps, steps
+                    Eprev, Ec2, th1, w1, e, sig, sqe, tol_t, n, math.inf, max_steps, steps
                 )
                 k0 += k1
                 if st != STATUS_OK:
                     return unshift(th1, k0), w1, st, steps
-                # ---- outgoing arc: choose E_c2 with the pericentre spin
-                j2 = -1
-                if abs(w1) >= OMEGA_FAR_MIN:
-                    j2 = _choose(cand, w1, e, sig, sqe, tol, ewa, eta, e2a, 0, False)
-                Eprev = 0.0
-                while j2 >= 0:
-                    Ec2 = cand[j2]
-                    th1, k1, w1, st, steps = taylor_arc(
-                        Eprev, Ec2, th1, w1, e, sig, sqe, tol_t, n, math.inf, max_steps, steps
-                    )
-                    k0 += k1
-                    if st != STATUS_OK:
-                        return unshift(th1, k0), w1, st, steps
-                    Eprev = Ec2
-                    qc = 1.0 - e * math.cos(Ec2)
-                    if abs(w1) >= OMEGA_FAR_MIN and (w1 < 0.0 or w1 * qc * qc >= 4.0 * sqe):
-                        tb2, wb2, ew, et, ab, r = _to_mean(Ec2, th1, w1, e, sig, sqe, tol)
-                        # end-point (aphelion) terms for the outgoing spin
-                        Cw, Ct, ew3, et3, ab3, r3 = _jet(pi, wb2, e, sig, sqe)
-                        if _est_ok(
-                            Ec2,
-                            wb2,
-                            e,
-                            sig,
-                            sqe,
-                            tol,
-                            ew + ew3,
-                            et + et3,
-                            4.0 * (abs(ab) * r + abs(ab3) * r3),
-                            r,
-                            False,
-                        ):
-                            tbp = (
-                                tb2
-                                + wb2 * (pi - (Ec2 - e * math.sin(Ec2)))
-                                - _secular(Ec2, wb2, e, sig, sqe)
-                            )
-                            th2, w2, ew, et, ab, r = _from_mean(pi, tbp, wb2, e, sig, sqe, tol)
-                            th2 = unshift(th2, k0)
-                            if not (math.isfinite(th2) and math.isfinite(w2)):
-                                return th2, w2, STATUS_NONFINITE, steps
-                            return th2, w2, STATUS_OK, steps
-                    j2 += 1
-                    if j2 >= nc:
-                        break
-                th1, k1, w1, st, steps = taylor_arc(
-                    Eprev, pi, th1, w1, e, sig, sqe, tol_t, n, OMEGA_SCALE_CAP, max_steps, steps
-                )
-                k0 += k1
-                return unshift(th1, k0), w1, st, steps
+                Eprev = Ec2
+                ok, th2, w2 = far_out(Ec2, th1, w1, e, sig, sqe, tol)
+                if ok:
+                    th2 = unshift(th2, k0)
+                    if not (math.isfinite(th2) and math.isfinite(w2)):
+                        return th2, w2, STATUS_NONFINITE, steps
+                    return th2, w2, STATUS_OK, steps
+                j2 += 1
+                if j2 >= nc:
+                    break
+            th1, k1, w1, st, steps = taylor_arc(
+                Eprev, pi, th1, w1, e, sig, sqe, tol_t, n, OMEGA_SCALE_CAP, max_steps, steps
+            )
+            k0 += k1
+            return unshift(th1, k0), w1, st, steps
     if mode == _MODE_RK:
         th1, w1, st, h, steps = _rk(
             -pi, pi, th, w, e, sig, sqe, tol_rk, -1.0, max_steps, steps, OMEGA_SCALE_CAP
@@ -438,111 +389,57 @@ def _jac_one(th, w, e, sig, tol_t, tol, cand, max_steps, jac):
     jf = np.empty((2, 2))
     if abs(w) >= OMEGA_FAR_MIN:
         nc = cand.shape[0]
-        tb, wb, ewa, eta, aba, ra = _to_mean(-pi, th, w, e, sig, sqe, tol)
-        e2a = 4.0 * abs(aba) * ra
-        j1 = _choose(cand, wb, e, sig, sqe, tol, ewa, eta, e2a, 0, True)
+        j1, th1, w1, ewa, eta, e2a = far_in(th, w, e, sig, sqe, tol, cand)
         if j1 >= 0:
-            th1 = th
-            w1 = w
-            ok = False
-            while j1 < nc:
-                Ec = cand[j1]
-                tbc = tb + wb * ((-Ec + e * math.sin(Ec)) + pi) - _secular(Ec, wb, e, sig, sqe)
-                th1, w1, ew, et, ab, r = _from_mean(-Ec, tbc, wb, e, sig, sqe, tol)
-                if _est_ok(
-                    Ec, wb, e, sig, sqe, tol, ew + ewa, et + eta, 4.0 * abs(ab) * r + e2a, r, True
-                ):
-                    ok = True
-                    break
-                j1 += 1
-            if ok:
-                Ec1 = cand[j1]
-                _far_jac(-pi, -Ec1, th, w, e, sig, sqe, jf)
-                tan[0] = jf[0, 0]
-                tan[1] = jf[1, 0]
-                tan[2] = jf[0, 1]
-                tan[3] = jf[1, 1]
-                th1, k1 = shift(th1)
-                k0 += k1
+            Ec1 = cand[j1]
+            _far_jac(-pi, -Ec1, th, w, e, sig, sqe, jf)
+            tan[0] = jf[0, 0]
+            tan[1] = jf[1, 0]
+            tan[2] = jf[0, 1]
+            tan[3] = jf[1, 1]
+            th1, k1 = shift(th1)
+            k0 += k1
+            th1, k1, w1, st, steps = taylor_arc_var(
+                -Ec1, 0.0, th1, w1, tan, e, sig, sqe, tol_t, n, math.inf, max_steps, steps
+            )
+            k0 += k1
+            if st != STATUS_OK:
+                return unshift(th1, k0), w1, st
+            j2 = -1
+            if abs(w1) >= OMEGA_FAR_MIN:
+                j2 = _choose(cand, w1, e, sig, sqe, tol, ewa, eta, e2a, 0, False)
+            Eprev = 0.0
+            while j2 >= 0:
+                Ec2 = cand[j2]
                 th1, k1, w1, st, steps = taylor_arc_var(
-                    -Ec1, 0.0, th1, w1, tan, e, sig, sqe, tol_t, n, math.inf, max_steps, steps
+                    Eprev, Ec2, th1, w1, tan, e, sig, sqe, tol_t, n, math.inf, max_steps, steps
                 )
                 k0 += k1
                 if st != STATUS_OK:
                     return unshift(th1, k0), w1, st
-                j2 = -1
-                if abs(w1) >= OMEGA_FAR_MIN:
-                    j2 = _choose(cand, w1, e, sig, sqe, tol, ewa, eta, e2a, 0, False)
-                Eprev = 0.0
-                while j2 >= 0:
-                    Ec2 = cand[j2]
-                    th1, k1, w1, st, steps = taylor_arc_var(
-                        Eprev,
-                        Ec2,
-                        th1,
-                        w1,
-                        tan,
-                        e,
-                        sig,
-                        sqe,
-                        tol_t,
-                        n,
-                        math.inf,
-                        max_steps,
-                        steps,
-                    )
-                    k0 += k1
-                    if st != STATUS_OK:
-                        return unshift(th1, k0), w1, st
-                    Eprev = Ec2
-                    qc = 1.0 - e * math.cos(Ec2)
-                    if abs(w1) >= OMEGA_FAR_MIN and (w1 < 0.0 or w1 * qc * qc >= 4.0 * sqe):
-                        tb2, wb2, ew, et, ab, r = _to_mean(Ec2, th1, w1, e, sig, sqe, tol)
-                        Cw, Ct, ew3, et3, ab3, r3 = _jet(pi, wb2, e, sig, sqe)
-                        e2 = 4.0 * (abs(ab) * r + abs(ab3) * r3)
-                        if _est_ok(Ec2, wb2, e, sig, sqe, tol, ew + ew3, et + et3, e2, r, False):
-                            tbp = (
-                                tb2
-                                + wb2 * (pi - (Ec2 - e * math.sin(Ec2)))
-                                - _secular(Ec2, wb2, e, sig, sqe)
-                            )
-                            th2, w2, ew, et, ab, r = _from_mean(pi, tbp, wb2, e, sig, sqe, tol)
-                            _far_jac(Ec2, pi, th1, w1, e, sig, sqe, jf)
-                            jac[0, 0] = jf[0, 0] * tan[0] + jf[0, 1] * tan[1]
-                            jac[1, 0] = jf[1, 0] * tan[0] + jf[1, 1] * tan[1]
-                            jac[0, 1] = jf[0, 0] * tan[2] + jf[0, 1] * tan[3]
-                            jac[1, 1] = jf[1, 0] * tan[2] + jf[1, 1] * tan[3]
-                            th2 = unshift(th2, k0)
-                            st = (
-                                STATUS_OK
-                                if math.isfinite(th2) and math.isfinite(w2)
-                                else STATUS_NONFINITE
-                            )
-                            return th2, w2, st
-                    j2 += 1
-                    if j2 >= nc:
-                        break
-                th1, k1, w1, st, steps = taylor_arc_var(
-                    Eprev,
-                    pi,
-                    th1,
-                    w1,
-                    tan,
-                    e,
-                    sig,
-                    sqe,
-                    tol_t,
-                    n,
-                    OMEGA_SCALE_CAP,
-                    max_steps,
-                    steps,
-                )
-                k0 += k1
-                jac[0, 0] = tan[0]
-                jac[1, 0] = tan[1]
-                jac[0, 1] = tan[2]
-                jac[1, 1] = tan[3]
-                return unshift(th1, k0), w1, st
+                Eprev = Ec2
+                ok, th2, w2 = far_out(Ec2, th1, w1, e, sig, sqe, tol)
+                if ok:
+                    _far_jac(Ec2, pi, th1, w1, e, sig, sqe, jf)
+                    jac[0, 0] = jf[0, 0] * tan[0] + jf[0, 1] * tan[1]
+                    jac[1, 0] = jf[1, 0] * tan[0] + jf[1, 1] * tan[1]
+                    jac[0, 1] = jf[0, 0] * tan[2] + jf[0, 1] * tan[3]
+                    jac[1, 1] = jf[1, 0] * tan[2] + jf[1, 1] * tan[3]
+                    th2 = unshift(th2, k0)
+                    st = STATUS_OK if math.isfinite(th2) and math.isfinite(w2) else STATUS_NONFINITE
+                    return th2, w2, st
+                j2 += 1
+                if j2 >= nc:
+                    break
+            th1, k1, w1, st, steps = taylor_arc_var(
+                Eprev, pi, th1, w1, tan, e, sig, sqe, tol_t, n, OMEGA_SCALE_CAP, max_steps, steps
+            )
+            k0 += k1
+            jac[0, 0] = tan[0]
+            jac[1, 0] = tan[1]
+            jac[0, 1] = tan[2]
+            jac[1, 1] = tan[3]
+            return unshift(th1, k0), w1, st
     th1, k1, w1, st, steps = taylor_arc_var(
         -pi, pi, th, w, tan, e, sig, sqe, tol_t, n, OMEGA_SCALE_CAP, max_steps, steps
     )

@@ -33,6 +33,10 @@ _GLW = np.ascontiguousarray(_GLW)
 _OUTGOING_THETA = 0.1
 #: Largest relative size of the neglected terms at which the far-field expansion is used.
 _R_MAX = 0.2
+#: Far field is tried only for |omega| >= this (units of n); below, plain Taylor is cheap.
+OMEGA_FAR_MIN = 30.0
+#: The omega terms neglected beyond second order are estimated as E2_FACTOR |a b| r.
+E2_FACTOR = 4.0
 
 
 # ---------------------------------------------------------------- Taylor jets
@@ -213,7 +217,7 @@ def _far_ok(Ec, wbar, e, sig, sqe, tol, est_ap_w, est_ap_t, e2_ap, incoming):
         tol,
         ew + est_ap_w,
         et + est_ap_t,
-        4.0 * abs(ab) * r + e2_ap,
+        E2_FACTOR * abs(ab) * r + e2_ap,
         r,
         incoming,
     )
@@ -260,7 +264,7 @@ def _far_maybe(Ec, wbar, e, sig, sqe, tol, e2_ap, incoming):
         tc = Ec - e * math.sin(Ec)
         limw = min(limw, tol / max(tc, 1e-12))
     # _est_ok fails when ibp_w + e2 > limw, and ibp_w >= 0
-    return not (4.0 * abs(ab) * r + e2_ap > limw)
+    return not (E2_FACTOR * abs(ab) * r + e2_ap > limw)
 
 
 @njit(cache=True)
@@ -440,3 +444,50 @@ def far_dev(E0, E1, th, w, e, sig, sqe):
     tb1 = th + dtb + pr + dwb * dt - s
     c, dw1 = _from_mean_dev(E1, tb1, wb, e, sig, sqe)
     return dtb + dwb * dt - s + c, dwb + dw1
+
+
+# ---------------------------------------------------------------- entering and leaving
+@njit(cache=True)
+def far_in(th, w, e, sig, sqe, tol, cand):
+    """The incoming far-field arc, aphelion -> -E_c, for the aphelion state (th, w).
+
+    Returns (j, th1, w1, ewa, eta, e2a): the index j of E_c = cand[j] (-1 if the far
+    field is refused: the orbit is then integrated from aphelion), the state at -E_c, and
+    the incoming arc's aphelion-end error terms that the outgoing arc's choice reuses.
+    E_c is the first candidate from `_choose` whose estimate, re-checked with the state
+    transformed back at -E_c, passes.
+    """
+    pi = math.pi
+    nc = cand.shape[0]
+    tb, wb, ewa, eta, aba, ra = _to_mean(-pi, th, w, e, sig, sqe, tol)
+    e2a = E2_FACTOR * abs(aba) * ra
+    j = _choose(cand, wb, e, sig, sqe, tol, ewa, eta, e2a, 0, True)
+    if j >= 0:
+        while j < nc:
+            Ec = cand[j]
+            tbc = tb + wb * ((-Ec + e * math.sin(Ec)) + pi) - _secular(Ec, wb, e, sig, sqe)
+            th1, w1, ew, et, ab, r = _from_mean(-Ec, tbc, wb, e, sig, sqe, tol)
+            e2 = E2_FACTOR * abs(ab) * r + e2a
+            if _est_ok(Ec, wb, e, sig, sqe, tol, ew + ewa, et + eta, e2, r, True):
+                return j, th1, w1, ewa, eta, e2a
+            j += 1
+    return -1, th, w, ewa, eta, e2a
+
+
+@njit(cache=True)
+def far_out(Ec, th, w, e, sig, sqe, tol):
+    """The outgoing far-field arc from E_c (> 0) to aphelion for the state (th, w) at E_c,
+    if its estimate passes there: returns (True, theta', omega') at aphelion (theta' on
+    the reduced scale of th), else (False, th, w)."""
+    pi = math.pi
+    qc = 1.0 - e * math.cos(Ec)
+    if abs(w) >= OMEGA_FAR_MIN and (w < 0.0 or w * qc * qc >= 4.0 * sqe):
+        tb2, wb2, ew, et, ab, r = _to_mean(Ec, th, w, e, sig, sqe, tol)
+        # end-point (aphelion) terms for the outgoing spin
+        Cw, Ct, ew3, et3, ab3, r3 = _jet(pi, wb2, e, sig, sqe)
+        e2 = E2_FACTOR * (abs(ab) * r + abs(ab3) * r3)
+        if _est_ok(Ec, wb2, e, sig, sqe, tol, ew + ew3, et + et3, e2, r, False):
+            tbp = tb2 + wb2 * (pi - (Ec - e * math.sin(Ec))) - _secular(Ec, wb2, e, sig, sqe)
+            th2, w2, ew, et, ab, r = _from_mean(pi, tbp, wb2, e, sig, sqe, tol)
+            return True, th2, w2
+    return False, th, w

@@ -23,7 +23,7 @@ from numba import types as nbt
 from numba.core import config as nbconfig
 
 from .dop853 import OMEGA_SCALE_CAP
-from .farfield import _candidates, _choose, _est_ok, _from_mean, _jet, _secular, _to_mean
+from .farfield import OMEGA_FAR_MIN, _candidates, _choose, far_in, far_out
 from .status import (
     STATUS_MAX_STEPS,
     STATUS_NONFINITE,
@@ -34,8 +34,6 @@ from .status import (
 )
 from .taylor import order_for, shift, unshift
 
-#: Far field is tried only for |omega| >= this (units of n); below, plain Taylor is cheap.
-OMEGA_FAR_MIN = 30.0
 TWO_PI = 2.0 * math.pi
 
 #: LLVM fast-math flags of the lane recurrences: contraction to FMA only.  Without
@@ -377,37 +375,26 @@ def _start_orbit(
     lane, th_in, w_in, far, e, sig, sqe, tol, cand, E, E1, th, w, ksh, wcap, stage, keep
 ):
     """Set lane up for one orbit from the aphelion state (th_in, w_in): the incoming far
-    field of ``_map_one`` (spinmodel/engine/api.py) and the arc the near field then
-    integrates.  keep[lane] holds (ewa, eta, e2a) of the incoming arc for the way out."""
+    field (`far_in`, as in ``_map_one`` of spinmodel/engine/api.py) and the arc the near
+    field then integrates.  keep[lane] holds (ewa, eta, e2a) for the way out."""
     pi = math.pi
     th0, k0 = shift(th_in)
     ksh[lane] = k0
     if far and abs(w_in) >= OMEGA_FAR_MIN:
-        nc = cand.shape[0]
-        tb, wb, ewa, eta, aba, ra = _to_mean(-pi, th0, w_in, e, sig, sqe, tol)
-        e2a = 4.0 * abs(aba) * ra
-        j1 = _choose(cand, wb, e, sig, sqe, tol, ewa, eta, e2a, 0, True)
+        j1, th1, w1, ewa, eta, e2a = far_in(th0, w_in, e, sig, sqe, tol, cand)
         if j1 >= 0:
-            while j1 < nc:
-                Ec = cand[j1]
-                tbc = tb + wb * ((-Ec + e * math.sin(Ec)) + pi) - _secular(Ec, wb, e, sig, sqe)
-                th1, w1, ew, et, ab, r = _from_mean(-Ec, tbc, wb, e, sig, sqe, tol)
-                if _est_ok(
-                    Ec, wb, e, sig, sqe, tol, ew + ewa, et + eta, 4.0 * abs(ab) * r + e2a, r, True
-                ):
-                    th1, k1 = shift(th1)
-                    ksh[lane] += k1
-                    E[lane] = -Ec
-                    E1[lane] = 0.0
-                    th[lane] = th1
-                    w[lane] = w1
-                    wcap[lane] = math.inf
-                    stage[lane] = _IN
-                    keep[lane, 0] = ewa
-                    keep[lane, 1] = eta
-                    keep[lane, 2] = e2a
-                    return
-                j1 += 1
+            th1, k1 = shift(th1)
+            ksh[lane] += k1
+            E[lane] = -cand[j1]
+            E1[lane] = 0.0
+            th[lane] = th1
+            w[lane] = w1
+            wcap[lane] = math.inf
+            stage[lane] = _IN
+            keep[lane, 0] = ewa
+            keep[lane, 1] = eta
+            keep[lane, 2] = e2a
+            return
     E[lane] = -pi
     E1[lane] = pi
     th[lane] = th0
@@ -419,64 +406,41 @@ def _start_orbit(
 @njit(cache=True)
 def _next_arc(lane, e, sig, sqe, tol, cand, E, E1, th, w, ksh, wcap, stage, jc, keep):
     """After lane's arc ended normally: set its next arc and return False, or finish the
-    orbit (th[lane], w[lane] := the aphelion state, theta unwrapped) and return True."""
+    orbit (th[lane], w[lane] := the aphelion state, theta unwrapped) and return True.
+    The same sequence of arcs as ``_map_one``."""
     pi = math.pi
     nc = cand.shape[0]
     s = stage[lane]
-    if s == _IN:
-        j2 = -1
-        if abs(w[lane]) >= OMEGA_FAR_MIN:
-            j2 = _choose(
-                cand,
-                w[lane],
-                e,
-                sig,
-                sqe,
-                tol,
-                keep[lane, 0],
-                keep[lane, 1],
-                keep[lane, 2],
-                0,
-                False,
-            )
+    if s == _IN or s == _OUT:
+        if s == _IN:
+            j2 = -1
+            if abs(w[lane]) >= OMEGA_FAR_MIN:
+                j2 = _choose(
+                    cand,
+                    w[lane],
+                    e,
+                    sig,
+                    sqe,
+                    tol,
+                    keep[lane, 0],
+                    keep[lane, 1],
+                    keep[lane, 2],
+                    0,
+                    False,
+                )
+        else:
+            ok, th2, w2 = far_out(E[lane], th[lane], w[lane], e, sig, sqe, tol)
+            if ok:
+                th[lane] = unshift(th2, ksh[lane])
+                w[lane] = w2
+                return True
+            j2 = jc[lane] + 1
+            if j2 >= nc:
+                j2 = -1
         if j2 >= 0:
             jc[lane] = j2
             E1[lane] = cand[j2]
             stage[lane] = _OUT
-        else:
-            E1[lane] = pi
-            wcap[lane] = OMEGA_SCALE_CAP
-            stage[lane] = _TAIL
-        return False
-    if s == _OUT:
-        Ec2 = E[lane]
-        w1 = w[lane]
-        qc = 1.0 - e * math.cos(Ec2)
-        if abs(w1) >= OMEGA_FAR_MIN and (w1 < 0.0 or w1 * qc * qc >= 4.0 * sqe):
-            tb2, wb2, ew, et, ab, r = _to_mean(Ec2, th[lane], w1, e, sig, sqe, tol)
-            Cw, Ct, ew3, et3, ab3, r3 = _jet(pi, wb2, e, sig, sqe)
-            if _est_ok(
-                Ec2,
-                wb2,
-                e,
-                sig,
-                sqe,
-                tol,
-                ew + ew3,
-                et + et3,
-                4.0 * (abs(ab) * r + abs(ab3) * r3),
-                r,
-                False,
-            ):
-                tbp = tb2 + wb2 * (pi - (Ec2 - e * math.sin(Ec2))) - _secular(Ec2, wb2, e, sig, sqe)
-                th2, w2, ew, et, ab, r = _from_mean(pi, tbp, wb2, e, sig, sqe, tol)
-                th[lane] = unshift(th2, ksh[lane])
-                w[lane] = w2
-                return True
-        j2 = jc[lane] + 1
-        if j2 < nc:
-            jc[lane] = j2
-            E1[lane] = cand[j2]
         else:
             E1[lane] = pi
             wcap[lane] = OMEGA_SCALE_CAP
