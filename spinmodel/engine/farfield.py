@@ -70,7 +70,10 @@ def _jet(E0, wbar, e, sig, sqe):
     neglected beyond second order.
     """
     n = _ND
-    q = np.empty(n)
+    # two allocations, sliced: an allocation costs about as much as a short series
+    rb = np.empty(7 * n)
+    cb = np.zeros(5 * n, dtype=np.complex128)
+    q = rb[0:n]
     c0 = math.cos(E0)
     s0 = math.sin(E0)
     fact = 1.0
@@ -88,19 +91,20 @@ def _jet(E0, wbar, e, sig, sqe):
             ck = s0
         q[k] = -e * ck / fact
     q[0] += 1.0
-    invq = np.empty(n)
+    invq = rb[n : 2 * n]
     _recip(q, invq, n)
-    g = np.empty(n)
+    g = rb[2 * n : 3 * n]
     _mul(invq, invq, g, n)
-    psip = np.empty(n)
+    psip = rb[3 * n : 4 * n]
     for k in range(n):
         psip[k] = 2.0 * wbar * q[k] - 2.0 * sqe * invq[k]
-    ipp = np.empty(n)
+    ipp = rb[4 * n : 5 * n]
     _recip(psip, ipp, n)
     # omega series
-    u = g.copy()
-    tmp = np.empty(n)
-    Sw = np.zeros(n, dtype=np.complex128)
+    u = rb[5 * n : 6 * n]
+    u[:] = g
+    tmp = rb[6 * n : 7 * n]
+    Sw = cb[0:n]
     ik = 1.0 + 0.0j
     for _k in range(_KW + 1):
         for j in range(n):
@@ -112,19 +116,19 @@ def _jet(E0, wbar, e, sig, sqe):
         ik *= 1.0j
     est_w = 1.5 * sig * abs(u[0] * ipp[0])
     # theta series: d(dtheta)/dE = q * domega  ->  H = -i q S_w / psi'
-    qi = np.empty(n)
+    qi = tmp
     _mul(q, ipp, qi, n)
-    qic = np.empty(n, dtype=np.complex128)
+    qic = cb[n : 2 * n]
     for j in range(n):
         qic[j] = qi[j]
-    hj = np.empty(n, dtype=np.complex128)
+    hj = cb[2 * n : 3 * n]
     _mul(qic, Sw, hj, n)
     for j in range(n):
         hj[j] *= -1.0j
-    ippc = np.empty(n, dtype=np.complex128)
+    ippc = cb[3 * n : 4 * n]
     for j in range(n):
         ippc[j] = ipp[j]
-    tmpc = np.empty(n, dtype=np.complex128)
+    tmpc = cb[4 * n : 5 * n]
     St = 0.0 + 0.0j
     ij = 1.0 + 0.0j
     for _jj in range(_KT + 1):

@@ -49,7 +49,7 @@ LANES = 4
 @njit(cache=True)
 def lanes_buffer(n):
     """Work space of `lanes_arcs` for series order n."""
-    return np.empty((10, LANES * (n + 1)))
+    return np.empty((11, LANES * (n + 1)))
 
 
 @njit(cache=True)
@@ -73,7 +73,7 @@ def _lanes_arcs(
     pi are added to ksh), w and steps are updated in place; status is set and active
     cleared for the lanes that end.  wcap caps the omega error scale (as in taylor_arc).
     ifac: 1/k! for k <= n (`inverse_factorials`); buf: work space of shape
-    (10, 4 (n + 1)) (`lanes_buffer`).  Series coefficient k of lane l sits at index
+    (11, 4 (n + 1)) (`lanes_buffer`; n >= 5).  Series coefficient k of lane l sits at index
     4 k + l; the partners of each convolution are stored reversed (index 4 (n - k) + l),
     so that every convolution is a sum over increasing indices of four independent
     accumulators, which LLVM turns into vector instructions over the lanes.
@@ -92,12 +92,13 @@ def _lanes_arcs(
     tmp = buf[9]
     inv_n = 1.0 / n
     inv_n1 = 1.0 / (n - 1)
-    cE = np.empty(L)
-    sE = np.empty(L)
-    cos2 = np.empty(L)
-    sin2 = np.empty(L)
-    h = np.empty(L)
-    hr = np.empty(L)
+    sc = buf[10]  # per-lane scratch (no allocation per call)
+    cE = sc[0:L]
+    sE = sc[L : 2 * L]
+    cos2 = sc[2 * L : 3 * L]
+    sin2 = sc[3 * L : 4 * L]
+    h = sc[4 * L : 5 * L]
+    hr = sc[5 * L : 6 * L]
     ended = 0
     while ended == 0:
         for lane in range(L):
