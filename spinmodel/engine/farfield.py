@@ -342,6 +342,13 @@ def _to_mean(E, th, w, e, sig, sqe, tol):
 def _from_mean(E, tb, wb, e, sig, sqe, tol):
     """(theta_bar, omega_bar) at E -> (theta, omega, est_w, est_t, a, b)."""
     Cw, Ct, ew, et, a, b = _jet(E, wb, e, sig, sqe)
+    th, w = _from_mean_jet(E, tb, wb, e, sqe, tol, Cw, Ct, a)
+    return th, w, ew, et, a, b
+
+
+@njit(cache=True)
+def _from_mean_jet(E, tb, wb, e, sqe, tol, Cw, Ct, a):
+    """_from_mean with the jet at (E, wb) given: (theta, omega)."""
     th = tb
     for _it in range(20):
         z = _expipsi(E, th, e, sqe)
@@ -352,7 +359,7 @@ def _from_mean(E, tb, wb, e, sig, sqe, tol):
             break
     z = _expipsi(E, th, e, sqe)
     w = wb + (Cw * z).imag - 0.5 * a * (z * z).real
-    return th, w, ew, et, a, b
+    return th, w
 
 
 @njit(cache=True)
@@ -492,6 +499,7 @@ def far_out(Ec, th, w, e, sig, sqe, tol):
         e2 = E2_FACTOR * (abs(ab) * r + abs(ab3) * r3)
         if _est_ok(Ec, wb2, e, sig, sqe, tol, ew + ew3, et + et3, e2, r, False):
             tbp = tb2 + wb2 * (pi - (Ec - e * math.sin(Ec))) - _secular(Ec, wb2, e, sig, sqe)
-            th2, w2, ew, et, ab, r = _from_mean(pi, tbp, wb2, e, sig, sqe, tol)
+            # the jet at (pi, wb2) is the one above
+            th2, w2 = _from_mean_jet(pi, tbp, wb2, e, sqe, tol, Cw, Ct, ab3)
             return True, th2, w2
     return False, th, w
