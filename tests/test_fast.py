@@ -282,7 +282,7 @@ def test_iterate_equals_repeated_map_nodes_bit_for_bit():
         turns = 0.0
         assert th_h[0] == 0.4 and w_h[0] == 350.0
         for k in range(1, 26):
-            th, w, _ = fast.map_nodes(th, w, 0.9684, SIGMA, lanes=1)
+            th, w, _ = fast.map_nodes(th, w, 0.9684, SIGMA, lanes=False)
             if wrap:
                 dk = np.floor(th / two_pi)
                 th = th - two_pi * dk
@@ -293,10 +293,11 @@ def test_iterate_equals_repeated_map_nodes_bit_for_bit():
 
 def test_iterate_chains_equals_repeated_map_nodes_bit_for_bit_whatever_the_other_lanes_hold():
     """Each chain of iterate_chains is map_nodes (lanes) applied repeatedly, bit for bit;
-    a node's orbit does not depend on the nodes beside it in the lanes; lanes=1 is
+    a node's orbit does not depend on the nodes beside it in the lanes, nor on whether the
+    call ran eight lanes wide or one (fewer than NARROW_BELOW nodes); lanes=False is
     iterate."""
-    th0 = np.array([0.4, 1.3, 2.2, 0.1, 2.9, 1.7])
-    w0 = np.array([350.0, 20.0, 1000.0, -150.0, 5000.0, 960.0])
+    th0 = np.array([0.4, 1.3, 2.2, 0.1, 2.9, 1.7, 0.8, 2.5, 1.1, 3.0, 0.2])
+    w0 = np.array([350.0, 20.0, 1000.0, -150.0, 5000.0, 960.0, 45.0, -600.0, 120.0, 2.0, 75.0])
     th_h, w_h, status, info = fast.iterate_chains(th0, w0, 0.9684, SIGMA, 6, wrap=False)
     assert (status == fast.STATUS_OK).all() and (info["records"] == 7).all()
     th, w = th0.copy(), w0.copy()
@@ -304,18 +305,18 @@ def test_iterate_chains_equals_repeated_map_nodes_bit_for_bit_whatever_the_other
         th, w, _ = fast.map_nodes(th, w, 0.9684, SIGMA)
         np.testing.assert_array_equal(th_h[:, k], th)
         np.testing.assert_array_equal(w_h[:, k], w)
-    # alone, or among other nodes in another order: the same bits
+    # alone (one lane wide), or among other nodes in another order: the same bits
     for i in range(th0.size):
         a, b, _ = fast.map_nodes(th0[i], w0[i], 0.9684, SIGMA)
         assert a[0] == th_h[i, 1] and b[0] == w_h[i, 1]
-    perm = np.array([5, 2, 0, 4, 1, 3])
+    perm = np.array([5, 2, 0, 4, 1, 3, 10, 9, 8, 7, 6])
     a, b, _ = fast.map_nodes(th0[perm], w0[perm], 0.9684, SIGMA, parallel=True)
     np.testing.assert_array_equal(a, th_h[perm, 1])
     np.testing.assert_array_equal(b, w_h[perm, 1])
     # the lane engine and the one-node engine are one method: rounding-level differences
-    a1, b1, _ = fast.map_nodes(th0, w0, 0.9684, SIGMA, lanes=1)
+    a1, b1, _ = fast.map_nodes(th0, w0, 0.9684, SIGMA, lanes=False)
     assert np.abs(a1 - th_h[:, 1]).max() < 1e-9 and np.abs(b1 - w_h[:, 1]).max() < 1e-10
-    th_s, w_s, st_s, info_s = fast.iterate_chains(th0[:2], w0[:2], 0.9684, SIGMA, 6, lanes=1)
+    th_s, w_s, st_s, info_s = fast.iterate_chains(th0[:2], w0[:2], 0.9684, SIGMA, 6, lanes=False)
     for c in range(2):
         th_i, w_i, st_i = fast.iterate(th0[c], w0[c], 0.9684, SIGMA, 6)
         np.testing.assert_array_equal(th_s[c, :7], th_i)
@@ -323,18 +324,18 @@ def test_iterate_chains_equals_repeated_map_nodes_bit_for_bit_whatever_the_other
 
 
 def test_iterate_chains_stops_and_records_as_iterate():
-    """Records and stops follow iterate's rules: with lanes=1 it is iterate bit for bit;
+    """Records and stops follow iterate's rules: with lanes=False it is iterate bit for bit;
     with lanes, against the rules applied to repeated map_nodes orbits."""
     th0 = np.array([0.3, 1.0, 2.0])
     w0 = np.array([300.0, 310.0, 320.0])
     kw = dict(record_every=50, stop_above=330.0, stop_below=280.0)
-    for lanes in (1, fast.LANES):
+    for lanes in (False, True):
         th_h, w_h, status, info = fast.iterate_chains(
             th0, w0, 0.9684, SIGMA, 400, lanes=lanes, **kw
         )
         for c in range(3):
             k = info["records"][c]
-            if lanes == 1:
+            if not lanes:
                 a, b, st, inf = fast.iterate(
                     th0[c], w0[c], 0.9684, SIGMA, 400, full_output=True, **kw
                 )
@@ -361,7 +362,7 @@ def test_iterate_chains_stops_and_records_as_iterate():
 
 
 def test_lanes_option_is_checked():
-    for bad in (2, 0, True, 4.5):
+    for bad in (2, 0, 1, 4.5, "yes"):
         with pytest.raises(ParameterError, match="lanes="):
             fast.map_nodes(0.1, 100.0, 0.9684, SIGMA, lanes=bad)
 
@@ -458,3 +459,9 @@ def test_parallel_kernel_equals_serial_kernel():
     b = fast.map_nodes(th, w, 0.9684, SIGMA, parallel=True)
     np.testing.assert_array_equal(a[0], b[0])
     np.testing.assert_array_equal(a[1], b[1])
+
+
+def test_generated_lane_kernels_are_current():
+    from spinmodel.engine import genlanes
+
+    assert genlanes.main(["--check"]) == 0, "run python -m spinmodel.engine.genlanes"

@@ -123,7 +123,7 @@ def test_exact_method_equals_the_fast_engine_trace():
         None,
     )
     # the walk runs its chains in lanes: each chain is iterate_chains' (= map_nodes'), and
-    # iterate_chains with lanes=1 is iterate
+    # iterate_chains with lanes=False is iterate
     th, om, _, info = fast.iterate_chains(
         ds.theta_start.values, ds.omega_start.values, 0.9684, 0.2, 30
     )

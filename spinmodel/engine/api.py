@@ -501,9 +501,9 @@ def _check_common(e, sigma, tol, method):
 
 
 def _check_lanes(lanes):
-    if isinstance(lanes, bool) or lanes not in (1, LANES):
-        raise ParameterError(f"lanes={lanes!r} is not supported; accepted: {LANES} or 1")
-    return int(lanes)
+    if not isinstance(lanes, bool | np.bool_):
+        raise ParameterError(f"lanes={lanes!r} is not supported; accepted: True or False")
+    return bool(lanes)
 
 
 def _as_nodes(theta, omega):
@@ -558,7 +558,7 @@ def map_nodes(
     parallel=False,
     max_steps=DEFAULT_MAX_STEPS,
     return_steps=False,
-    lanes=LANES,
+    lanes=True,
 ):
     """One aphelion-to-aphelion orbit for many independent nodes.
 
@@ -589,11 +589,12 @@ def map_nodes(
         Spread nodes over numba threads.
     max_steps : int
         Runge-Kutta steps allowed per orbit.
-    lanes : {4, 1}
-        4 (default): the Taylor near field advances four nodes at once in SIMD lanes
-        (spinmodel/engine/lanes.py); 1: one node at a time (the engine before the lanes;
-        the same method, with sums in another order, so results differ at rounding
-        level).  method="rk" always runs one node at a time.
+    lanes : bool
+        True (default): the Taylor near field advances LANES (8) nodes at once in SIMD
+        lanes (spinmodel/engine/lanes.py); a node's result does not depend on the other
+        nodes of the call.  False: one node at a time (the engine before the lanes; the
+        same method with sums in another order, so results differ at rounding level; what
+        `iterate` runs).  method="rk" always runs one node at a time.
 
     Returns
     -------
@@ -608,7 +609,7 @@ def map_nodes(
     max_steps = check_count("max_steps", max_steps, minimum=1)
     lanes = _check_lanes(lanes)
     th, w = _as_nodes(theta, omega)
-    if mode == _MODE_RK or lanes == 1:
+    if mode == _MODE_RK or not lanes:
         kern = _map_nodes_kernel_par if parallel else _map_nodes_kernel
         th1, w1, status, steps = kern(
             th, w, e, sigma, tol * TAYLOR_TOL_FACTOR, tol * RK_TOL_FACTOR, tol, mode, max_steps
@@ -775,13 +776,13 @@ def iterate_chains(
     wrap=True,
     method="auto",
     max_steps=DEFAULT_MAX_STEPS,
-    lanes=LANES,
+    lanes=True,
 ):
     """`iterate` along many independent chains at once, LANES chains advancing together
     in SIMD lanes (spinmodel/engine/lanes.py): the exact ensemble's workload.
 
     Each chain's orbits are those of ``map_nodes(..., lanes=lanes)`` applied repeatedly,
-    bit for bit, whatever the other chains hold; with ``lanes=1`` (or method="rk") each
+    bit for bit, whatever the other chains hold; with ``lanes=False`` (or method="rk") each
     chain is ``iterate``.  Parameters as `iterate`, with theta0, omega0 1-D arrays (or
     scalars) of start states.  A failed chain stops there (its status says why); nothing
     is raised.
@@ -811,7 +812,7 @@ def iterate_chains(
     nrec = np.zeros(nch, dtype=np.int64)
     status = np.zeros(nch, dtype=np.int64)
     done = np.zeros(nch, dtype=np.int64)
-    if mode == _MODE_RK or lanes == 1:
+    if mode == _MODE_RK or not lanes:
         for c in range(nch):
             a, b, o, t, st, d = _iterate_kernel(
                 th0[c],

@@ -22,13 +22,12 @@ from numba import njit
 from numba import types as nbt
 from numba.core import config as nbconfig
 
+from . import _lanekernels
 from .dop853 import OMEGA_SCALE_CAP
 from .farfield import OMEGA_FAR_MIN, _candidates, _choose, far_in, far_out
 from .status import (
-    STATUS_MAX_STEPS,
     STATUS_NONFINITE,
     STATUS_OK,
-    STATUS_STEP_UNDERFLOW,
     STATUS_STOP_ABOVE,
     STATUS_STOP_BELOW,
 )
@@ -43,13 +42,15 @@ TWO_PI = 2.0 * math.pi
 _FML = {"contract", "afn"}
 
 #: Orbits advanced together (four doubles fill one AVX2 register).
-LANES = 4
+LANES = 8
+#: Calls with fewer items than this run one lane wide (see run_lanes).
+NARROW_BELOW = 3
 
 
 @njit(cache=True)
-def lanes_buffer(n):
-    """Work space of `lanes_arcs` for series order n."""
-    return np.empty((11, LANES * (n + 1)))
+def lanes_buffer(n, width):
+    """Work space of the step loops for series order n (>= 5) and width lanes."""
+    return np.empty((11, width * (n + 1)))
 
 
 @njit(cache=True)
@@ -61,266 +62,6 @@ def inverse_factorials(m):
         out[k] = f
         f /= k + 1
     return out
-
-
-def _lanes_arcs(
-    E, E1, th, w, ksh, wcap, active, status, steps, e, sig, sqe, tol, n, max_steps, ifac, buf
-):
-    """Step every active lane until at least one of them ends its arc (E reaches E1, or a
-    failure); return the number of lanes that ended.
-
-    Per lane (arrays of length LANES): E, th (reduced modulo pi; the removed multiples of
-    pi are added to ksh), w and steps are updated in place; status is set and active
-    cleared for the lanes that end.  wcap caps the omega error scale (as in taylor_arc).
-    ifac: 1/k! for k <= n (`inverse_factorials`); buf: work space of shape
-    (11, 4 (n + 1)) (`lanes_buffer`; n >= 5).  Series coefficient k of lane l sits at index
-    4 k + l; the partners of each convolution are stored reversed (index 4 (n - k) + l),
-    so that every convolution is a sum over increasing indices of four independent
-    accumulators, which LLVM turns into vector instructions over the lanes.
-    """
-    L = LANES
-    m = n + 1
-    sr = buf[0]
-    qr = buf[1]
-    u = buf[2]
-    lrr = buf[3]
-    lir = buf[4]
-    yr = buf[5]
-    yi = buf[6]
-    tt = buf[7]
-    ww = buf[8]
-    tmp = buf[9]
-    inv_n = 1.0 / n
-    inv_n1 = 1.0 / (n - 1)
-    sc = buf[10]  # per-lane scratch (no allocation per call)
-    cE = sc[0:L]
-    sE = sc[L : 2 * L]
-    cos2 = sc[2 * L : 3 * L]
-    sin2 = sc[3 * L : 4 * L]
-    h = sc[4 * L : 5 * L]
-    hr = sc[5 * L : 6 * L]
-    ended = 0
-    while ended == 0:
-        for lane in range(L):
-            cE[lane] = math.cos(E[lane])
-            sE[lane] = math.sin(E[lane])
-            cos2[lane] = math.cos(2.0 * th[lane])
-            sin2[lane] = math.sin(2.0 * th[lane])
-        for k in range(m):
-            r4 = k & 3
-            fk = ifac[k]
-            rk = 4 * (m - 1 - k)
-            for lane in range(L):
-                if r4 == 0:
-                    ck = cE[lane]
-                    sk = sE[lane]
-                elif r4 == 1:
-                    ck = -sE[lane]
-                    sk = cE[lane]
-                elif r4 == 2:
-                    ck = -cE[lane]
-                    sk = -sE[lane]
-                else:
-                    ck = sE[lane]
-                    sk = -cE[lane]
-                sr[rk + lane] = sk * fk
-                qr[rk + lane] = -e * ck * fk
-        r0 = 4 * (m - 1)
-        for lane in range(L):
-            q0 = 1.0 - e * cE[lane]
-            qr[r0 + lane] = q0
-            u[lane] = 1.0 / q0
-        # u = 1/q (u_k = -u_0 sum_(i<k) u_i q_(k-i)) and s u, gather form over the lanes
-        for lane in range(L):
-            lrr[r0 + lane] = -2.0 * e * sr[r0 + lane] * u[lane]
-        for k in range(1, m):
-            o = 4 * (m - 1 - k)
-            ua0 = 0.0
-            ua1 = 0.0
-            ua2 = 0.0
-            ua3 = 0.0
-            sa0 = 0.0
-            sa1 = 0.0
-            sa2 = 0.0
-            sa3 = 0.0
-            for j in range(0, k):
-                b4 = 4 * j
-                ua0 += u[b4 + 0] * qr[o + b4 + 0]
-                sa0 += u[b4 + 0] * sr[o + b4 + 0]
-                ua1 += u[b4 + 1] * qr[o + b4 + 1]
-                sa1 += u[b4 + 1] * sr[o + b4 + 1]
-                ua2 += u[b4 + 2] * qr[o + b4 + 2]
-                sa2 += u[b4 + 2] * sr[o + b4 + 2]
-                ua3 += u[b4 + 3] * qr[o + b4 + 3]
-                sa3 += u[b4 + 3] * sr[o + b4 + 3]
-            uk0 = -u[0] * ua0
-            uk1 = -u[1] * ua1
-            uk2 = -u[2] * ua2
-            uk3 = -u[3] * ua3
-            u[4 * k + 0] = uk0
-            u[4 * k + 1] = uk1
-            u[4 * k + 2] = uk2
-            u[4 * k + 3] = uk3
-            lrr[o + 0] = -2.0 * e * (sa0 + uk0 * sr[r0 + 0])
-            lrr[o + 1] = -2.0 * e * (sa1 + uk1 * sr[r0 + 1])
-            lrr[o + 2] = -2.0 * e * (sa2 + uk2 * sr[r0 + 2])
-            lrr[o + 3] = -2.0 * e * (sa3 + uk3 * sr[r0 + 3])
-        for lane in range(L):
-            u0 = u[lane]
-            cf = (cE[lane] - e) * u0
-            sf = sqe * sE[lane] * u0
-            u2 = u0 * u0
-            gr = (cf * cf - sf * sf) * u2
-            gi = -2.0 * sf * cf * u2
-            yr[lane] = cos2[lane] * gr - sin2[lane] * gi
-            yi[lane] = cos2[lane] * gi + sin2[lane] * gr
-            tt[lane] = th[lane]
-            ww[lane] = w[lane]
-        for k in range(n):
-            r = 1.0 / (k + 1)
-            o = 4 * (m - 1 - k)
-            k4 = 4 * k
-            k5 = k4 + 4
-            pa0 = 0.0
-            pa1 = 0.0
-            pa2 = 0.0
-            pa3 = 0.0
-            for j in range(0, k + 1):
-                b4 = 4 * j
-                pa0 += ww[b4 + 0] * qr[o + b4 + 0]
-                pa1 += ww[b4 + 1] * qr[o + b4 + 1]
-                pa2 += ww[b4 + 2] * qr[o + b4 + 2]
-                pa3 += ww[b4 + 3] * qr[o + b4 + 3]
-            tt[k5 + 0] = pa0 * r
-            tt[k5 + 1] = pa1 * r
-            tt[k5 + 2] = pa2 * r
-            tt[k5 + 3] = pa3 * r
-            ww[k5 + 0] = -1.5 * sig * yi[k4 + 0] * r
-            ww[k5 + 1] = -1.5 * sig * yi[k4 + 1] * r
-            ww[k5 + 2] = -1.5 * sig * yi[k4 + 2] * r
-            ww[k5 + 3] = -1.5 * sig * yi[k4 + 3] * r
-            lir[o + 0] = 2.0 * pa0 - 2.0 * sqe * u[k4 + 0]
-            lir[o + 1] = 2.0 * pa1 - 2.0 * sqe * u[k4 + 1]
-            lir[o + 2] = 2.0 * pa2 - 2.0 * sqe * u[k4 + 2]
-            lir[o + 3] = 2.0 * pa3 - 2.0 * sqe * u[k4 + 3]
-            ya0 = 0.0
-            ya1 = 0.0
-            ya2 = 0.0
-            ya3 = 0.0
-            yb0 = 0.0
-            yb1 = 0.0
-            yb2 = 0.0
-            yb3 = 0.0
-            yc0 = 0.0
-            yc1 = 0.0
-            yc2 = 0.0
-            yc3 = 0.0
-            yd0 = 0.0
-            yd1 = 0.0
-            yd2 = 0.0
-            yd3 = 0.0
-            for j in range(0, k + 1):
-                b4 = 4 * j
-                ya0 += yr[b4 + 0] * lrr[o + b4 + 0]
-                yb0 += yi[b4 + 0] * lir[o + b4 + 0]
-                yc0 += yr[b4 + 0] * lir[o + b4 + 0]
-                yd0 += yi[b4 + 0] * lrr[o + b4 + 0]
-                ya1 += yr[b4 + 1] * lrr[o + b4 + 1]
-                yb1 += yi[b4 + 1] * lir[o + b4 + 1]
-                yc1 += yr[b4 + 1] * lir[o + b4 + 1]
-                yd1 += yi[b4 + 1] * lrr[o + b4 + 1]
-                ya2 += yr[b4 + 2] * lrr[o + b4 + 2]
-                yb2 += yi[b4 + 2] * lir[o + b4 + 2]
-                yc2 += yr[b4 + 2] * lir[o + b4 + 2]
-                yd2 += yi[b4 + 2] * lrr[o + b4 + 2]
-                ya3 += yr[b4 + 3] * lrr[o + b4 + 3]
-                yb3 += yi[b4 + 3] * lir[o + b4 + 3]
-                yc3 += yr[b4 + 3] * lir[o + b4 + 3]
-                yd3 += yi[b4 + 3] * lrr[o + b4 + 3]
-            yr[k5 + 0] = (ya0 - yb0) * r
-            yr[k5 + 1] = (ya1 - yb1) * r
-            yr[k5 + 2] = (ya2 - yb2) * r
-            yr[k5 + 3] = (ya3 - yb3) * r
-            yi[k5 + 0] = (yc0 + yd0) * r
-            yi[k5 + 1] = (yc1 + yd1) * r
-            yi[k5 + 2] = (yc2 + yd2) * r
-            yi[k5 + 3] = (yc3 + yd3) * r
-        n4 = 4 * n
-        for lane in range(L):
-            tw = tol * min(wcap[lane], max(1.0, abs(w[lane])))
-            g1 = max(abs(tt[n4 + lane]) / tol, abs(ww[n4 + lane]) / tw)
-            g2 = max(abs(tt[n4 - 4 + lane]) / tol, abs(ww[n4 - 4 + lane]) / tw)
-            hl = 1e300
-            if g1 > 0.0:
-                hl = g1 ** (-inv_n)
-            if g2 > 0.0:
-                hl = min(hl, g2 ** (-inv_n1))
-            hr[lane] = hl
-            h[lane] = min(hl, E1[lane] - E[lane])
-        ha0 = tt[n4 + 0]
-        ha1 = tt[n4 + 1]
-        ha2 = tt[n4 + 2]
-        ha3 = tt[n4 + 3]
-        hb0 = ww[n4 + 0]
-        hb1 = ww[n4 + 1]
-        hb2 = ww[n4 + 2]
-        hb3 = ww[n4 + 3]
-        hh0 = h[0]
-        hh1 = h[1]
-        hh2 = h[2]
-        hh3 = h[3]
-        for k in range(n - 1, -1, -1):
-            k4 = 4 * k
-            ha0 = ha0 * hh0 + tt[k4 + 0]
-            ha1 = ha1 * hh1 + tt[k4 + 1]
-            ha2 = ha2 * hh2 + tt[k4 + 2]
-            ha3 = ha3 * hh3 + tt[k4 + 3]
-            hb0 = hb0 * hh0 + ww[k4 + 0]
-            hb1 = hb1 * hh1 + ww[k4 + 1]
-            hb2 = hb2 * hh2 + ww[k4 + 2]
-            hb3 = hb3 * hh3 + ww[k4 + 3]
-        tmp[0] = ha0
-        tmp[1] = ha1
-        tmp[2] = ha2
-        tmp[3] = ha3
-        tmp[4 + 0] = hb0
-        tmp[4 + 1] = hb1
-        tmp[4 + 2] = hb2
-        tmp[4 + 3] = hb3
-        for lane in range(L):
-            if not active[lane]:
-                continue
-            a = tmp[lane]
-            b = tmp[4 + lane]
-            hl = hr[lane]
-            st = STATUS_OK
-            if not (hl == hl):
-                st = STATUS_NONFINITE
-            elif hl < 1e-14 * max(1.0, abs(E[lane])):
-                st = STATUS_STEP_UNDERFLOW
-            elif not (math.isfinite(a) and math.isfinite(b)):
-                st = STATUS_NONFINITE
-            if st != STATUS_OK:
-                status[lane] = st
-                active[lane] = False
-                ended += 1
-                continue
-            steps[lane] += 1
-            t_, kk = shift(a)
-            th[lane] = t_
-            ksh[lane] += kk
-            w[lane] = b
-            if E[lane] + hl >= E1[lane]:
-                E[lane] = E1[lane]
-                active[lane] = False
-                ended += 1
-            else:
-                E[lane] = E[lane] + hl
-                if steps[lane] >= max_steps:
-                    status[lane] = STATUS_MAX_STEPS
-                    active[lane] = False
-                    ended += 1
-    return ended
 
 
 _A = nbt.float64[::1]
@@ -359,7 +100,20 @@ def _compile_slp(func, sig):
         nbconfig.SLP_VECTORIZE = prev
 
 
-lanes_arcs = _compile_slp(_lanes_arcs, _SIG)
+#: lanes_arcs(E, E1, th, w, ksh, wcap, active, status, steps, e, sig, sqe, tol, n,
+#: max_steps, ifac, buf) steps every active lane until at least one of them ends its arc
+#: (E reaches E1, or a failure) and returns the number of lanes that ended.  Per lane
+#: (arrays of length LANES): E, th (reduced modulo pi; the removed multiples of pi are
+#: added to ksh), w and steps are updated in place; status is set and active cleared for
+#: the lanes that end; wcap caps the omega error scale (as in taylor_arc).  ifac: 1/k! for
+#: k <= n (`inverse_factorials`); buf: `lanes_buffer`.  Series coefficient k of lane l
+#: sits at index LANES k + l; the partners of each convolution are stored reversed, so
+#: that every convolution is a sum over increasing indices with one scalar accumulator
+#: per lane, which the SLP vectoriser packs into vector registers.
+lanes_arcs = _compile_slp(_lanekernels.arcs_8, _SIG)
+#: The same step loop one lane wide (for calls with fewer items than LANES): the same
+#: operations per lane, so the same bits (tests/test_fast.py).
+lane_arcs = _compile_slp(_lanekernels.arcs_1, _SIG)
 
 
 # ---------------------------------------------------------------- the lane scheduler
@@ -476,7 +230,9 @@ def run_lanes(
     steps_out,
 ):
     """Iterate the aphelion map along len(th0) independent chains of n_orbits orbits each,
-    LANES chains at a time (a lane takes the next chain as soon as its chain ends).
+    LANES chains at a time (a lane takes the next chain as soon as its chain ends); with
+    fewer than NARROW_BELOW chains, one at a time in the one-lane copy of the step loop
+    (the same bits, at a lower cost than eight lanes mostly idle).
 
     Each chain does exactly what ``_iterate_kernel`` does with ``_map_one`` (the same
     far field, near-field arcs, fall-backs, wrap, records and stop rules), only with the
@@ -484,13 +240,14 @@ def run_lanes(
     w_h, turns_h, orb_h; status[c]; orbits done[c]; Taylor steps of its last orbit in
     steps_out[c].  far: use the far field (method "auto"); else Taylor throughout.
     """
-    L = LANES
     nch = th0.shape[0]
+    narrow = nch < NARROW_BELOW
+    L = 1 if narrow else LANES
     sqe = math.sqrt(1.0 - e * e)
     n = order_for(tol_t)
     cand = _candidates(e)
     ifac = inverse_factorials(n + 1)
-    buf = lanes_buffer(n)
+    buf = lanes_buffer(n, L)
     E = np.zeros(L)
     E1 = np.zeros(L)
     th = np.zeros(L)
@@ -603,22 +360,43 @@ def run_lanes(
                 )
         if not active.any():
             break
-        lanes_arcs(
-            E,
-            E1,
-            th,
-            w,
-            ksh,
-            wcap,
-            active,
-            lst,
-            lsteps,
-            e,
-            sig,
-            sqe,
-            tol_t,
-            n,
-            max_steps,
-            ifac,
-            buf,
-        )
+        if narrow:
+            lane_arcs(
+                E,
+                E1,
+                th,
+                w,
+                ksh,
+                wcap,
+                active,
+                lst,
+                lsteps,
+                e,
+                sig,
+                sqe,
+                tol_t,
+                n,
+                max_steps,
+                ifac,
+                buf,
+            )
+        else:
+            lanes_arcs(
+                E,
+                E1,
+                th,
+                w,
+                ksh,
+                wcap,
+                active,
+                lst,
+                lsteps,
+                e,
+                sig,
+                sqe,
+                tol_t,
+                n,
+                max_steps,
+                ifac,
+                buf,
+            )
