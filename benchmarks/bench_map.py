@@ -461,31 +461,38 @@ def bench_jacobian(args):
 
 
 def bench_walk(args):
-    """`spinmodel walk --method exact`: a short warm-up run (compiles or loads the kernels),
-    then the timed run; plus fast.iterate on one chain at 20, 200 and 1000 n."""
+    """`spinmodel walk --method exact` with one worker (16 chains: two chunks of eight,
+    the engine's lane width) and with two (32 chains): a short warm-up run (compiles or
+    loads the kernels), then the timed runs; plus fast.iterate on one chain at 20, 200
+    and 1000 n."""
     n = args.walk_orbits
-    base = ["spinmodel", "walk", "--method", "exact", "--chains", "2", "--workers", "1"]
     with tempfile.TemporaryDirectory() as tmp:
-        subprocess.run(
-            [*base, "--orbits", "200", "--output", os.path.join(tmp, "w0.nc")],
-            capture_output=True,
-            text=True,
-            cwd=tmp,
-        )
-        t0 = time.perf_counter()
-        res = subprocess.run(
-            [*base, "--orbits", str(n), "--output", os.path.join(tmp, "w.nc")],
-            capture_output=True,
-            text=True,
-            cwd=tmp,
-        )
-        dt = time.perf_counter() - t0
-    print(f"\n`{' '.join(base)} --orbits {n}` (after a 200-orbit warm-up run): {dt:.1f} s")
-    if res.returncode != 0:
-        print("  failed:", res.stderr.strip()[-400:])
-    else:
-        print(f"  {2 * n / dt:.0f} orbits/s (2 x {n} orbits if no chain stops early; includes")
-        print("  process start-up)")
+        for workers, chains in ((1, 16), (2, 32)):
+            base = ["spinmodel", "walk", "--method", "exact", "--chains", str(chains)]
+            base += ["--workers", str(workers)]
+            subprocess.run(
+                [*base, "--orbits", "200", "--output", os.path.join(tmp, f"w0{workers}.nc")],
+                capture_output=True,
+                text=True,
+                cwd=tmp,
+            )
+            t0 = time.perf_counter()
+            res = subprocess.run(
+                [*base, "--orbits", str(n), "--output", os.path.join(tmp, f"w{workers}.nc")],
+                capture_output=True,
+                text=True,
+                cwd=tmp,
+            )
+            dt = time.perf_counter() - t0
+            print(f"\n`{' '.join(base)} --orbits {n}` (after a 200-orbit warm-up run): {dt:.1f} s")
+            if res.returncode != 0:
+                print("  failed:", res.stderr.strip()[-400:])
+            else:
+                rate = chains * n / dt
+                print(
+                    f"  {rate:.0f} orbits/s, {rate / workers:.0f} per worker ({chains} x {n} "
+                    "orbits if no chain stops early; includes process start-up)"
+                )
     fast.iterate(0.7, 200.0, E, SIGMA, 2)
     for omega in (20.0, 200.0, 1000.0):
         k = 2000
@@ -501,7 +508,7 @@ def main(argv=None):
     ap.add_argument("--rev", default="d4a137e", help="git revision of the engine to compare")
     ap.add_argument("--only", default="orbits,jacobian,walk", help="sections to run")
     ap.add_argument("--skip", default="", help="comma list: heyoka,rebound,casadi,scipy")
-    ap.add_argument("--walk-orbits", type=int, default=50_000)
+    ap.add_argument("--walk-orbits", type=int, default=20_000)
     args = ap.parse_args(argv)
     args.skip = set(filter(None, args.skip.split(",")))
     only = set(args.only.split(","))

@@ -680,7 +680,9 @@ def run_ensemble(
         Final netCDF file; finished chunks of chains are kept in ``OUTPUT.parts/`` so that
         an interrupted run resumes without losing a finished chain.
     chunk_chains : int, optional
-        Chains per chunk (default: about four chunks per worker). Each chain has its own
+        Chains per chunk (default: about four chunks per worker; for the exact method
+        rounded up to a multiple of `fast.LANES`, the chains its engine advances
+        together). Each chain has its own
         random stream, so neither this nor the executor shapes the results: a run resumes
         with any number of workers, locally or on dask.
     overwrite : bool
@@ -711,6 +713,8 @@ def run_ensemble(
         check_start_range(spec, surrogate)
         tables = surrogate_tables(surrogate, spec.method)
     per = chunk_chains or max(1, math.ceil(spec.chains / (4 * max(1, executor.workers))))
+    if spec.method == EXACT and not chunk_chains:
+        per = fast.LANES * math.ceil(per / fast.LANES)  # whole batches of lanes
     per = check_count("chunk_chains", per, minimum=1)
     store = None
     results: dict[int, dict] = {}  # keyed by a piece's first chain
