@@ -6,14 +6,17 @@ The engine is the subpackage spinmodel/engine/ (one module per concept):
   field around pericentre, and whole orbits at low spin);
 - ``engine/farfield.py``: the averaging (near-identity) transformation far from
   pericentre;
+- ``engine/lanes.py``: the same Taylor near field with eight orbits advanced together in
+  SIMD lanes (`map_nodes` by default, `iterate_chains`, the exact walk);
 - ``engine/dop853.py``: the DOP853 Runge-Kutta integrator (own tableau; ``method="rk"``);
 - ``engine/api.py``: the model, the one-orbit kernel, batch / iteration / Jacobian kernels
   and the functions re-exported here (signatures and semantics as documented there).
 
 Two calling forms:
 
-- ``map_nodes``, ``map_nodes_jacobian`` and ``iterate`` return tuples (their historical
-  form, kept for existing callers; ``return_steps`` / ``full_output`` lengthen them);
+- ``map_nodes``, ``map_nodes_jacobian``, ``iterate`` and ``iterate_chains`` return tuples
+  (their historical form, kept for existing callers; ``return_steps`` / ``full_output``
+  lengthen them);
 - ``one_orbit``, ``one_orbit_jacobian`` and ``trajectory`` take the same arguments and
   return frozen result objects (`MapResult`, `JacobianResult`, `IterateResult`) with named
   fields.  They call the former, so both give the same bits.

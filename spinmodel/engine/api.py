@@ -21,7 +21,10 @@ differentiation recurrences (spinmodel/engine/taylor.py), series order
 and on omega relative to max(1, |omega|).  Its cost, like that of any explicit method
 here, is set by the spin phase 2 theta - 2 f turned in the near field (~450 rad at
 e = 0.9684 at every spin above ~200 n, since E_c moves inwards as the spin grows):
-~150 Taylor steps of order 16 against ~370-420 DOP853 steps.
+~150 Taylor steps of order 16 against ~370-420 DOP853 steps.  `map_nodes` (lanes=True)
+and `iterate_chains` take these steps for eight orbits at once in SIMD lanes
+(spinmodel/engine/lanes.py; the same steps, sums in another order); `iterate` and
+`map_nodes_jacobian` take them one orbit at a time.
 
 *Far field* (E_c <= |E| <= pi, where the torque is weak and the spin phase
 psi = 2 theta - 2 f turns quickly): a near-identity (averaging) transformation to mean
