@@ -27,7 +27,7 @@ pytestmark = pytest.mark.slow
 
 SPIN = [sys.executable, "-m", "spinmodel.cli"]
 RNG = np.random.default_rng(20261216)
-KILLS = {"grid": 0, "walk": 0, "trace": 0}
+KILLS = {"grid": 0, "walk": 0, "exact walk": 0, "trace": 0}
 
 # 21 omega rows x 5 angles on CVODES: slow enough per piece for the kill points to land,
 # at low spins so that each node stays cheap.
@@ -49,6 +49,8 @@ GRID = [
 #: Twice the rows of GRID: the first run must outlast the second's start-up (imports).
 GRID_LONG = [*GRID[: GRID.index("--omega-step") + 1], "2", *GRID[GRID.index("--omega-step") + 2 :]]
 WALK = ["walk", "--chains", "12", "--orbits", "1000000", "--seed", "7"]
+#: exact chains: chunks of eight (the engine's lanes) whatever the workers
+WALK_EXACT = ["walk", "--method", "exact", "--chains", "24", "--orbits", "3000", "--seed", "3"]
 TRACE = ["trace", "--integrator", "fast", "--orbits", "20000", "--checkpoint-every", "1000"]
 
 
@@ -155,6 +157,19 @@ def test_walk_kill_9_at_random_points_resumes_bit_identical_with_other_workers(t
         total_pieces=4,
         n_kills=3,
         alt_args=WALK + ["--workers", "2"],
+    )
+
+
+def test_exact_walk_kill_9_at_random_points_resumes_bit_identical_with_other_workers(tmp_path):
+    # the exact chains run eight at a time in lanes; a chain's orbits do not depend on the
+    # chains beside it, so a resumed run with other workers gives the same file
+    kill_chain(
+        "exact walk",
+        WALK_EXACT + ["--workers", "1"],
+        tmp_path,
+        total_pieces=3,
+        n_kills=2,
+        alt_args=WALK_EXACT + ["--workers", "2"],
     )
 
 
