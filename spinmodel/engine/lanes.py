@@ -1,16 +1,18 @@
 """Taylor near field in SIMD lanes: several orbits advanced together, one step at a time.
 
 The recurrences and the step-size rule are those of `spinmodel.engine.taylor.taylor_arc`
-(see its module docstring); here every array carries a last axis of ``LANES`` independent
-orbits, so that each multiply-add of the recurrences is one vector instruction over the
-lanes (AVX2: four doubles).  Each lane has its own E, step size, end point and state; a
+(see its module docstring); here every series is stored with its ``LANES`` independent
+orbits side by side, so that each multiply-add of the recurrences is a vector instruction
+over the lanes (two AVX2 registers of four doubles per quantity at LANES = 8; the step
+loops are generated, spinmodel/engine/genlanes.py).  Each lane has its own E, step
+size, end point and state; a
 lane whose arc ends waits (its arithmetic continues on a copy of its last state, and is
 discarded) until the caller gives it new work, so that lanes never exchange data and a
 lane's result does not depend on what the other lanes hold.
 
-The caller (spinmodel/engine/api.py, ``_run_lanes``) keeps every lane busy: whenever a
-lane's arc ends it runs that lane's scalar far-field logic and gives the lane its next
-arc, of the same orbit, of the chain's next orbit, or of the next node.
+`run_lanes` keeps every lane busy: whenever a lane's arc ends it runs that lane's scalar
+far-field logic and gives the lane its next arc, of the same orbit, of the chain's next
+orbit, or of the next node.
 """
 
 from __future__ import annotations
@@ -37,11 +39,12 @@ TWO_PI = 2.0 * math.pi
 
 #: LLVM fast-math flags of the lane recurrences: contraction to FMA only.  Without
 #: "reassoc" the loop vectoriser cannot turn each lane's convolution into a horizontal
-#: reduction over the (short) series, so that the SLP vectoriser packs the four lanes'
-#: accumulators into one register instead; each lane's sums keep their order.
+#: reduction over the (short) series, so that the SLP vectoriser packs the lanes'
+#: accumulators into vector registers instead; each lane's sums keep their order.
 _FML = {"contract", "afn"}
 
-#: Orbits advanced together (four doubles fill one AVX2 register).
+#: Orbits advanced together: two AVX2 registers of four doubles per quantity (20-25 %
+#: faster than four lanes; twelve were slower, sixteen no faster; docs/architecture.md).
 LANES = 8
 #: Calls with fewer items than this run one lane wide (see run_lanes).
 NARROW_BELOW = 3
