@@ -205,11 +205,28 @@ def _secular(Ec, wbar, e, sig, sqe):
     return s * half
 
 
+@njit(cache=True, inline="always")
+def _spin_refused(Ec, wbar, e, sqe):
+    """The far field at E_c is refused for a prograde spin slower than the orbit's
+    angular velocity there (wbar q(E_c)^2 < 4 sqrt(1 - e^2))."""
+    qc = 1.0 - e * math.cos(Ec)
+    return wbar > 0.0 and wbar * qc * qc < 4.0 * sqe
+
+
+@njit(cache=True, inline="always")
+def _omega_limit(Ec, wbar, e, tol, incoming):
+    """The far-field arc's omega error limit (see `_est_ok`)."""
+    limw = tol * max(1.0, abs(wbar))
+    if incoming:
+        tc = Ec - e * math.sin(Ec)
+        limw = min(limw, tol / max(tc, 1e-12))
+    return limw
+
+
 @njit(cache=True)
 def _far_ok(Ec, wbar, e, sig, sqe, tol, est_ap_w, est_ap_t, e2_ap, incoming):
     """Is the far-field arc [Ec, pi] acceptable for spin wbar? Uses the jet at Ec."""
-    qc = 1.0 - e * math.cos(Ec)
-    if wbar > 0.0 and wbar * qc * qc < 4.0 * sqe:
+    if _spin_refused(Ec, wbar, e, sqe):
         return False
     Cw, Ct, ew, et, ab, r = _jet(Ec, wbar, e, sig, sqe)
     return _est_ok(
@@ -242,12 +259,8 @@ def _est_ok(Ec, wbar, e, sig, sqe, tol, ibp_w, ibp_t, e2, r, incoming):
     """
     if r > _R_MAX:
         return False
-    limw = tol * max(1.0, abs(wbar))
-    limt = _OUTGOING_THETA * tol * max(1.0, abs(wbar))
-    if incoming:
-        tc = Ec - e * math.sin(Ec)
-        limw = min(limw, tol / max(tc, 1e-12))
-        limt = tol
+    limw = _omega_limit(Ec, wbar, e, tol, incoming)
+    limt = tol if incoming else _OUTGOING_THETA * tol * max(1.0, abs(wbar))
     if ibp_w + e2 > limw:
         return False
     return ibp_t + 4.0 * r * abs(_secular(Ec, wbar, e, sig, sqe)) <= limt
@@ -257,18 +270,13 @@ def _est_ok(Ec, wbar, e, sig, sqe, tol, ibp_w, ibp_t, e2, r, incoming):
 def _far_maybe(Ec, wbar, e, sig, sqe, tol, e2_ap, incoming):
     """A necessary condition of `_far_ok` from its cheap terms only (the spin condition,
     r and the second-order term e2; no series): False means _far_ok is False."""
-    qc = 1.0 - e * math.cos(Ec)
-    if wbar > 0.0 and wbar * qc * qc < 4.0 * sqe:
+    if _spin_refused(Ec, wbar, e, sqe):
         return False
     ab, r = _second_order_at(Ec, wbar, e, sig, sqe)
     if r > _R_MAX:
         return False
-    limw = tol * max(1.0, abs(wbar))
-    if incoming:
-        tc = Ec - e * math.sin(Ec)
-        limw = min(limw, tol / max(tc, 1e-12))
     # _est_ok fails when ibp_w + e2 > limw, and ibp_w >= 0
-    return not (E2_FACTOR * abs(ab) * r + e2_ap > limw)
+    return not (E2_FACTOR * abs(ab) * r + e2_ap > _omega_limit(Ec, wbar, e, tol, incoming))
 
 
 @njit(cache=True)
@@ -491,8 +499,7 @@ def far_out(Ec, th, w, e, sig, sqe, tol):
     if its estimate passes there: returns (True, theta', omega') at aphelion (theta' on
     the reduced scale of th), else (False, th, w)."""
     pi = math.pi
-    qc = 1.0 - e * math.cos(Ec)
-    if abs(w) >= OMEGA_FAR_MIN and (w < 0.0 or w * qc * qc >= 4.0 * sqe):
+    if abs(w) >= OMEGA_FAR_MIN and not _spin_refused(Ec, w, e, sqe):
         tb2, wb2, ew, et, ab, r = _to_mean(Ec, th, w, e, sig, sqe, tol)
         # end-point (aphelion) terms for the outgoing spin
         Cw, Ct, ew3, et3, ab3, r3 = _jet(pi, wb2, e, sig, sqe)
