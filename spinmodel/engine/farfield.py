@@ -60,19 +60,12 @@ def _recip(a, out, n):
 
 
 @njit(cache=True)
-def _jet(E0, wbar, e, sig, sqe):
-    """Far-field transformation coefficients at E0 for mean spin wbar.
-
-    Returns (C_omega, C_theta, est_omega, est_theta, ab, r): complex amplitudes of the
-    omega and theta corrections (multiply by exp(i psi), take Im), the first omitted
-    series terms, the signed second-order amplitude ab (omega carries -ab/2 cos 2 psi,
-    the mean phase drifts by -q ab per unit E) and the relative size r of what is
-    neglected beyond second order.
-    """
+def _omega_series(E0, wbar, e, sqe, rb):
+    """The omega part of `_jet`, into rb (length 9 _ND): q, 1/q, q^-2, 1/psi' and the
+    real and imaginary parts of the omega series S_w = sum_k i^k u_k (u_0 = q^-2,
+    u_(k+1) = d(u_k / psi')/dE).  Returns u_(_KW+1)(E0) / psi'(E0) (the first omitted
+    term, for est_omega)."""
     n = _ND
-    # two allocations, sliced: an allocation costs about as much as a short series
-    rb = np.empty(7 * n)
-    cb = np.zeros(5 * n, dtype=np.complex128)
     q = rb[0:n]
     c0 = math.cos(E0)
     s0 = math.sin(E0)
@@ -100,49 +93,109 @@ def _jet(E0, wbar, e, sig, sqe):
         psip[k] = 2.0 * wbar * q[k] - 2.0 * sqe * invq[k]
     ipp = rb[4 * n : 5 * n]
     _recip(psip, ipp, n)
-    # omega series
     u = rb[5 * n : 6 * n]
     u[:] = g
     tmp = rb[6 * n : 7 * n]
-    Sw = cb[0:n]
-    ik = 1.0 + 0.0j
-    for _k in range(_KW + 1):
+    swr = rb[7 * n : 8 * n]
+    swi = rb[8 * n : 9 * n]
+    swr[:] = 0.0
+    swi[:] = 0.0
+    # S_w += i^k u_k: real arithmetic (the imaginary unit's powers only move and negate)
+    for k in range(_KW + 1):
+        m = k % 4
         for j in range(n):
-            Sw[j] += ik * u[j]
+            if m == 0:
+                swr[j] += u[j]
+            elif m == 1:
+                swi[j] += u[j]
+            elif m == 2:
+                swr[j] -= u[j]
+            else:
+                swi[j] -= u[j]
         _mul(u, ipp, tmp, n)
         for j in range(n - 1):
             u[j] = (j + 1) * tmp[j + 1]
         u[n - 1] = 0.0
-        ik *= 1.0j
-    est_w = 1.5 * sig * abs(u[0] * ipp[0])
+    return u[0] * ipp[0]
+
+
+@njit(cache=True)
+def _jet_w(E0, wbar, e, sig, sqe):
+    """(C_omega, ab) of `_jet` only (no theta series): the same operations, so the same
+    bits; what the fixed-point iterations of `_to_mean` and `_to_mean_dev` use."""
+    rb = np.empty(9 * _ND)
+    _omega_series(E0, wbar, e, sqe, rb)
+    n = _ND
+    ipp0 = rb[4 * n]
+    p = 1.5 * sig * ipp0
+    ab, r = _second_order(E0, rb[2 * n], rb[0], ipp0, e, sig)
+    return complex(-p * rb[8 * n], p * rb[7 * n]), ab
+
+
+@njit(cache=True)
+def _jet(E0, wbar, e, sig, sqe):
+    """Far-field transformation coefficients at E0 for mean spin wbar.
+
+    Returns (C_omega, C_theta, est_omega, est_theta, ab, r): complex amplitudes of the
+    omega and theta corrections (multiply by exp(i psi), take Im), the first omitted
+    series terms, the signed second-order amplitude ab (omega carries -ab/2 cos 2 psi,
+    the mean phase drifts by -q ab per unit E) and the relative size r of what is
+    neglected beyond second order.
+
+    The series are complex only through powers of i: they are kept as real and
+    imaginary parts (each complex product here has one real factor), which gives the
+    values of the complex arithmetic exactly and costs half as much.
+    """
+    n = _ND
+    # one allocation, sliced: an allocation costs about as much as a short series
+    rb = np.empty(15 * n)
+    uw = _omega_series(E0, wbar, e, sqe, rb)
+    q = rb[0:n]
+    g0 = rb[2 * n]
+    ipp = rb[4 * n : 5 * n]
+    swr = rb[7 * n : 8 * n]
+    swi = rb[8 * n : 9 * n]
+    est_w = 1.5 * sig * abs(uw)
     # theta series: d(dtheta)/dE = q * domega  ->  H = -i q S_w / psi'
-    qi = tmp
+    qi = rb[9 * n : 10 * n]
     _mul(q, ipp, qi, n)
-    qic = cb[n : 2 * n]
+    hr = rb[10 * n : 11 * n]
+    hi = rb[11 * n : 12 * n]
+    # h = -i (qi S_w): real part qi S_w,i, imaginary part -(qi S_w,r)
+    _mul(qi, swi, hr, n)
+    _mul(qi, swr, hi, n)
     for j in range(n):
-        qic[j] = qi[j]
-    hj = cb[2 * n : 3 * n]
-    _mul(qic, Sw, hj, n)
-    for j in range(n):
-        hj[j] *= -1.0j
-    ippc = cb[3 * n : 4 * n]
-    for j in range(n):
-        ippc[j] = ipp[j]
-    tmpc = cb[4 * n : 5 * n]
-    St = 0.0 + 0.0j
-    ij = 1.0 + 0.0j
-    for _jj in range(_KT + 1):
-        St += ij * hj[0]
-        _mul(hj, ippc, tmpc, n)
+        hi[j] = -hi[j]
+    tr = rb[12 * n : 13 * n]
+    ti = rb[13 * n : 14 * n]
+    sr = 0.0
+    si = 0.0
+    for jj in range(_KT + 1):
+        m = jj % 4
+        if m == 0:
+            sr += hr[0]
+            si += hi[0]
+        elif m == 1:
+            sr -= hi[0]
+            si += hr[0]
+        elif m == 2:
+            sr -= hr[0]
+            si -= hi[0]
+        else:
+            sr += hi[0]
+            si -= hr[0]
+        _mul(hr, ipp, tr, n)
+        _mul(hi, ipp, ti, n)
         for j in range(n - 1):
-            hj[j] = (j + 1) * tmpc[j + 1]
-        hj[n - 1] = 0.0
-        ij *= 1.0j
-    est_t = 1.5 * sig * abs(hj[0] * ipp[0])
-    pref = 1.5 * sig * 1.0j * ipp[0]
-    Cw = pref * Sw[0]
-    Ct = pref * St
-    ab, r = _second_order(E0, g[0], q[0], ipp[0], e, sig)
+            hr[j] = (j + 1) * tr[j + 1]
+            hi[j] = (j + 1) * ti[j + 1]
+        hr[n - 1] = 0.0
+        hi[n - 1] = 0.0
+    est_t = 1.5 * sig * math.hypot(hr[0] * ipp[0], hi[0] * ipp[0])
+    p = 1.5 * sig * ipp[0]
+    Cw = complex(-p * swi[0], p * swr[0])
+    Ct = complex(-p * si, p * sr)
+    ab, r = _second_order(E0, g0, q[0], ipp[0], e, sig)
     return Cw, Ct, est_w, est_t, ab, r
 
 
@@ -245,7 +298,7 @@ def _far_ok(Ec, wbar, e, sig, sqe, tol, est_ap_w, est_ap_t, e2_ap, incoming):
 
 
 @njit(cache=True)
-def _est_ok(Ec, wbar, e, sig, sqe, tol, ibp_w, ibp_t, e2, r, incoming):
+def _est_ok(Ec, wbar, e, sig, sqe, tol, ibp_w, ibp_t, e2, r, incoming, sec=math.nan):
     """Far-field error estimate test: omega to tol max(1,|omega|); theta to tol on the
     incoming arc, to _OUTGOING_THETA tol max(1,|omega|) on the outgoing arc.
 
@@ -256,6 +309,8 @@ def _est_ok(Ec, wbar, e, sig, sqe, tol, ibp_w, ibp_t, e2, r, incoming):
     e = 0.995): there theta, and omega times t(Ec), are held to tol (a smaller share
     costs more steps and gains nothing at the worst-conditioned nodes, whose ~1e-7 rad
     error is the rounding floor of a ~1e4 rad spin phase amplified by |J| ~ 1e4).
+    sec: the arc's secular drift (`_secular`) where the caller has it; NaN: computed here
+    when it is needed.
     """
     if r > _R_MAX:
         return False
@@ -263,7 +318,9 @@ def _est_ok(Ec, wbar, e, sig, sqe, tol, ibp_w, ibp_t, e2, r, incoming):
     limt = tol if incoming else _OUTGOING_THETA * tol * max(1.0, abs(wbar))
     if ibp_w + e2 > limw:
         return False
-    return ibp_t + 4.0 * r * abs(_secular(Ec, wbar, e, sig, sqe)) <= limt
+    if math.isnan(sec):
+        sec = _secular(Ec, wbar, e, sig, sqe)
+    return ibp_t + 4.0 * r * abs(sec) <= limt
 
 
 @njit(cache=True)
@@ -334,7 +391,7 @@ def _to_mean(E, th, w, e, sig, sqe, tol):
     a = 0.0
     b = 0.0
     for _it in range(8):
-        Cw, Ct, ew, et, a, b = _jet(E, wb, e, sig, sqe)
+        Cw, a = _jet_w(E, wb, e, sig, sqe)
         wn = w - (Cw * z).imag + 0.5 * a * (z * z).real
         d = abs(wn - wb)
         wb = wn
@@ -396,7 +453,7 @@ def _to_mean_dev(E, th, w, e, sig, sqe):
     z = _expipsi(E, th, e, sqe)
     dw = 0.0
     for _it in range(30):
-        Cw, Ct, ew, et, ab, r = _jet(E, w + dw, e, sig, sqe)
+        Cw, ab = _jet_w(E, w + dw, e, sig, sqe)
         dn = -(Cw * z).imag + 0.5 * ab * (z * z).real
         d = abs(dn - dw)
         dw = dn
@@ -484,10 +541,11 @@ def far_in(th, w, e, sig, sqe, tol, cand):
     if j >= 0:
         while j < nc:
             Ec = cand[j]
-            tbc = tb + wb * ((-Ec + e * math.sin(Ec)) + pi) - _secular(Ec, wb, e, sig, sqe)
+            sec = _secular(Ec, wb, e, sig, sqe)
+            tbc = tb + wb * ((-Ec + e * math.sin(Ec)) + pi) - sec
             th1, w1, ew, et, ab, r = _from_mean(-Ec, tbc, wb, e, sig, sqe, tol)
             e2 = E2_FACTOR * abs(ab) * r + e2a
-            if _est_ok(Ec, wb, e, sig, sqe, tol, ew + ewa, et + eta, e2, r, True):
+            if _est_ok(Ec, wb, e, sig, sqe, tol, ew + ewa, et + eta, e2, r, True, sec):
                 return j, th1, w1, ewa, eta, e2a
             j += 1
     return -1, th, w, ewa, eta, e2a
@@ -504,8 +562,9 @@ def far_out(Ec, th, w, e, sig, sqe, tol):
         # end-point (aphelion) terms for the outgoing spin
         Cw, Ct, ew3, et3, ab3, r3 = _jet(pi, wb2, e, sig, sqe)
         e2 = E2_FACTOR * (abs(ab) * r + abs(ab3) * r3)
-        if _est_ok(Ec, wb2, e, sig, sqe, tol, ew + ew3, et + et3, e2, r, False):
-            tbp = tb2 + wb2 * (pi - (Ec - e * math.sin(Ec))) - _secular(Ec, wb2, e, sig, sqe)
+        sec = _secular(Ec, wb2, e, sig, sqe)
+        if _est_ok(Ec, wb2, e, sig, sqe, tol, ew + ew3, et + et3, e2, r, False, sec):
+            tbp = tb2 + wb2 * (pi - (Ec - e * math.sin(Ec))) - sec
             # the jet at (pi, wb2) is the one above
             th2, w2 = _from_mean_jet(pi, tbp, wb2, e, sqe, tol, Cw, Ct, ab3)
             return True, th2, w2
