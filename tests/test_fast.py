@@ -465,3 +465,39 @@ def test_generated_lane_kernels_are_current():
     from spinmodel.engine import genlanes
 
     assert genlanes.main(["--check"]) == 0, "run python -m spinmodel.engine.genlanes"
+
+
+def test_lane_sincos_ln_exp_agree_with_libm():
+    """The lanes' own sin/cos (Cody-Waite reduction and series) and the ln/exp of their
+    step size, against numpy's libm over the ranges the step loop uses: 2 theta and E in
+    [-2 pi, 2 pi] to 2.3e-16 absolute; x^(-1/n), n = 15, 16, over 1e-300 ... 1e300 to
+    2e-14 relative; inf gives a step below the underflow limit."""
+    from numba import njit
+
+    from spinmodel.engine import _lanekernels as K
+
+    @njit
+    def trig(x):
+        s = np.empty_like(x)
+        c = np.empty_like(x)
+        for i in range(x.size):
+            s[i], c[i] = K._sincos(x[i])
+        return s, c
+
+    @njit
+    def step(g, inv_n):
+        fx = np.empty(1)
+        ix = fx.view(np.int64)
+        out = np.empty_like(g)
+        for i in range(g.size):
+            out[i] = K._exp(-K._ln(g[i], fx, ix, 0) * inv_n, fx, ix, 0)
+        return out
+
+    x = np.concatenate([np.linspace(-2 * np.pi, 2 * np.pi, 200_001), np.pi / 4 * np.arange(-8, 9)])
+    s, c = trig(x)
+    assert np.abs(s - np.sin(x)).max() <= 2.3e-16 and np.abs(c - np.cos(x)).max() <= 2.3e-16
+    g = 10.0 ** np.linspace(-300, 300, 60_001)
+    for n in (15, 16):
+        h = step(g, 1.0 / n)
+        assert np.abs(h / g ** (-1.0 / n) - 1.0).max() < 2e-14
+    assert step(np.array([np.inf]), 1.0 / 16)[0] < 1e-14

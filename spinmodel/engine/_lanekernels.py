@@ -5,8 +5,108 @@ The lane kernels' step loops (`spinmodel.engine.lanes`): ``arcs_L`` steps L lane
 
 import math
 
+import numpy as np
+from numba import njit
+
 from .status import STATUS_MAX_STEPS, STATUS_NONFINITE, STATUS_OK, STATUS_STEP_UNDERFLOW
 from .taylor import shift
+
+_LN2 = math.log(2.0)
+_SQRT2 = math.sqrt(2.0)
+
+_PIO2_1 = 1.5707963705062866
+_PIO2_2 = -4.3711390001862426e-08
+_PIO2_3 = -2.6718907338610155e-24
+
+
+@njit(inline="always")
+def _sincos(x):
+    """(sin x, cos x) for |x| <= 8, to about an ulp: x = k pi/2 + r (Cody-Waite, pi/2 in
+    three parts), series of sin r and cos r for |r| <= pi/4, k mod 4 picks the signs.
+    Replaces the lanes' libm calls (~19 % of their time, four calls per lane-step)."""
+    k = math.floor(x * 0.6366197723675814 + 0.5)
+    r = ((x - k * _PIO2_1) - k * _PIO2_2) - k * _PIO2_3
+    z = r * r
+    ps = 2.8114572543455206e-15
+    ps = ps * z - 7.647163731819816e-13
+    ps = ps * z + 1.6059043836821613e-10
+    ps = ps * z - 2.505210838544172e-08
+    ps = ps * z + 2.7557319223985893e-06
+    ps = ps * z - 0.0001984126984126984
+    ps = ps * z + 0.008333333333333333
+    ps = ps * z - 0.16666666666666666
+    ps = ps * z + 1.0
+    pc = -1.5619206968586225e-16
+    pc = pc * z + 4.779477332387385e-14
+    pc = pc * z - 1.1470745597729725e-11
+    pc = pc * z + 2.08767569878681e-09
+    pc = pc * z - 2.755731922398589e-07
+    pc = pc * z + 2.48015873015873e-05
+    pc = pc * z - 0.001388888888888889
+    pc = pc * z + 0.041666666666666664
+    pc = pc * z - 0.5
+    pc = pc * z + 1.0
+    s = r * ps
+    q = int(k) & 3
+    if q == 0:
+        return s, pc
+    if q == 1:
+        return pc, -s
+    if q == 2:
+        return -s, -pc
+    return -pc, s
+
+
+@njit(inline="always")
+def _ln(x, fx, ix, lane):
+    """ln x for finite x > 0 (x = inf gives ~710), to ~1e-13 relative: the exponent from
+    the bits (through fx / ix, a float64 and an int64 view of one scratch array) and
+    2 atanh((m - 1)/(m + 1)) of the mantissa m.  Replaces pow in the step size (libm's
+    pow took ~14 % of the lanes' time)."""
+    fx[lane] = x
+    b = ix[lane]
+    ex = (b >> 52) - 1023
+    ix[lane] = (b & 0xFFFFFFFFFFFFF) | 0x3FF0000000000000
+    m = fx[lane]
+    if m > _SQRT2:
+        m *= 0.5
+        ex += 1
+    t = (m - 1.0) / (m + 1.0)
+    t2 = t * t
+    p = 0.06666666666666667
+    p = p * t2 + 0.07692307692307693
+    p = p * t2 + 0.09090909090909091
+    p = p * t2 + 0.1111111111111111
+    p = p * t2 + 0.14285714285714285
+    p = p * t2 + 0.2
+    p = p * t2 + 0.3333333333333333
+    p = p * t2 + 1.0
+    return ex * _LN2 + 2.0 * t * p
+
+
+@njit(inline="always")
+def _exp(y, fx, ix, lane):
+    """exp y for y <= 709 (results below 2^-1022 are held there), to ~1e-14 relative."""
+    k = math.floor(y / _LN2 + 0.5)
+    f = y - k * _LN2
+    if k < -1022.0:
+        k = -1022.0
+    ix[lane] = (int(k) + 1023) << 52
+    p = 1.6059043836821613e-10
+    p = p * f + 2.08767569878681e-09
+    p = p * f + 2.505210838544172e-08
+    p = p * f + 2.755731922398589e-07
+    p = p * f + 2.7557319223985893e-06
+    p = p * f + 2.48015873015873e-05
+    p = p * f + 0.0001984126984126984
+    p = p * f + 0.001388888888888889
+    p = p * f + 0.008333333333333333
+    p = p * f + 0.041666666666666664
+    p = p * f + 0.16666666666666666
+    p = p * f + 0.5
+    p = p * f + 1.0
+    p = p * f + 1.0
+    return fx[lane] * p
 
 
 def arcs_8(
@@ -36,13 +136,13 @@ def arcs_8(
     sin2 = sc[3 * L : 4 * L]
     h = sc[4 * L : 5 * L]
     hr = sc[5 * L : 6 * L]
+    fx = sc[6 * L : 7 * L]
+    ix = fx.view(np.int64)
     ended = 0
     while ended == 0:
         for lane in range(L):
-            cE[lane] = math.cos(E[lane])
-            sE[lane] = math.sin(E[lane])
-            cos2[lane] = math.cos(2.0 * th[lane])
-            sin2[lane] = math.sin(2.0 * th[lane])
+            sE[lane], cE[lane] = _sincos(E[lane])
+            sin2[lane], cos2[lane] = _sincos(2.0 * th[lane])
         for k in range(m):
             r4 = k & 3
             fk = ifac[k]
@@ -275,11 +375,12 @@ def arcs_8(
             tw = tol * min(wcap[lane], max(1.0, abs(w[lane])))
             g1 = max(abs(tt[n4 + lane]) / tol, abs(ww[n4 + lane]) / tw)
             g2 = max(abs(tt[n4 - 8 + lane]) / tol, abs(ww[n4 - 8 + lane]) / tw)
-            hl = 1e300
+            y = 690.0  # log of the step size; exp(690) ~ 1e300 (no limit)
             if g1 > 0.0:
-                hl = g1 ** (-inv_n)
+                y = -_ln(g1, fx, ix, lane) * inv_n
             if g2 > 0.0:
-                hl = min(hl, g2 ** (-inv_n1))
+                y = min(y, -_ln(g2, fx, ix, lane) * inv_n1)
+            hl = _exp(y, fx, ix, lane)
             hr[lane] = hl
             h[lane] = min(hl, E1[lane] - E[lane])
         ha0 = tt[n4 + 0]
@@ -403,13 +504,13 @@ def arcs_1(
     sin2 = sc[3 * L : 4 * L]
     h = sc[4 * L : 5 * L]
     hr = sc[5 * L : 6 * L]
+    fx = sc[6 * L : 7 * L]
+    ix = fx.view(np.int64)
     ended = 0
     while ended == 0:
         for lane in range(L):
-            cE[lane] = math.cos(E[lane])
-            sE[lane] = math.sin(E[lane])
-            cos2[lane] = math.cos(2.0 * th[lane])
-            sin2[lane] = math.sin(2.0 * th[lane])
+            sE[lane], cE[lane] = _sincos(E[lane])
+            sin2[lane], cos2[lane] = _sincos(2.0 * th[lane])
         for k in range(m):
             r4 = k & 3
             fk = ifac[k]
@@ -488,11 +589,12 @@ def arcs_1(
             tw = tol * min(wcap[lane], max(1.0, abs(w[lane])))
             g1 = max(abs(tt[n4 + lane]) / tol, abs(ww[n4 + lane]) / tw)
             g2 = max(abs(tt[n4 - 1 + lane]) / tol, abs(ww[n4 - 1 + lane]) / tw)
-            hl = 1e300
+            y = 690.0  # log of the step size; exp(690) ~ 1e300 (no limit)
             if g1 > 0.0:
-                hl = g1 ** (-inv_n)
+                y = -_ln(g1, fx, ix, lane) * inv_n
             if g2 > 0.0:
-                hl = min(hl, g2 ** (-inv_n1))
+                y = min(y, -_ln(g2, fx, ix, lane) * inv_n1)
+            hl = _exp(y, fx, ix, lane)
             hr[lane] = hl
             h[lane] = min(hl, E1[lane] - E[lane])
         ha0 = tt[n4 + 0]

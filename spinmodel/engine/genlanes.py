@@ -14,6 +14,7 @@ here for each width in WIDTHS, and tests/test_fast.py checks that the file is cu
 
 from __future__ import annotations
 
+import math
 import pathlib
 import sys
 
@@ -30,13 +31,101 @@ The lane kernels' step loops (`spinmodel.engine.lanes`): ``arcs_L`` steps L lane
 
 import math
 
+import numpy as np
+from numba import njit
+
 from .status import STATUS_MAX_STEPS, STATUS_NONFINITE, STATUS_OK, STATUS_STEP_UNDERFLOW
 from .taylor import shift
+
+_LN2 = math.log(2.0)
+_SQRT2 = math.sqrt(2.0)
 '''
 
 DOC = '''    """Step every active lane of {L} until at least one of them ends its arc (E reaches
     E1, or a failure); return the number of lanes that ended.  See
     `spinmodel.engine.lanes.lanes_arcs`."""
+'''
+
+
+#: sin r to r^17 and cos r to r^18 for |r| <= pi/4 (truncation < 1e-19).
+_SIN = [(-1.0) ** k / math.factorial(2 * k + 1) for k in range(9)]
+_COS = [(-1.0) ** k / math.factorial(2 * k) for k in range(10)]
+#: pi/2 in three parts (the first with 24 bits, so that k PIO2_1 is exact for small k).
+_PIO2 = (1.5707963705062866, -4.3711390001862426e-08, -2.6718907338610155e-24)
+#: ln(m) = 2 atanh(t), t = (m - 1)/(m + 1), for m in [sqrt(1/2), sqrt(2)): |t| <= 0.172,
+#: terms to t^15 (relative truncation < 1e-13);  exp(f) for |f| <= ln(2)/2: terms to f^13.
+_ATANH = [1.0 / (2 * k + 1) for k in range(8)]
+_EXP = [1.0 / math.factorial(k) for k in range(14)]
+
+
+def _horner(out, x, coef, ind, lanes=None):
+    """Source lines setting out = sum_k coef[k] x^k (Horner, one short line per term);
+    with lanes = L, once per lane ("{l}" in out and x is the lane)."""
+    lines = [f"{out} = {coef[-1]!r}"] + [
+        f"{out} = {out} * {x} {'-' if c < 0 else '+'} {abs(c)!r}" for c in reversed(coef[:-1])
+    ]
+    if lanes is None:
+        return "\n".join(" " * ind + t for t in lines)
+    return "\n".join(_lanes(lanes, t, ind) for t in lines)
+
+
+HELPERS = f'''
+_PIO2_1 = {_PIO2[0]!r}
+_PIO2_2 = {_PIO2[1]!r}
+_PIO2_3 = {_PIO2[2]!r}
+
+
+@njit(inline="always")
+def _sincos(x):
+    """(sin x, cos x) for |x| <= 8, to about an ulp: x = k pi/2 + r (Cody-Waite, pi/2 in
+    three parts), series of sin r and cos r for |r| <= pi/4, k mod 4 picks the signs.
+    Replaces the lanes' libm calls (~19 % of their time, four calls per lane-step)."""
+    k = math.floor(x * {2.0 / math.pi!r} + 0.5)
+    r = ((x - k * _PIO2_1) - k * _PIO2_2) - k * _PIO2_3
+    z = r * r
+{_horner("ps", "z", _SIN, 4)}
+{_horner("pc", "z", _COS, 4)}
+    s = r * ps
+    q = int(k) & 3
+    if q == 0:
+        return s, pc
+    if q == 1:
+        return pc, -s
+    if q == 2:
+        return -s, -pc
+    return -pc, s
+
+
+@njit(inline="always")
+def _ln(x, fx, ix, lane):
+    """ln x for finite x > 0 (x = inf gives ~710), to ~1e-13 relative: the exponent from
+    the bits (through fx / ix, a float64 and an int64 view of one scratch array) and
+    2 atanh((m - 1)/(m + 1)) of the mantissa m.  Replaces pow in the step size (libm's
+    pow took ~14 % of the lanes' time)."""
+    fx[lane] = x
+    b = ix[lane]
+    ex = (b >> 52) - 1023
+    ix[lane] = (b & 0xFFFFFFFFFFFFF) | 0x3FF0000000000000
+    m = fx[lane]
+    if m > _SQRT2:
+        m *= 0.5
+        ex += 1
+    t = (m - 1.0) / (m + 1.0)
+    t2 = t * t
+{_horner("p", "t2", _ATANH, 4)}
+    return ex * _LN2 + 2.0 * t * p
+
+
+@njit(inline="always")
+def _exp(y, fx, ix, lane):
+    """exp y for y <= 709 (results below 2^-1022 are held there), to ~1e-14 relative."""
+    k = math.floor(y / _LN2 + 0.5)
+    f = y - k * _LN2
+    if k < -1022.0:
+        k = -1022.0
+    ix[lane] = (int(k) + 1023) << 52
+{_horner("p", "f", _EXP, 4)}
+    return fx[lane] * p
 '''
 
 
@@ -83,13 +172,13 @@ def kernel(L):
         "    sin2 = sc[3 * L : 4 * L]",
         "    h = sc[4 * L : 5 * L]",
         "    hr = sc[5 * L : 6 * L]",
+        "    fx = sc[6 * L : 7 * L]",
+        "    ix = fx.view(np.int64)",
         "    ended = 0",
         f"""    while ended == 0:
         for lane in range(L):
-            cE[lane] = math.cos(E[lane])
-            sE[lane] = math.sin(E[lane])
-            cos2[lane] = math.cos(2.0 * th[lane])
-            sin2[lane] = math.sin(2.0 * th[lane])
+            sE[lane], cE[lane] = _sincos(E[lane])
+            sin2[lane], cos2[lane] = _sincos(2.0 * th[lane])
         for k in range(m):
             r4 = k & 3
             fk = ifac[k]
@@ -168,11 +257,12 @@ def kernel(L):
             tw = tol * min(wcap[lane], max(1.0, abs(w[lane])))
             g1 = max(abs(tt[n4 + lane]) / tol, abs(ww[n4 + lane]) / tw)
             g2 = max(abs(tt[n4 - {L} + lane]) / tol, abs(ww[n4 - {L} + lane]) / tw)
-            hl = 1e300
+            y = 690.0  # log of the step size; exp(690) ~ 1e300 (no limit)
             if g1 > 0.0:
-                hl = g1 ** (-inv_n)
+                y = -_ln(g1, fx, ix, lane) * inv_n
             if g2 > 0.0:
-                hl = min(hl, g2 ** (-inv_n1))
+                y = min(y, -_ln(g2, fx, ix, lane) * inv_n1)
+            hl = _exp(y, fx, ix, lane)
             hr[lane] = hl
             h[lane] = min(hl, E1[lane] - E[lane])""",
         _lanes(L, "ha{l} = tt[n4 + {l}]", 8),
@@ -222,7 +312,7 @@ def kernel(L):
 
 
 def source():
-    return HEADER + "".join("\n\n" + kernel(L) for L in WIDTHS)
+    return HEADER + HELPERS + "".join("\n\n" + kernel(L) for L in WIDTHS)
 
 
 def main(argv):
