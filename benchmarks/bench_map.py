@@ -2,7 +2,8 @@
 earlier git revision, heyoka (scalar and batch), REBOUND, CasADi CVODES and scipy; the
 Jacobian; the exact walk.
 
-Run:  python benchmarks/bench_map.py [--quick] [--rev d4a137e] [--only orbits,jacobian,walk]
+Run:  python benchmarks/bench_map.py [--quick] [--rev d4a137e[,REV...]]
+      [--only orbits,jacobian,walk]
       [--skip heyoka,rebound,casadi,scipy] [--walk-orbits N]
 
 Model: E-domain spin ODE (spinmodel/engine/api.py), e = 0.9684, sigma = 0.2 (2006 HY51).
@@ -84,10 +85,13 @@ def make_engine(mod, method="auto"):
 
 
 def load_revision(rev):
-    """The engine (spinmodel/fast.py) of git revision rev, imported as a temporary module.
+    """The engine (`spinmodel.fast`) of git revision rev, imported beside the installed one.
 
-    Works for revisions where fast.py holds the whole engine (d4a137e and earlier);
-    its relative imports are pointed at the installed package.
+    Up to d4a137e fast.py held the whole engine: it is imported as a temporary module,
+    its relative imports pointed at the installed package.  Later revisions have the
+    engine in spinmodel/engine/: that revision's whole package is extracted (git archive)
+    under the name spinmodel_<rev>, its absolute imports renamed, and its fast module
+    imported (its numba kernels are cached under their own folder).
     """
     try:
         src = subprocess.run(
@@ -99,7 +103,7 @@ def load_revision(rev):
     except (OSError, subprocess.CalledProcessError) as exc:
         return None, f"git show {rev}:spinmodel/fast.py failed ({exc})"
     if "from .engine" in src:
-        return None, f"revision {rev}: fast.py is a re-export shim; give a revision <= d4a137e"
+        return _load_package(rev)
     src = src.replace("from .errors import", "from spinmodel.errors import")
     folder = os.path.join(tempfile.gettempdir(), f"spinmodel_rev_{rev}")
     os.makedirs(folder, exist_ok=True)
@@ -112,6 +116,39 @@ def load_revision(rev):
     importlib.invalidate_caches()
     mod = importlib.import_module(f"fast_{rev}")
     return mod, f"spinmodel/fast.py of git revision {rev} (temporary module {path})"
+
+
+def _load_package(rev):
+    """`spinmodel_<rev>.fast`: the package of git revision rev, renamed (see load_revision)."""
+    import re
+    import warnings
+
+    name = f"spinmodel_{rev}"
+    folder = os.path.join(tempfile.gettempdir(), f"spinmodel_pkg_{rev}")
+    pkg = os.path.join(folder, name)
+    if not os.path.isdir(pkg):
+        os.makedirs(folder, exist_ok=True)
+        tar = subprocess.run(
+            ["git", "-C", ROOT, "archive", rev, "spinmodel"], capture_output=True, check=True
+        ).stdout
+        subprocess.run(["tar", "-x", "-C", folder], input=tar, check=True)
+        pattern = re.compile(r"\b(from|import) spinmodel\b")
+        for dirpath, _dirs, files in os.walk(os.path.join(folder, "spinmodel")):
+            for f in files:
+                if f.endswith(".py"):
+                    path = os.path.join(dirpath, f)
+                    with open(path) as fh:
+                        text = fh.read()
+                    with open(path, "w") as fh:
+                        fh.write(pattern.sub(rf"\1 {name}", text))
+        os.rename(os.path.join(folder, "spinmodel"), pkg)
+    if folder not in sys.path:
+        sys.path.insert(0, folder)
+    importlib.invalidate_caches()
+    with warnings.catch_warnings():  # its xarray accessor re-registers the same name
+        warnings.simplefilter("ignore")
+        mod = importlib.import_module(f"{name}.fast")
+    return mod, f"spinmodel.fast of git revision {rev} (package copy {pkg})"
 
 
 def _heyoka_sys(hy):
@@ -346,11 +383,12 @@ def bench_orbits(args):
     reps = 3 if args.quick else 7
     methods = []  # (name, run, note, nodes per call at low / high spin)
     methods.append(("new engine", make_engine(fast), "spinmodel.fast.map_nodes, tol=1e-10", 64))
-    old, note = load_revision(args.rev)
-    if old is not None:
-        methods.append((f"engine {args.rev}", make_engine(old), note, 64))
-    else:
-        print("old engine:", note)
+    for rev in args.revs:
+        old, note = load_revision(rev)
+        if old is not None:
+            methods.append((f"engine {rev}", make_engine(old), note, 64))
+        else:
+            print(f"engine {rev}:", note)
     ref_fn = None
     if "heyoka" not in args.skip:
         run, note = make_heyoka()
@@ -493,6 +531,7 @@ def bench_walk(args):
                     f"  {rate:.0f} orbits/s, {rate / workers:.0f} per worker ({chains} x {n} "
                     "orbits if no chain stops early; includes process start-up)"
                 )
+    chains_side_by_side(args)
     fast.iterate(0.7, 200.0, E, SIGMA, 2)
     for omega in (20.0, 200.0, 1000.0):
         k = 2000
@@ -502,15 +541,49 @@ def bench_walk(args):
         print(f"  fast.iterate, one chain from {omega:.0f} n, {k} orbits: {k / dt:.0f} orbits/s")
 
 
+def chains_side_by_side(args):
+    """The exact walk's kernel, `iterate_chains` on 8 chains (one batch of lanes), against
+    the same call of every --rev that has it, interleaved, on one core: starts theta
+    uniform in [0, pi), omega uniform in [100, 970] n (seed 0), --walk-orbits orbits."""
+    mods = [("new", fast)]
+    for rev in args.revs:
+        mod, _ = load_revision(rev)
+        if mod is not None and hasattr(mod, "iterate_chains"):
+            mods.append((rev, mod))
+    rng = np.random.default_rng(0)
+    th, w = math.pi * rng.random(8), 100.0 + 870.0 * rng.random(8)
+    n = args.walk_orbits
+    times = {name: [] for name, _ in mods}
+    for _name, mod in mods:
+        mod.iterate_chains(th, w, E, SIGMA, 20)
+    for _ in range(3 if args.quick else 5):
+        for name, mod in mods:
+            t0 = time.perf_counter()
+            mod.iterate_chains(th, w, E, SIGMA, n)
+            times[name].append(time.perf_counter() - t0)
+    print(f"\niterate_chains, 8 chains x {n} orbits, one core, interleaved (median):")
+    t_new = float(np.median(times["new"]))
+    for name, _ in mods:
+        t = float(np.median(times[name]))
+        print(f"  {name:8s}: {8 * n / t:8.0f} orbits/s ({t / t_new:.2f}x the time of new)")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer repeats")
-    ap.add_argument("--rev", default="d4a137e", help="git revision of the engine to compare")
+    ap.add_argument(
+        "--rev",
+        default="d4a137e",
+        help="git revision(s) of the engine to compare, comma-separated (orbits section; "
+        "the Jacobian section takes the first)",
+    )
     ap.add_argument("--only", default="orbits,jacobian,walk", help="sections to run")
     ap.add_argument("--skip", default="", help="comma list: heyoka,rebound,casadi,scipy")
     ap.add_argument("--walk-orbits", type=int, default=20_000)
     args = ap.parse_args(argv)
     args.skip = set(filter(None, args.skip.split(",")))
+    args.revs = [r for r in args.rev.split(",") if r]
+    args.rev = args.revs[0] if args.revs else None
     only = set(args.only.split(","))
     import numba
 

@@ -10,6 +10,13 @@ lane whose arc ends waits (its arithmetic continues on a copy of its last state,
 discarded) until the caller gives it new work, so that lanes never exchange data and a
 lane's result does not depend on what the other lanes hold.
 
+The step loops call no libm function: sin and cos (of E and of 2 theta, four per
+lane-step) come from a Cody-Waite reduction and series, and the step size's two powers
+from an exponent-and-series logarithm and exponential (`_sincos`, `_ln`, `_exp` in the
+generated module; within an ulp, and 1e-14 relative, of libm: tests/test_fast.py).
+Under perf those libm calls had taken a third of the lanes' time; the step counts are
+unchanged.
+
 `run_lanes` keeps every lane busy: whenever a lane's arc ends it runs that lane's scalar
 far-field logic and gives the lane its next arc, of the same orbit, of the chain's next
 orbit, or of the next node.
