@@ -148,7 +148,7 @@ def _jet(E0, wbar, e, sig, sqe):
     """
     n = _ND
     # one allocation, sliced: an allocation costs about as much as a short series
-    rb = np.empty(15 * n)
+    rb = np.empty(14 * n)
     uw = _omega_series(E0, wbar, e, sqe, rb)
     q = rb[0:n]
     g0 = rb[2 * n]
