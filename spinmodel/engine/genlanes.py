@@ -16,7 +16,9 @@ from __future__ import annotations
 
 import math
 import pathlib
+import struct
 import sys
+from fractions import Fraction
 
 #: Lane widths generated: 8 (two AVX2 registers per quantity) for batches, 1 for calls
 #: with fewer nodes or chains than that (the same operations per lane, so the same bits).
@@ -50,8 +52,25 @@ DOC = '''    """Step every active lane of {L} until at least one of them ends it
 #: sin r to r^17 and cos r to r^18 for |r| <= pi/4 (truncation < 1e-19).
 _SIN = [(-1.0) ** k / math.factorial(2 * k + 1) for k in range(9)]
 _COS = [(-1.0) ** k / math.factorial(2 * k) for k in range(10)]
-#: pi/2 in three parts (the first with 24 bits, so that k PIO2_1 is exact for small k).
-_PIO2 = (1.5707963705062866, -4.3711390001862426e-08, -2.6718907338610155e-24)
+#: pi to 63 digits, for the three-part pi/2 of the Cody-Waite reduction.
+_PI_DIGITS = "3.14159265358979323846264338327950288419716939937510582097494459"
+
+
+def _pio2_parts():
+    """pi/2 = p1 + p2 + p3 to ~1e-40: p1 rounded to 24 bits (so that k p1 is exact for
+    small k), p2 and p3 the doubles nearest to what remains."""
+    rest = Fraction(_PI_DIGITS) / 2
+    parts = []
+    for _ in range(3):
+        p = float(rest)
+        if not parts:
+            p = struct.unpack("f", struct.pack("f", p))[0]
+        parts.append(p)
+        rest -= Fraction(p)
+    return tuple(parts)
+
+
+_PIO2 = _pio2_parts()
 #: ln(m) = 2 atanh(t), t = (m - 1)/(m + 1), for m in [sqrt(1/2), sqrt(2)): |t| <= 0.172,
 #: terms to t^15 (relative truncation < 1e-13);  exp(f) for |f| <= ln(2)/2: terms to f^13.
 _ATANH = [1.0 / (2 * k + 1) for k in range(8)]

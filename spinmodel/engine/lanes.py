@@ -60,10 +60,8 @@ NARROW_BELOW = 3
 @njit(cache=True)
 def lanes_buffer(n, width):
     """Work space of the step loops for series order n (>= 5) and width lanes: rows 0-9
-    the series, row 10 per-lane values, zero at the start (no lane holds cos E, sin E)."""
-    buf = np.empty((11, width * max(n + 1, 10)))
-    buf[10, :] = 0.0
-    return buf
+    the series, row 10 seven scratch values per lane."""
+    return np.empty((11, width * max(n + 1, 7)))
 
 
 @njit(cache=True)
