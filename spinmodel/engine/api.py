@@ -73,6 +73,7 @@ import numpy as np
 from numba import njit, prange
 
 from ..errors import IntegrationError, ParameterError, check_count, check_real
+from .arcs import arc_end, orbit_start
 from .dop853 import OMEGA_SCALE_CAP, _rk, _rk_var
 from .farfield import OMEGA_FAR_MIN, _candidates, _choose, far_dev, far_in, far_out
 from .lanes import LANES, run_lanes
@@ -121,64 +122,39 @@ _MODE_TAYLOR = 2  # plain Taylor over the whole orbit
 
 @njit(cache=True)
 def _map_one(th, w, e, sig, tol_t, tol_rk, tol, mode, cand, max_steps):
-    """One aphelion-to-aphelion orbit. Returns th, w, status, steps."""
+    """One aphelion-to-aphelion orbit. Returns th, w, status, steps.  The arcs are those
+    of spinmodel/engine/arcs.py (as in the lanes), each integrated by `taylor_arc`;
+    method "rk" integrates the whole orbit with DOP853."""
     sqe = math.sqrt(1.0 - e * e)
     if not (math.isfinite(th) and math.isfinite(w)):
         return th, w, STATUS_NONFINITE, 0
-    n = order_for(tol_t)
     steps = 0
-    pi = math.pi
-    th, k0 = shift(th)
-    if mode == _MODE_AUTO and abs(w) >= OMEGA_FAR_MIN:
-        nc = cand.shape[0]
-        # ---- incoming arc: aphelion -> -E_c, then the near field to pericentre
-        j1, th1, w1, ewa, eta, e2a = far_in(th, w, e, sig, sqe, tol, cand)
-        if j1 >= 0:
-            th1, k1 = shift(th1)
-            k0 += k1
-            th1, k1, w1, st, steps = taylor_arc(
-                -cand[j1], 0.0, th1, w1, e, sig, sqe, tol_t, n, math.inf, max_steps, steps
-            )
-            k0 += k1
-            if st != STATUS_OK:
-                return unshift(th1, k0), w1, st, steps
-            # ---- outgoing arc: choose E_c2 with the pericentre spin
-            j2 = -1
-            if abs(w1) >= OMEGA_FAR_MIN:
-                j2 = _choose(cand, w1, e, sig, sqe, tol, ewa, eta, e2a, 0, False)
-            Eprev = 0.0
-            while j2 >= 0:
-                Ec2 = cand[j2]
-                th1, k1, w1, st, steps = taylor_arc(
-                    Eprev, Ec2, th1, w1, e, sig, sqe, tol_t, n, math.inf, max_steps, steps
-                )
-                k0 += k1
-                if st != STATUS_OK:
-                    return unshift(th1, k0), w1, st, steps
-                Eprev = Ec2
-                ok, th2, w2 = far_out(Ec2, th1, w1, e, sig, sqe, tol)
-                if ok:
-                    th2 = unshift(th2, k0)
-                    if not (math.isfinite(th2) and math.isfinite(w2)):
-                        return th2, w2, STATUS_NONFINITE, steps
-                    return th2, w2, STATUS_OK, steps
-                j2 += 1
-                if j2 >= nc:
-                    break
-            th1, k1, w1, st, steps = taylor_arc(
-                Eprev, pi, th1, w1, e, sig, sqe, tol_t, n, OMEGA_SCALE_CAP, max_steps, steps
-            )
-            k0 += k1
-            return unshift(th1, k0), w1, st, steps
     if mode == _MODE_RK:
+        th, k0 = shift(th)
         th1, w1, st, h, steps = _rk(
-            -pi, pi, th, w, e, sig, sqe, tol_rk, -1.0, max_steps, steps, OMEGA_SCALE_CAP
+            -math.pi, math.pi, th, w, e, sig, sqe, tol_rk, -1.0, max_steps, steps, OMEGA_SCALE_CAP
         )
         return unshift(th1, k0), w1, st, steps
-    th1, k1, w1, st, steps = taylor_arc(
-        -pi, pi, th, w, e, sig, sqe, tol_t, n, OMEGA_SCALE_CAP, max_steps, steps
+    n = order_for(tol_t)
+    stage, E, E1, th, w, ksh, wcap, ewa, eta, e2a = orbit_start(
+        th, w, mode == _MODE_AUTO, e, sig, sqe, tol, cand
     )
-    return unshift(th1, k0 + k1), w1, st, steps
+    jc = 0
+    while True:
+        th, k1, w, st, steps = taylor_arc(
+            E, E1, th, w, e, sig, sqe, tol_t, n, wcap, max_steps, steps
+        )
+        ksh += k1
+        if st != STATUS_OK:
+            return unshift(th, ksh), w, st, steps
+        E = E1
+        done, stage, E1, wcap, jc, th, w = arc_end(
+            stage, E, th, w, ksh, jc, ewa, eta, e2a, e, sig, sqe, tol, cand
+        )
+        if done:
+            if not (math.isfinite(th) and math.isfinite(w)):
+                return th, w, STATUS_NONFINITE, steps
+            return th, w, STATUS_OK, steps
 
 
 # ---------------------------------------------------------------- batch kernels

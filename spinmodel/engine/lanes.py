@@ -32,15 +32,17 @@ from numba import types as nbt
 from numba.core import config as nbconfig
 
 from . import _lanekernels
+from .arcs import IDLE as _IDLE
+from .arcs import arc_end, orbit_start
 from .dop853 import OMEGA_SCALE_CAP
-from .farfield import OMEGA_FAR_MIN, _candidates, _choose, far_in, far_out
+from .farfield import _candidates
 from .status import (
     STATUS_NONFINITE,
     STATUS_OK,
     STATUS_STOP_ABOVE,
     STATUS_STOP_BELOW,
 )
-from .taylor import order_for, shift, unshift
+from .taylor import order_for, unshift
 
 TWO_PI = 2.0 * math.pi
 
@@ -128,92 +130,55 @@ lane_arcs = _compile_slp(_lanekernels.arcs_1, _SIG)
 
 
 # ---------------------------------------------------------------- the lane scheduler
-# stages of a lane's current arc (see _run_lanes)
-_IDLE = 0  # no work
-_IN = 1  # near field, -E_c1 -> 0
-_OUT = 2  # near field, E_prev -> candidate E_c2
-_TAIL = 3  # Taylor from E_prev to aphelion (far field refused on the way out)
-_WHOLE = 4  # Taylor over the whole orbit
+# (the sequence of arcs is spinmodel/engine/arcs.py; these store its state per lane)
 
 
 @njit(cache=True)
 def _start_orbit(
     lane, th_in, w_in, far, e, sig, sqe, tol, cand, E, E1, th, w, ksh, wcap, stage, keep
 ):
-    """Set lane up for one orbit from the aphelion state (th_in, w_in): the incoming far
-    field (`far_in`, as in ``_map_one`` of spinmodel/engine/api.py) and the arc the near
-    field then integrates.  keep[lane] holds (ewa, eta, e2a) for the way out."""
-    pi = math.pi
-    th0, k0 = shift(th_in)
-    ksh[lane] = k0
-    if far and abs(w_in) >= OMEGA_FAR_MIN:
-        j1, th1, w1, ewa, eta, e2a = far_in(th0, w_in, e, sig, sqe, tol, cand)
-        if j1 >= 0:
-            th1, k1 = shift(th1)
-            ksh[lane] += k1
-            E[lane] = -cand[j1]
-            E1[lane] = 0.0
-            th[lane] = th1
-            w[lane] = w1
-            wcap[lane] = math.inf
-            stage[lane] = _IN
-            keep[lane, 0] = ewa
-            keep[lane, 1] = eta
-            keep[lane, 2] = e2a
-            return
-    E[lane] = -pi
-    E1[lane] = pi
-    th[lane] = th0
-    w[lane] = w_in
-    wcap[lane] = OMEGA_SCALE_CAP
-    stage[lane] = _WHOLE
+    """`orbit_start` for lane; keep[lane] holds (ewa, eta, e2a) for the way out."""
+    s, a, a1, t, v, k, c, ewa, eta, e2a = orbit_start(th_in, w_in, far, e, sig, sqe, tol, cand)
+    stage[lane] = s
+    E[lane] = a
+    E1[lane] = a1
+    th[lane] = t
+    w[lane] = v
+    ksh[lane] = k
+    wcap[lane] = c
+    keep[lane, 0] = ewa
+    keep[lane, 1] = eta
+    keep[lane, 2] = e2a
 
 
 @njit(cache=True)
 def _next_arc(lane, e, sig, sqe, tol, cand, E, E1, th, w, ksh, wcap, stage, jc, keep):
-    """After lane's arc ended normally: set its next arc and return False, or finish the
-    orbit (th[lane], w[lane] := the aphelion state, theta unwrapped) and return True.
-    The same sequence of arcs as ``_map_one``."""
-    pi = math.pi
-    nc = cand.shape[0]
-    s = stage[lane]
-    if s == _IN or s == _OUT:
-        if s == _IN:
-            j2 = -1
-            if abs(w[lane]) >= OMEGA_FAR_MIN:
-                j2 = _choose(
-                    cand,
-                    w[lane],
-                    e,
-                    sig,
-                    sqe,
-                    tol,
-                    keep[lane, 0],
-                    keep[lane, 1],
-                    keep[lane, 2],
-                    0,
-                    False,
-                )
-        else:
-            ok, th2, w2 = far_out(E[lane], th[lane], w[lane], e, sig, sqe, tol)
-            if ok:
-                th[lane] = unshift(th2, ksh[lane])
-                w[lane] = w2
-                return True
-            j2 = jc[lane] + 1
-            if j2 >= nc:
-                j2 = -1
-        if j2 >= 0:
-            jc[lane] = j2
-            E1[lane] = cand[j2]
-            stage[lane] = _OUT
-        else:
-            E1[lane] = pi
-            wcap[lane] = OMEGA_SCALE_CAP
-            stage[lane] = _TAIL
-        return False
-    th[lane] = unshift(th[lane], ksh[lane])
-    return True
+    """`arc_end` for lane: set its next arc and return False, or finish the orbit
+    (th[lane], w[lane] := the aphelion state, theta unwrapped) and return True."""
+    done, s, a1, c, j, t, v = arc_end(
+        stage[lane],
+        E[lane],
+        th[lane],
+        w[lane],
+        ksh[lane],
+        jc[lane],
+        keep[lane, 0],
+        keep[lane, 1],
+        keep[lane, 2],
+        e,
+        sig,
+        sqe,
+        tol,
+        cand,
+    )
+    th[lane] = t
+    w[lane] = v
+    if not done:
+        stage[lane] = s
+        E1[lane] = a1
+        wcap[lane] = c
+        jc[lane] = j
+    return done
 
 
 @njit(cache=True)
