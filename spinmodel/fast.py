@@ -36,7 +36,6 @@ import numpy as np
 from .engine.api import (
     DEFAULT_MAX_STEPS,
     LANES,
-    OMEGA_FAR_MIN,
     OMEGA_SCALE_CAP,
     RK_TOL_FACTOR,
     TAYLOR_TOL_FACTOR,
@@ -46,6 +45,7 @@ from .engine.api import (
     map_nodes_jacobian,
     warmup,
 )
+from .engine.farfield import OMEGA_FAR_MIN
 from .engine.status import (
     STATUS_MAX_STEPS,
     STATUS_MESSAGES,

@@ -501,3 +501,21 @@ def test_lane_sincos_ln_exp_agree_with_libm():
         h = step(g, 1.0 / n)
         assert np.abs(h / g ** (-1.0 / n) - 1.0).max() < 2e-14
     assert step(np.array([np.inf]), 1.0 / 16)[0] < 1e-14
+
+
+def test_jacobian_of_a_failed_orbit_is_nan():
+    """A node whose orbit fails (here: too few steps allowed) gets NaN in jac, whatever
+    arc it failed in, with either method; the others are unaffected."""
+    th = np.array([0.4, 1.3, 2.2, 0.1])
+    w = np.array([25.0, 350.0, 1000.0, -150.0])
+    for method in ("auto", "rk"):
+        ok = fast.map_nodes_jacobian(th, w, 0.9684, SIGMA, method=method)
+        for max_steps in (3, 40, 120):
+            a, b, jac, status = fast.map_nodes_jacobian(
+                th, w, 0.9684, SIGMA, method=method, max_steps=max_steps, raise_on_fail=False
+            )
+            failed = status != fast.STATUS_OK
+            if max_steps == 3:
+                assert failed.all()
+            assert np.isnan(jac[failed]).all()
+            np.testing.assert_array_equal(jac[~failed], ok[2][~failed])

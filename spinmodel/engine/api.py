@@ -73,9 +73,9 @@ import numpy as np
 from numba import njit, prange
 
 from ..errors import IntegrationError, ParameterError, check_count, check_real
-from .arcs import arc_end, orbit_start
+from .arcs import IN, OUT, arc_end, orbit_start
 from .dop853 import OMEGA_SCALE_CAP, _rk, _rk_var
-from .farfield import OMEGA_FAR_MIN, _candidates, _choose, far_dev, far_in, far_out
+from .farfield import _candidates, far_dev
 from .lanes import LANES, run_lanes
 from .status import (
     STATUS_MESSAGES,
@@ -356,77 +356,55 @@ def _far_jac(E0, E1, th, w, e, sig, sqe, jac):
 
 @njit(cache=True)
 def _jac_one(th, w, e, sig, tol_t, tol, cand, max_steps, jac):
-    """One orbit and its Jacobian (written to jac, 2x2): the far-field arcs of _map_one
-    differentiated by far_dev differences, the near field by the variational equations in
-    the Taylor recurrences.  Returns th, w, status."""
+    """One orbit and its Jacobian (written to jac, 2x2; NaN if the orbit fails): the arcs
+    of spinmodel/engine/arcs.py (those of _map_one), the far-field arcs differentiated by
+    far_dev differences, the near field by the variational equations in the Taylor
+    recurrences.  Returns th, w, status."""
     sqe = math.sqrt(1.0 - e * e)
     n = order_for(tol_t)
     steps = 0
     pi = math.pi
-    th, k0 = shift(th)
     tan = np.array([1.0, 0.0, 0.0, 1.0])
     jf = np.empty((2, 2))
-    if abs(w) >= OMEGA_FAR_MIN:
-        nc = cand.shape[0]
-        j1, th1, w1, ewa, eta, e2a = far_in(th, w, e, sig, sqe, tol, cand)
-        if j1 >= 0:
-            Ec1 = cand[j1]
-            _far_jac(-pi, -Ec1, th, w, e, sig, sqe, jf)
-            tan[0] = jf[0, 0]
-            tan[1] = jf[1, 0]
-            tan[2] = jf[0, 1]
-            tan[3] = jf[1, 1]
-            th1, k1 = shift(th1)
-            k0 += k1
-            th1, k1, w1, st, steps = taylor_arc_var(
-                -Ec1, 0.0, th1, w1, tan, e, sig, sqe, tol_t, n, math.inf, max_steps, steps
-            )
-            k0 += k1
-            if st != STATUS_OK:
-                return unshift(th1, k0), w1, st
-            j2 = -1
-            if abs(w1) >= OMEGA_FAR_MIN:
-                j2 = _choose(cand, w1, e, sig, sqe, tol, ewa, eta, e2a, 0, False)
-            Eprev = 0.0
-            while j2 >= 0:
-                Ec2 = cand[j2]
-                th1, k1, w1, st, steps = taylor_arc_var(
-                    Eprev, Ec2, th1, w1, tan, e, sig, sqe, tol_t, n, math.inf, max_steps, steps
-                )
-                k0 += k1
-                if st != STATUS_OK:
-                    return unshift(th1, k0), w1, st
-                Eprev = Ec2
-                ok, th2, w2 = far_out(Ec2, th1, w1, e, sig, sqe, tol)
-                if ok:
-                    _far_jac(Ec2, pi, th1, w1, e, sig, sqe, jf)
-                    jac[0, 0] = jf[0, 0] * tan[0] + jf[0, 1] * tan[1]
-                    jac[1, 0] = jf[1, 0] * tan[0] + jf[1, 1] * tan[1]
-                    jac[0, 1] = jf[0, 0] * tan[2] + jf[0, 1] * tan[3]
-                    jac[1, 1] = jf[1, 0] * tan[2] + jf[1, 1] * tan[3]
-                    th2 = unshift(th2, k0)
-                    st = STATUS_OK if math.isfinite(th2) and math.isfinite(w2) else STATUS_NONFINITE
-                    return th2, w2, st
-                j2 += 1
-                if j2 >= nc:
-                    break
-            th1, k1, w1, st, steps = taylor_arc_var(
-                Eprev, pi, th1, w1, tan, e, sig, sqe, tol_t, n, OMEGA_SCALE_CAP, max_steps, steps
-            )
-            k0 += k1
-            jac[0, 0] = tan[0]
-            jac[1, 0] = tan[1]
-            jac[0, 1] = tan[2]
-            jac[1, 1] = tan[3]
-            return unshift(th1, k0), w1, st
-    th1, k1, w1, st, steps = taylor_arc_var(
-        -pi, pi, th, w, tan, e, sig, sqe, tol_t, n, OMEGA_SCALE_CAP, max_steps, steps
-    )
+    th_a, _k = shift(th)  # the aphelion state on orbit_start's reduced scale
+    w_a = w
+    stage, E, E1, th, w, ksh, wcap, ewa, eta, e2a = orbit_start(th, w, True, e, sig, sqe, tol, cand)
+    if stage == IN:
+        _far_jac(-pi, E, th_a, w_a, e, sig, sqe, jf)
+        tan[0] = jf[0, 0]
+        tan[1] = jf[1, 0]
+        tan[2] = jf[0, 1]
+        tan[3] = jf[1, 1]
+    jc = 0
+    while True:
+        th, k1, w, st, steps = taylor_arc_var(
+            E, E1, th, w, tan, e, sig, sqe, tol_t, n, wcap, max_steps, steps
+        )
+        ksh += k1
+        if st != STATUS_OK:
+            jac[:, :] = math.nan
+            return unshift(th, ksh), w, st
+        E = E1
+        ended = stage
+        th_e, w_e = th, w
+        done, stage, E1, wcap, jc, th, w = arc_end(
+            stage, E, th, w, ksh, jc, ewa, eta, e2a, e, sig, sqe, tol, cand
+        )
+        if done:
+            break
+    if ended == OUT:  # the outgoing far field, from the state at E_c2
+        _far_jac(E, pi, th_e, w_e, e, sig, sqe, jf)
+        jac[0, 0] = jf[0, 0] * tan[0] + jf[0, 1] * tan[1]
+        jac[1, 0] = jf[1, 0] * tan[0] + jf[1, 1] * tan[1]
+        jac[0, 1] = jf[0, 0] * tan[2] + jf[0, 1] * tan[3]
+        jac[1, 1] = jf[1, 0] * tan[2] + jf[1, 1] * tan[3]
+        st = STATUS_OK if math.isfinite(th) and math.isfinite(w) else STATUS_NONFINITE
+        return th, w, st
     jac[0, 0] = tan[0]
     jac[1, 0] = tan[1]
     jac[0, 1] = tan[2]
     jac[1, 1] = tan[3]
-    return unshift(th1, k0 + k1), w1, st
+    return th, w, STATUS_OK
 
 
 @njit(cache=True)
@@ -461,6 +439,8 @@ def _jac_kernel_rk(theta, omega, e, sig, tol, max_steps):
         jac[i, 0, 1] = y[3]
         jac[i, 1, 0] = y[4]
         jac[i, 1, 1] = y[5]
+        if st != STATUS_OK:
+            jac[i] = math.nan
         status[i] = st
     return th_out, w_out, jac, status
 
@@ -634,7 +614,8 @@ def map_nodes_jacobian(
     -------
     theta_out, omega_out : numpy.ndarray, shape (n,)
     jac : numpy.ndarray, shape (n, 2, 2)
-        ``jac[i] = [[dtheta'/dtheta, dtheta'/domega], [domega'/dtheta, domega'/domega]]``.
+        ``jac[i] = [[dtheta'/dtheta, dtheta'/domega], [domega'/dtheta, domega'/domega]]``;
+        NaN for a node whose orbit failed (status != STATUS_OK).
     status : numpy.ndarray of int
     """
     e, sigma, tol, mode = _check_common(e, sigma, tol, method)
