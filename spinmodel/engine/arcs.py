@@ -1,6 +1,7 @@
 """The sequence of arcs of one orbit, aphelion to aphelion: one definition for the
-one-node map (``_map_one`` in spinmodel/engine/api.py) and the lanes (`run_lanes` in
-spinmodel/engine/lanes.py), which differ only in how they integrate an arc.
+one-node map and its Jacobian (``_map_one``, ``_jac_one`` in spinmodel/engine/api.py) and
+the lanes (`run_lanes` in spinmodel/engine/lanes.py), which differ only in how they
+integrate an arc (the Jacobian also differentiates the far-field arcs).
 
 An orbit starts with `orbit_start`: the incoming far field (`far_in`) from aphelion to
 -E_c and the near-field arc -E_c -> 0 (stage IN), or, where the far field is refused or
