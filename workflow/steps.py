@@ -71,6 +71,18 @@ STEPS = [
         f"{S}/portrait_omega_criterion.py --out {{out}}",
         "~5 min (estimate)",
     ),
+    # --- docs/forecast.md, docs/method.md (issue 28: their numbers from a rule)
+    Step(
+        "forecast_table",
+        f"{S}/forecast_table.py --out {{out}}",
+        "77 s wall, 13 s CPU (measured, this session at load ~3: 8 forecasts of 3600 orbits)",
+    ),
+    Step(
+        "method_tolerance",
+        f"{S}/method_tolerance.py --out {{out}}",
+        "28 s wall, 5 s CPU (measured, this session: 3 CVODES orbits, DOP853, one Jacobian)",
+        quick=f"{S}/method_tolerance.py --out {{out}} --quick",
+    ),
     # --- the barrier (docs/portrait.md, docs/validation.md)
     Step(
         "greene_s02_q34",
