@@ -10,6 +10,8 @@ import click
 
 from spinmodel.errors import SpinModelError
 
+from .names import integrator_type
+
 
 class UserError(click.ClickException):
     """A SpinModelError shown as one line with exit code 2."""
@@ -34,12 +36,14 @@ def user_errors(func):
 
 
 def integrator_option(default: str = "cvodes"):
+    """--integrator {cvodes, idas, engine} (``fast``: the deprecated spelling of engine);
+    the command receives the new spelling (`names.library_backend` gives the library's)."""
     return click.option(
         "--integrator",
-        type=click.Choice(["cvodes", "idas", "fast"]),
+        type=integrator_type(),
         default=default,
         show_default=True,
-        help="Exact-map backend: CasADi CVODES, CasADi IDAS or the compiled engine.",
+        help="Exact-map backend: CasADi CVODES, CasADi IDAS or the compiled exact engine.",
     )
 
 

@@ -20,6 +20,7 @@ from .common import (
     refuse_given,
     user_errors,
 )
+from .names import library_backend
 from .progress import ResumableProgress, progress_bar
 
 
@@ -30,8 +31,9 @@ from .progress import ResumableProgress, progress_bar
     type=click.Choice(tuple(SURROGATE_KINDS)),
     default="random-theta",
     show_default=True,
-    help="Surrogate kind: the paper's fast or high-fidelity method, or the "
-    "area-preserving generating-function fit of a theta-star store (--from).",
+    help='Surrogate kind: random-theta (the paper\'s "fast method"), theta-star (its '
+    "high-fidelity method), or symplectic, the area-preserving generating-function fit of "
+    "a theta-star store (--from).",
 )
 @click.option(
     "--from",
@@ -50,7 +52,11 @@ from .progress import ResumableProgress, progress_bar
     "--theta-points", type=int, default=None, help="Angle nodes over [0, pi], both ends included."
 )
 @click.option(
-    "--tol", type=float, default=1e-10, show_default=True, help="Tolerance of the fast engine."
+    "--tol",
+    type=float,
+    default=1e-10,
+    show_default=True,
+    help="Tolerance of the compiled engine (--integrator engine).",
 )
 @click.option(
     "--block-rows",
@@ -59,7 +65,7 @@ from .progress import ResumableProgress, progress_bar
     show_default=True,
     help="omega rows per block (the unit saved as it finishes); a resume needs the same value.",
 )
-@integrator_option("fast")
+@integrator_option("engine")
 @executor_options
 @click.option(
     "--output",
@@ -143,7 +149,7 @@ def grid_cmd(
                 from_store,
                 samples=samples,
                 seed=seed,
-                integrator=integrator,
+                integrator=library_backend(integrator),
                 tol=tol,
                 progress=bar.update,
             )
@@ -182,7 +188,7 @@ def grid_cmd(
         omega_max=omega_max,
         omega_step=omega_step,
         theta_points=theta_points,
-        integrator=integrator,
+        integrator=library_backend(integrator),  # the library's "fast" for the engine
         tol=tol,
         body=b.name if b else "",
     )

@@ -16,6 +16,7 @@ from .breakup_cmd import breakup_cmd
 from .common import interrupted_line
 from .forecast_cmd import forecast_cmd
 from .grid_cmd import grid_cmd
+from .names import flush_deprecations
 from .plot_cmd import plot_cmd
 from .portrait_cmd import portrait_cmd
 from .resonance_cmd import resonance_cmd
@@ -50,6 +51,7 @@ class OneLineErrors(click.Group):
     """
 
     def main(self, *args, standalone_mode: bool = True, **kwargs):
+        flush_deprecations(show=False)  # none left from an earlier call in this process
         if not standalone_mode:
             return super().main(*args, standalone_mode=False, **kwargs)
         argv = kwargs.get("args", args[0] if args else None)
@@ -58,8 +60,10 @@ class OneLineErrors(click.Group):
             previous = signal.signal(signal.SIGTERM, _on_sigterm)
         except ValueError:  # not the main thread
             previous = None
+        ok = False
         try:
             code = super().main(*args, standalone_mode=False, **kwargs)
+            ok = True
         except click.UsageError as exc:  # no usage block, no "Try --help" line
             click.echo(f"Error: {exc.format_message()}", err=True)
             sys.exit(exc.exit_code)
@@ -74,6 +78,9 @@ class OneLineErrors(click.Group):
             click.echo(interrupted_line(), err=True)
             sys.exit(143 if isinstance(cause, Terminated) else 130)
         finally:
+            # old spellings: one line each once the command has done its work (a refused
+            # command answers with its one-line error alone)
+            flush_deprecations(show=ok)
             set_command(None)
             if previous is not None:
                 signal.signal(signal.SIGTERM, previous)

@@ -12,7 +12,8 @@ from spinmodel.constants import PAPER_OMEGA0, PAPER_ORBITS, PAPER_THETA0, RESONA
 from spinmodel.errors import check_count
 
 from .body_options import model_options, resolve
-from .common import claim_output, output_option, user_errors
+from .common import claim_output, output_option, refuse_given, user_errors
+from .names import SCAN_INTEGRATORS, integrator_type, library_backend, refine_type, scan_refine
 from .progress import progress_bar
 
 
@@ -172,11 +173,19 @@ def find_cmd(
     help="Bracketing grid spacing in omega, units of n.",
 )
 @click.option(
-    "--refine",
-    type=click.Choice(["casadi", "fast"]),
-    default="casadi",
+    "--integrator",
+    type=integrator_type(SCAN_INTEGRATORS),
+    default="cvodes",
     show_default=True,
-    help="Final Newton + monodromy: CasADi/CVODES or the fast engine.",
+    help="Backend of the final Newton step and the monodromy matrix: CVODES "
+    "sensitivities (CasADi) or the compiled exact engine's variational equations.",
+)
+@click.option(
+    "--refine",
+    type=refine_type(),
+    default=None,
+    hidden=True,
+    help="Deprecated spelling of --integrator: casadi = cvodes, fast = engine.",
 )
 @click.option(
     "--island/--no-island",
@@ -194,11 +203,29 @@ def find_cmd(
 @output_option("resonance_scan.nc")
 @user_errors
 def scan_cmd(
-    body_spec, omega_min, omega_max, step, refine, island, island_orbits, output, overwrite
+    body_spec,
+    omega_min,
+    omega_max,
+    step,
+    integrator,
+    refine,
+    island,
+    island_orbits,
+    output,
+    overwrite,
 ) -> None:
     """All symmetric period-1 resonances in an omega band (theta = 0 and pi/2 lines)."""
     from spinmodel import resonance as res
     from spinmodel.io import write_netcdf_atomic
+
+    if refine is not None:  # --refine casadi|fast, the old spelling of --integrator
+        refuse_given(
+            {"integrator": "--integrator"},
+            "with --refine, its deprecated spelling",
+            "--integrator cvodes|engine alone",
+        )
+        integrator = refine
+    refine = scan_refine(integrator)  # the library's "casadi" / "fast"
 
     with claim_output(output, inputs=(), overwrite=overwrite):
         b, model = _model(body_spec)
@@ -209,7 +236,7 @@ def scan_cmd(
         def on_start():
             click.echo(
                 f"scanning {omega_min:g}..{omega_max:g} n for period-1 points (step "
-                f"{step:g} n, refine {refine}) ...",
+                f"{step:g} n, Newton and monodromy on {integrator}) ...",
                 err=True,
             )
 
@@ -275,10 +302,11 @@ def scan_cmd(
 )
 @click.option(
     "--integrator",
-    type=click.Choice(["cvodes", "idas", "fast"]),
+    type=integrator_type(),
     default="cvodes",
     show_default=True,
-    help="Backend of the verification orbits.",
+    help="Backend of the verification orbits: CasADi CVODES, CasADi IDAS or the compiled "
+    "exact engine.",
 )
 @output_option("resonance_verify.nc")
 @user_errors
@@ -295,7 +323,13 @@ def verify_cmd(body_spec, theta0, omega0, orbits, integrator, output, overwrite)
         fp = res.find_fixed_point(model, theta0, omega0)
         click.echo("resonance: " + _describe(fp, b))
         ds = res.verify_orbit(
-            model, theta0, omega0, orbits, fixed_point=fp, backend=integrator, body=name
+            model,
+            theta0,
+            omega0,
+            orbits,
+            fixed_point=fp,
+            backend=library_backend(integrator),
+            body=name,
         )
         write_netcdf_atomic(ds, output)
         a = ds.attrs

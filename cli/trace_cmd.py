@@ -16,6 +16,7 @@ from .common import (
     output_option,
     user_errors,
 )
+from .names import library_backend
 from .progress import ResumableProgress
 
 
@@ -36,11 +37,15 @@ from .progress import ResumableProgress
     "--checkpoint-every",
     type=int,
     default=None,
-    help="Orbits per checkpoint piece, >= 1 (default 10000 fast, 50 CasADi; "
-    "with --model 3d: 20 fast, 10 CasADi).",
+    help="Orbits per checkpoint piece, >= 1 (default 10000 on the engine, 50 on CVODES or "
+    "IDAS; with --model 3d: 20 on the engine, 10 on CVODES or IDAS).",
 )
 @click.option(
-    "--tol", type=float, default=1e-10, show_default=True, help="Tolerance of the fast engine."
+    "--tol",
+    type=float,
+    default=1e-10,
+    show_default=True,
+    help="Tolerance of the compiled engine (--integrator engine).",
 )
 @integrator_option("cvodes")
 @click.option(
@@ -119,7 +124,7 @@ def trace_cmd(
     """Integrate the exact equation of motion for ORBITS orbits, aphelion to aphelion.
 
     Defaults reproduce the setting of the paper's Fig. 1 (2006 HY51, sigma = 0.2, 400 orbits).
-    Long runs (e.g. --integrator fast --orbits 1000000) checkpoint to OUTPUT.parts/ and resume
+    Long runs (e.g. --integrator engine --orbits 1000000) checkpoint to OUTPUT.parts/ and resume
     from there when rerun after an interruption; so do 3D traces (--model 3d).
     With --yorp C or --yorp-rate R the YORP torque is on (a body or an orbit; the spin must
     stay above the pericentre rate, where the rotation average holds; --model 3d: the spin
@@ -128,6 +133,7 @@ def trace_cmd(
     from spinmodel import AphelionMap, SpinModel
     from spinmodel.aphelion import run_trace
 
+    integrator = library_backend(integrator)  # the library's name of the engine: "fast"
     b, e, sigma = resolve(body_spec)
     if radiation is not None and b is None:
         raise ParameterError(

@@ -9,7 +9,6 @@ import click
 
 from spinmodel.bodies import time_text
 from spinmodel.registry import INTERPOLATIONS, RESOLUTIONS
-from spinmodel.registry import WALK_METHOD_CHOICES as METHOD_CHOICES
 
 from .body_options import model_options, resolve
 from .common import (
@@ -20,6 +19,7 @@ from .common import (
     output_option,
     user_errors,
 )
+from .names import walk_method_type
 from .progress import ResumableProgress
 
 
@@ -27,12 +27,13 @@ from .progress import ResumableProgress
 @model_options
 @click.option(
     "--method",
-    type=click.Choice(METHOD_CHOICES),
-    default="fast",
+    type=walk_method_type(),
+    default="random-theta",
     show_default=True,
-    help="fast (= random-theta) = the paper's random-theta surrogate; theta-star = "
-    "high-fidelity map; symplectic = area-preserving surrogate (bundled, or from "
-    "`grid --kind symplectic`); exact = compiled exact map.",
+    help="The map a walk iterates: random-theta = the paper's surrogate with a fresh "
+    'random angle every orbit (its "fast method"); theta-star = its high-fidelity '
+    "surrogate; symplectic = area-preserving surrogate (bundled, or from "
+    "`grid --kind symplectic`); exact = the exact map on the compiled engine.",
 )
 @click.option(
     "--surrogate",
@@ -123,7 +124,11 @@ from .progress import ResumableProgress
     "it does not stop them (the summary and the dataset say so).",
 )
 @click.option(
-    "--tol", type=float, default=1e-10, show_default=True, help="Tolerance of the exact method."
+    "--tol",
+    type=float,
+    default=1e-10,
+    show_default=True,
+    help="Tolerance of the compiled engine (--method exact).",
 )
 @executor_options
 @output_option("walk.nc")
@@ -153,9 +158,9 @@ def walk_cmd(
 ):
     """Run an ensemble of spin histories and print its statistics.
 
-    With no arguments: the paper's fast-method ensemble for 2006 HY51 at sigma = 0.2
-    (100 chains x 5e6 orbits) on the bundled surrogate. An interrupted run resumes from the
-    chains it finished (kept in OUTPUT.parts/).
+    With no arguments: the paper's random-theta ensemble (its "fast method") for 2006 HY51
+    at sigma = 0.2 (100 chains x 5e6 orbits) on the bundled surrogate. An interrupted run
+    resumes from the chains it finished (kept in OUTPUT.parts/).
     With --yorp C or --yorp-rate R (a body or an orbit; --method exact only, the compiled
     engine with the torque on, the rotation average applied at every spin as in the walks
     of `spinmodel breakup --yorp`) the walk feels the YORP torque; --yorp 0 is the walk
@@ -208,13 +213,11 @@ def _refuse_idle_options(method, surrogate, interpolation) -> None:
             "--interpolation with --method exact, which interpolates no store; accepted: "
             "another --method, or leave it out"
         )
-    if given_option("resolution") and (
-        surrogate is not None or method not in ("fast", "random-theta")
-    ):
+    if given_option("resolution") and (surrogate is not None or method != "random-theta"):
         why = "a given --surrogate" if surrogate is not None else f"--method {method}"
         raise ParameterError(
             f"--resolution with {why}: it picks one of the bundled random-theta stores; "
-            "accepted: --resolution with the bundled store of --method fast/random-theta"
+            "accepted: --resolution with the bundled store of --method random-theta"
         )
 
 

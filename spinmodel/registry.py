@@ -116,8 +116,8 @@ def register_kind(name: str, target: str) -> None:
     SURROGATE_KINDS[name] = target
 
 
-#: Other names of kinds: ``fast`` is the paper's name of the random-theta method (and the
-#: walk CLI's ``--method fast``); the compiled exact engine is ``spinmodel.fast``.
+#: Other names of kinds: ``fast`` (the paper's "fast method") is random-theta; on the walk
+#: CLI ``--method fast`` is a deprecated alias of ``--method random-theta`` (cli/names.py).
 KIND_ALIASES = {"fast": "random-theta"}
 #: The kinds that `spinmodel grid` builds on a node grid of the exact map.
 GRID_KINDS = ("random-theta", "theta-star")
@@ -126,7 +126,8 @@ GRID_KINDS = ("random-theta", "theta-star")
 EXACT = "exact"
 #: Walk methods: one per surrogate kind, and the exact map.
 WALK_METHODS = (*SURROGATE_KINDS, EXACT)
-#: Names the walk CLI accepts for ``--method`` (aliases first).
+#: Names `walks.WalkSpec` accepts for ``method`` (aliases first); the walk CLI offers
+#: `WALK_METHODS` and takes the aliases as deprecated spellings.
 WALK_METHOD_CHOICES = (*KIND_ALIASES, *WALK_METHODS)
 #: Capture-detector settings: "auto" runs it on deterministic maps only.
 CAPTURE_MODES = ("auto", "on", "off")
@@ -143,7 +144,8 @@ RESOLUTIONS = ("paper", "fine")
 EXACT_BACKEND_GROUP = "spinmodel.exact_backends"
 #: Exact-map backend name -> "module:Class" (`spinmodel.exact.make_backend`).
 EXACT_BACKENDS = KindRegistry(EXACT_BACKEND_GROUP)
-#: Other names of backends: ``fast`` is the CLI's (and `AphelionMap`'s) name of the engine.
+#: Other names of backends: ``fast`` is the engine's old name (still `AphelionMap`'s and the
+#: provenance strings' ``fast tol=...``; on the CLI ``--integrator fast`` is deprecated).
 BACKEND_ALIASES = {"fast": "engine"}
 
 
@@ -153,8 +155,9 @@ def register_backend(name: str, target: str) -> None:
     EXACT_BACKENDS[name] = target
 
 
-#: Exact-map backends of `spinmodel.AphelionMap` (the CLI's ``--integrator``).
-INTEGRATORS = ("cvodes", "idas", "fast")
+#: The exact-map backends the CLI's ``--integrator`` offers (``engine``: the compiled
+#: engine, `spinmodel.AphelionMap`'s ``"fast"``; ``fast`` is accepted, deprecated).
+INTEGRATORS = ("cvodes", "idas", "engine")
 
 #: Greene's test's largest period q by default (the portrait's barrier search).
 GREENE_QMAX = 34
