@@ -17,15 +17,35 @@ body's fission period, rho = 3 pi / (G P^2) (1211 kg m^-3 for 3 h): the same cri
 fission spin uses, so the two cannot disagree.
 
 White dwarf luminosity: Mestel's (1952) cooling law, L proportional to M t^(-7/5), in the
-fitted form used for planetary systems around white dwarfs (Bonsor & Wyatt 2010, MNRAS
-409, 1631; Veras 2016, R. Soc. Open Sci. 3, 150571),
+"modified-Mestel" form L ~ (0.1 + t_cool / Myr)^-1.18 used for planetary systems around
+white dwarfs (Bonsor & Wyatt 2010, MNRAS 409, 1631; Veras 2016, R. Soc. Open Sci. 3, 150571),
 
     L_WD = 3.26 L_sun (M / 0.6 M_sun) (0.1 + t_cool / Myr)^-1.18
 
-at solar metallicity and a carbon core (the published form has composition factors that
-are 1 there; verify them against the source before using another composition):
-`white_dwarf_luminosity`. It gives 9.4e-4 L_sun at 1 Gyr for 0.6 M_sun, the order of
-detailed cooling tracks (log L ~ -3 at 1 Gyr); it is an analytic fit, not a cooling track.
+(`white_dwarf_luminosity`). What was checked against a source, and what was not (issue 30):
+
+* The form, the 0.1 Myr offset and the exponent 1.18 are those of the BSE code (Hurley,
+  Tout & Pols 2002; its file hrdiag.f, e.g. the public copy in nuaghi/BSE_IC10X-1 at commit
+  c64bf66), whose words are "modified-Mestel cooling" and
+  ``lum = 300.d0*mt*zpars(14)/(xx*(aj+0.1d0))**1.18d0`` for ``aj.lt.9000.0`` (aj: the
+  age in Myr, mt the mass in M_sun, zpars(14) = Z^0.4, xx = aco = 16 for a carbon-oxygen
+  core), and beyond 9000 Myr a steeper ``**6.48d0`` branch that this law does not have
+  (so above ~9 Gyr it overestimates L). The plain Mestel branch there is
+  ``635.d0*mt*zpars(14)/(xx*(aj+0.1d0))**1.4d0``.
+* The prefactor 3.26 L_sun (and the composition factor (Z/0.02)^0.4 that Bonsor & Wyatt's
+  form is recalled to carry) could not be read in Bonsor & Wyatt (2010) or Veras (2016)
+  here: neither text is available to this project. BSE's own constants give
+  300 x 0.6 x 0.02^0.4 / 16^1.18 = 1.43 L_sun at Z = 0.02, not 3.26.
+* Against a published cooling track, the Montreal sequence for a 0.6 M_sun carbon-oxygen
+  white dwarf with a hydrogen atmosphere (Bergeron et al., table ``Table_Mass_0.6``:
+  M_bol and age by T_eff), 3.26 L_sun gives the track's luminosity within a factor 1.9
+  (0.75-1.83, rms 0.16 dex) from 1 Myr to 10 Gyr, where BSE's 1.43 L_sun would be 0.33-0.80
+  (tests/applications/test_radiation.py). So 3.26 is kept: it is the better fit to the
+  track at hand, but it is not confirmed from its source. A 1e-3 L_sun white dwarf is
+  949 Myr old by this law and ~810 Myr by the track.
+
+It is an analytic fit, not a cooling track; it has no composition factor here (solar
+metallicity, carbon-oxygen core assumed).
 """
 
 from __future__ import annotations
@@ -39,7 +59,9 @@ import numpy as np
 from . import yorp
 from .errors import ParameterError, check_real
 
-#: Constants of Mestel's law in the form of Bonsor & Wyatt (2010): L_sun, Myr, exponent.
+#: Constants of the modified-Mestel law (module notes): L_sun, Myr, exponent. The offset and
+#: exponent are BSE's (hrdiag.f); the prefactor is Bonsor & Wyatt's (2010), not checked
+#: against their text (unavailable here), within a factor 1.9 of the Montreal 0.6 M_sun track.
 MESTEL_L0 = 3.26
 MESTEL_T0_MYR = 0.1
 MESTEL_EXPONENT = 1.18

@@ -579,6 +579,18 @@ STEPS = [
         " --out {out}",
         "~5 s (estimate: reads two datasets, draws one figure)",
     ),
+    Step(
+        "yorp_constants",
+        f"{S}/yorp_constants.py --out {{out}}",
+        "~10 s (measured: the quick form, the same run, 10 s wall at load ~7)",
+    ),
+    Step(
+        "yorp_boundary_grid",
+        f"{S}/yorp_boundary_grid.py --results docs/studies/yorp_boundary_grid_c1e-2.nc"
+        " --figure docs/studies/yorp_boundary_grid.png --out {out}",
+        "~15 min CPU (estimate from the quick form: 16 q_max in 54 s CPU, 152 s wall at load"
+        " ~3; the full form is 8 (e, sigma) cells x 32 q_max; resumable by cell)",
+    ),
 ]
 
 BY_NAME = {s.name: s for s in STEPS}
