@@ -189,12 +189,18 @@ def standard_map(K: float) -> ReversibleMap:
 # ---------------------------------------------------------------- orbits
 @dataclass(frozen=True)
 class PeriodicOrbit:
-    """A periodic orbit Phi^k(x_0) = x_0 + (m L, 0) with its linear stability.
+    """A periodic orbit Phi^k(x_0) = x_0 + (m L, 0) with its linear stability: the
+    toolkit's one periodic-point type (issue 27). The resonance finders return its
+    subclass `spinmodel.resonances.common.Resonance` (theta, omega, half_turns and the
+    paper's Omega); CasADi Newton (`spinmodel.resonances.points.solve_periodic_point`)
+    returns it too.
 
     Attributes
     ----------
     points : tuple of (float, float)
-        x_0 .. x_{k-1}, angle reduced to [0, L).
+        x_0 .. x_{k-1}. The finders of `spinmodel.portrait` reduce the angle to [0, L);
+        the CasADi Newton and the resonance finders keep x_0 where Newton put it (the
+        paper's endpoint is theta = 3 pi/2) and reduce only the images x_1 ..
     period : int
         k (minimal).
     winding : int
@@ -210,6 +216,8 @@ class PeriodicOrbit:
     symmetry : str
         "I0" (points on Fix(I0)), "I1" (on Fix(I1) only), "I0+I1" (odd period: one on
         each), "asymmetric", or "" (not classified: `refine_orbit` results).
+    iterations : int
+        Newton iterations taken (0: found by bracketing, or already converged at the guess).
     """
 
     points: tuple[tuple[float, float], ...]
@@ -220,6 +228,12 @@ class PeriodicOrbit:
     stability: Stability
     symmetric: bool = True
     symmetry: str = ""
+    iterations: int = 0
+
+    @property
+    def kind(self) -> str:
+        """The stability class ("elliptic", "hyperbolic", "parabolic")."""
+        return self.stability.kind
 
     @property
     def rotation_number(self) -> float:
@@ -292,7 +306,7 @@ def monodromy(pm: ReversibleMap, x0, period: int):
     return pts, lifts, M
 
 
-def _make_orbit(pm, pts, lifts, M, period, x0, symmetric, parabolic_tol, symmetry=""):
+def _make_orbit(pm, pts, lifts, M, period, x0, symmetric, parabolic_tol, symmetry="", iterations=0):
     L = pm.angle_period
     x0r = pts[0]
     m = int(round((pts[-1][0] + lifts * L - x0r[0]) / L))
@@ -306,6 +320,7 @@ def _make_orbit(pm, pts, lifts, M, period, x0, symmetric, parabolic_tol, symmetr
         stability=classify(M, parabolic_tol),
         symmetric=symmetric,
         symmetry=symmetry,
+        iterations=iterations,
     )
 
 
@@ -352,7 +367,7 @@ def refine_orbit(
     L = pm.angle_period
     x = np.asarray(x0, dtype=float).ravel().copy()
     res = math.inf
-    for _ in range(max_iter + 1):
+    for it in range(max_iter + 1):
         pts, lifts, M = monodromy(pm, x, period)
         xk = pts[-1][0] + lifts * L + (x[0] - pts[0][0])
         m = int(round((xk - x[0]) / L)) if winding is None else int(winding)
@@ -361,7 +376,9 @@ def refine_orbit(
         if not np.isfinite(res):
             break
         if res < tol:
-            return _make_orbit(pm, pts, lifts, M, period, x, symmetric, parabolic_tol)
+            return _make_orbit(
+                pm, pts, lifts, M, period, x, symmetric, parabolic_tol, iterations=it
+            )
         try:
             dx = np.linalg.solve(M - np.eye(2), -g)
         except np.linalg.LinAlgError:

@@ -18,7 +18,7 @@ from ..errors import (
 )
 from ..model import SpinModel
 from ..provenance import provenance
-from .common import DEFAULT_ABSTOL, FixedPoint, FixedPointError
+from .common import DEFAULT_ABSTOL, FixedPointError, Resonance
 from .fixed import find_fixed_point
 
 
@@ -108,7 +108,7 @@ def refine_walk_captures(
 
 
 def fixed_points_dataset(
-    points: Sequence[FixedPoint],
+    points: Sequence[Resonance],
     model: SpinModel,
     *,
     body: str | None = None,

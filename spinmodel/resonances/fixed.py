@@ -1,5 +1,5 @@
-"""Fixed points (resonances) of the spin model: the type, Newton from a guess, and the
-paper's update-amplitude criterion.
+"""Fixed points (resonances) of the spin model: Newton from a guess, and the paper's
+update-amplitude criterion.
 
 Split from spinmodel.resonance (issue 27), which re-exports every name.
 """
@@ -20,12 +20,12 @@ from ..errors import (
 )
 from ..model import SpinModel
 from ..settings import IntegratorSettings
-from .common import DEFAULT_ABSTOL, MAX_JUMP, MAX_PERIOD, OMEGA_LIMIT, FixedPoint, FixedPointError
+from .common import DEFAULT_ABSTOL, MAX_JUMP, MAX_PERIOD, OMEGA_LIMIT, FixedPointError, Resonance
 from .islands import island_half_width
 from .points import _map_many, exact_step, solve_periodic_point
 
 
-def criterion_agreement(points: Sequence[FixedPoint]) -> tuple[int, int]:
+def criterion_agreement(points: Sequence[Resonance]) -> tuple[int, int]:
     """(agreeing, total) restoring roots where elliptic <=> Omega < n/pi."""
     rest = [p for p in points if p.restoring]
     return sum((p.kind == "elliptic") == p.paper_criterion for p in rest), len(rest)
@@ -61,7 +61,7 @@ def find_fixed_point(
     amplitude: bool = True,
     island: bool = True,
     island_orbits: int = PAPER_ORBITS,
-) -> FixedPoint:
+) -> Resonance:
     """Newton-refine a resonance of the exact map from a guess, with its stability.
 
     Parameters
@@ -92,7 +92,9 @@ def find_fixed_point(
 
     Returns
     -------
-    FixedPoint
+    Resonance
+        A `PeriodicOrbit` of the exact map (``theta``, ``omega``, ``half_turns``, ...);
+        a period-k result holds the k points of its cycle.
 
     Raises
     ------
@@ -130,6 +132,7 @@ def find_fixed_point(
         solver=solver,
         abstol=abstol,
         max_iter=max_iter,
+        angle_period=math.pi,
     )
     theta, omega = pp.x
     if abs(omega - omega0) > max_jump:
@@ -139,23 +142,23 @@ def find_fixed_point(
             f"resonance); residual {pp.residual:.3g}; give a closer guess or half_turns",
             pp.residual,
         )
-    fp = FixedPoint(
-        theta=theta,
-        omega=omega,
+    fp = Resonance(
+        points=pp.points,
         period=period,
-        half_turns=half_turns,
-        residual=pp.residual,
-        iterations=pp.iterations,
+        winding=half_turns,
         monodromy=pp.monodromy,
+        residual=pp.residual,
         stability=pp.stability,
+        symmetric=False,
+        iterations=pp.iterations,
         method="casadi",
     )
     return _decorate(model, fp, amplitude=amplitude, island=island, island_orbits=island_orbits)
 
 
 def _decorate(
-    model, fp: FixedPoint, *, amplitude: bool, island: bool, island_orbits: int
-) -> FixedPoint:
+    model, fp: Resonance, *, amplitude: bool, island: bool, island_orbits: int
+) -> Resonance:
     Om = update_amplitude(model, fp.theta, fp.omega) if amplitude else math.nan
     isl = (
         island_half_width(model, fp, orbits=island_orbits)

@@ -16,12 +16,12 @@ from ..errors import (
     check_count,
 )
 from ..model import SpinModel
-from .common import ISLAND_BAND, ISLAND_THETA, FixedPoint
+from .common import ISLAND_BAND, ISLAND_THETA, Resonance
 from .points import _map_many
 
 
 # ---------------------------------------------------------------- islands
-def _trapped(model, fps: Sequence[FixedPoint], idx, omega0, orbits: int) -> np.ndarray:
+def _trapped(model, fps: Sequence[Resonance], idx, omega0, orbits: int) -> np.ndarray:
     """Do the cycles from (theta_fp, omega0) stay in the island band for ``orbits`` cycles?
 
     ``idx[i]`` is the fixed point of start i; all starts are advanced together.
@@ -51,7 +51,7 @@ def _trapped(model, fps: Sequence[FixedPoint], idx, omega0, orbits: int) -> np.n
 
 
 def island_half_widths(
-    model: SpinModel, fps: Sequence[FixedPoint], *, orbits: int = PAPER_ORBITS, bisections: int = 7
+    model: SpinModel, fps: Sequence[Resonance], *, orbits: int = PAPER_ORBITS, bisections: int = 7
 ) -> np.ndarray:
     """Half-width along omega of the stable island around each elliptic point, units of n.
 
@@ -65,7 +65,7 @@ def island_half_widths(
 
     Parameters
     ----------
-    fps : sequence of FixedPoint
+    fps : sequence of Resonance
         Points of one period.
     orbits : int
         Cycles each trial start must stay trapped.
@@ -105,7 +105,7 @@ def island_half_widths(
 
 
 def island_half_width(
-    model: SpinModel, fp: FixedPoint, *, orbits: int = PAPER_ORBITS, bisections: int = 7
+    model: SpinModel, fp: Resonance, *, orbits: int = PAPER_ORBITS, bisections: int = 7
 ) -> float:
     """`island_half_widths` of one point (NaN unless elliptic)."""
     return float(island_half_widths(model, [fp], orbits=orbits, bisections=bisections)[0])

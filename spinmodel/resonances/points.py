@@ -9,7 +9,6 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
@@ -24,33 +23,42 @@ from ..errors import (
     check_real,
 )
 from ..model import SpinModel, integrator
-from ..portrait.periodic import Stability, classify
+from ..portrait.periodic import PeriodicOrbit, classify
 from ..settings import IntegratorSettings, default_settings
-from .common import DEFAULT_ABSTOL, FAST_SCAN_TOL, MAX_PERIOD, PARABOLIC_TOL, FixedPointError
+from .common import (
+    DEFAULT_ABSTOL,
+    FAST_SCAN_TOL,
+    MAX_PERIOD,
+    PARABOLIC_TOL,
+    DeprecatedRecord,
+    FixedPointError,
+    warn_deprecated,
+)
 
 
-@dataclass(frozen=True)
-class PeriodicPoint:
-    """A converged periodic point of a map given as a CasADi Function.
+class PeriodicPoint(metaclass=DeprecatedRecord):
+    """Deprecated alias of `PeriodicOrbit` (kept for one release): `solve_periodic_point`
+    returns a `PeriodicOrbit`, whose ``x`` (= ``points[0]``), ``monodromy``, ``residual``,
+    ``iterations`` and ``stability`` are what a PeriodicPoint had. ``PeriodicPoint(x,
+    monodromy, residual, iterations, stability)`` warns and builds a period-1 orbit of
+    winding 0; ``isinstance(o, PeriodicPoint)`` is ``isinstance(o, PeriodicOrbit)``."""
 
-    Attributes
-    ----------
-    x : tuple of float
-        The point.
-    monodromy : tuple of tuple of float
-        d Phi^k/dx at the point.
-    residual : float
-        max |Phi^k(x) - x - shift| at the point.
-    iterations : int
-        Newton iterations taken.
-    stability : Stability
-    """
+    replaced_by = PeriodicOrbit
 
-    x: tuple[float, ...]
-    monodromy: tuple[tuple[float, ...], ...]
-    residual: float
-    iterations: int
-    stability: Stability
+    def __new__(cls, x, monodromy, residual, iterations, stability) -> PeriodicOrbit:
+        warn_deprecated(
+            "spinmodel.resonance.PeriodicPoint", "spinmodel.portrait.periodic.PeriodicOrbit"
+        )
+        return PeriodicOrbit(
+            points=(tuple(float(v) for v in x),),
+            period=1,
+            winding=0,
+            monodromy=monodromy,
+            residual=residual,
+            stability=stability,
+            symmetric=False,
+            iterations=iterations,
+        )
 
 
 @functools.cache
@@ -88,7 +96,8 @@ def solve_periodic_point(
     abstol: float = DEFAULT_ABSTOL,
     max_iter: int = 20,
     parabolic_tol: float = PARABOLIC_TOL,
-) -> PeriodicPoint:
+    angle_period: float | None = None,
+) -> PeriodicOrbit:
     """Newton solve of Phi^k(x) = x + shift for any map given as a CasADi Function.
 
     Parameters
@@ -111,10 +120,19 @@ def solve_periodic_point(
         Stopping tolerance on max |G|; keep it above the map's noise floor.
     max_iter : int
         Most Newton iterations.
+    angle_period : float, optional
+        L, the period of the map in x[0] (pi for the spin map): the orbit's ``winding``
+        is then shift[0] / L and its images x_1 .. x_{k-1} have the angle reduced to
+        [0, L). Without it the lattice is unknown: ``winding`` is 0 and the images are
+        kept lifted.
 
     Returns
     -------
-    PeriodicPoint
+    PeriodicOrbit
+        ``points[0]`` (``x``) the converged point as Newton returned it, ``points[1:]``
+        its images under ``step`` (k - 1 more evaluations), ``monodromy``, ``residual``,
+        ``iterations``, ``stability``; ``symmetric`` False, ``symmetry`` "" (not
+        classified).
 
     Raises
     ------
@@ -174,13 +192,37 @@ def solve_periodic_point(
         raise IntegrationError(
             f"monodromy at x={x.tolist()} failed: {str(exc).splitlines()[-1]}"
         ) from None
-    return PeriodicPoint(
-        x=tuple(float(v) for v in x),
+    return PeriodicOrbit(
+        points=_cycle(step, x, params, period, angle_period),
+        period=period,
+        winding=0 if angle_period is None else int(round(shift[0] / angle_period)),
         monodromy=tuple(tuple(float(v) for v in row) for row in Mx),
         residual=residual,
-        iterations=iterations,
         stability=classify(Mx, parabolic_tol),
+        symmetric=False,
+        iterations=iterations,
     )
+
+
+def _cycle(step, x, params, period: int, angle_period: float | None) -> tuple:
+    """x and its k - 1 images under ``step`` (angle reduced to [0, L) when L is known)."""
+    pts = [tuple(float(v) for v in x)]
+    y = x
+    for _ in range(period - 1):
+        try:
+            with quietly(f"the cycle from x={x.tolist()}"):
+                y = np.asarray(step(y, *params), dtype=float).ravel()
+        except IntegrationError:
+            raise
+        except RuntimeError as exc:
+            raise IntegrationError(
+                f"the cycle from x={x.tolist()} failed: {str(exc).splitlines()[-1]}"
+            ) from None
+        p = y.copy()
+        if angle_period is not None:
+            p[0] -= angle_period * math.floor(p[0] / angle_period)
+        pts.append(tuple(float(v) for v in p))
+    return tuple(pts)
 
 
 # ---------------------------------------------------------------- the spin model

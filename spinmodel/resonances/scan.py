@@ -19,7 +19,7 @@ from ..model import SpinModel
 from ..portrait.periodic import classify
 from ..roots import illinois
 from ..settings import IntegratorSettings
-from .common import DEFAULT_ABSTOL, OMEGA_LIMIT, FixedPoint, FixedPointError
+from .common import DEFAULT_ABSTOL, OMEGA_LIMIT, FixedPointError, Resonance
 from .fixed import find_fixed_point, update_amplitude
 from .islands import island_half_widths
 from .points import _jacobian_many, _map_many
@@ -46,7 +46,7 @@ def scan_fixed_points(
     period_tol: float = 1e-6,
     progress=None,
     on_start=None,
-) -> list[FixedPoint]:
+) -> list[Resonance]:
     """All symmetric period-1 resonances with omega in [omega_min, omega_max].
 
     Parameters
@@ -74,8 +74,8 @@ def scan_fixed_points(
 
     Returns
     -------
-    list of FixedPoint
-        Sorted by omega.
+    list of Resonance
+        Sorted by omega; each on Fix(I0) (``symmetry`` "I0").
     """
     omega_min = check_real("omega_min", omega_min, lo=-OMEGA_LIMIT, hi=OMEGA_LIMIT)
     omega_max = check_real("omega_max", omega_max, lo=-OMEGA_LIMIT, hi=OMEGA_LIMIT)
@@ -90,7 +90,7 @@ def scan_fixed_points(
     if on_start is not None:
         on_start()
     grid = np.arange(omega_min, omega_max + step / 2, step)
-    points: list[FixedPoint] = []
+    points: list[Resonance] = []
     for s in lines:
         s = float(s)
 
@@ -113,7 +113,7 @@ def scan_fixed_points(
         amp = np.atleast_1d(update_amplitude(model, np.full(roots.shape, s), roots))
         for j in range(roots.size):
             res = max(abs(t1[j] - s - m[j] * math.pi), abs(w1[j] - roots[j]))
-            fp = FixedPoint(
+            fp = Resonance.from_point(
                 theta=s,
                 omega=float(roots[j]),
                 period=1,
@@ -124,6 +124,7 @@ def scan_fixed_points(
                 stability=classify(jac[j]),
                 Omega=float(amp[j]),
                 method="fast",
+                symmetry="I0",
             )
             if refine == "casadi":
                 try:
@@ -137,7 +138,7 @@ def scan_fixed_points(
                         amplitude=False,
                         island=False,
                     )
-                    fp = replace(fp2, Omega=fp.Omega)
+                    fp = replace(fp2, Omega=fp.Omega, symmetric=True, symmetry="I0")
                 except FixedPointError:
                     # Keep the fast root; its method says it was not refined.
                     fp = replace(fp, method="fast-unrefined")

@@ -18,12 +18,12 @@ from ..errors import (
 from ..model import SpinModel
 from ..provenance import provenance
 from ..settings import IntegratorSettings
-from .common import FixedPoint
+from .common import Resonance
 from .fixed import _check_guess, find_fixed_point
 
 
 # ---------------------------------------------------------------- verification
-def _normal_form(fp: FixedPoint) -> np.ndarray:
+def _normal_form(fp: Resonance) -> np.ndarray:
     """P^-1 of M = P Rot P^-1 (elliptic point), to measure winding angles."""
     M = np.asarray(fp.monodromy)
     lam, vec = np.linalg.eig(M)
@@ -39,7 +39,7 @@ def verify_orbit(
     omega0: float = PAPER_OMEGA0,
     orbits: int = PAPER_ORBITS,
     *,
-    fixed_point: FixedPoint | None = None,
+    fixed_point: Resonance | None = None,
     backend: str = "cvodes",
     body: str | None = None,
     settings: IntegratorSettings | None = None,
@@ -55,7 +55,7 @@ def verify_orbit(
         Start at aphelion (rad, n); default the paper's Fig. 6 start.
     orbits : int
         Number of orbits (default 400, as in the paper).
-    fixed_point : FixedPoint, optional
+    fixed_point : Resonance, optional
         The resonance to measure against; default: `find_fixed_point` from the start.
     backend : {"cvodes", "idas", "fast"}
         Integrator of the verification orbits.
