@@ -11,6 +11,11 @@ or `LEFT_BELOW` / `LEFT_ABOVE` when the step leaves the surrogate) and a cached 
     def walk_kernel(P1, P2, n_w, ..., hist):  # walk_loop's arguments after ``step``
         walk_loop(my_step, P1, P2, n_w, ..., hist)
 
+A kind whose walks take the YORP torque also writes ``torque_kernel``, the same three
+lines with `walk_loop_torque` and the four increments (``pre_theta, pre_omega,
+post_theta, post_omega``, `spinmodel.walks.torque`) after ``method``; `walk_loop` is
+`walk_loop_torque` with zero increments, so one loop serves both.
+
 numba cannot cache a function that takes a jitted function as an argument at the top
 level, but it caches a kernel that passes a fixed one inside (the arguments spelled out:
 ``*args`` or an inline="always" step would make the step a first-class function value,
@@ -262,6 +267,9 @@ def obs_finish(code, orbit, theta, omega, wmin, wmax, track, count, reset, above
 
 
 # ----------------------------------------------------------------------------- the chain loop
+_INV_2PI = 0.5 / math.pi
+
+
 @nb.njit(cache=True, inline="always")
 def walk_loop(
     step,
@@ -289,8 +297,50 @@ def walk_loop(
 
     Each chain seeds its stream from (seed, chain), draws omega_0 uniform in
     [start_lo, start_hi) and theta_0 uniform in [0, pi) (unless ``given`` holds its start),
-    and runs up to ``n_orbits`` orbits through the observer.
+    and runs up to ``n_orbits`` orbits through the observer. No torque: `walk_loop_torque`
+    with zero increments, whose constant branch the compiler removes.
     """
+    walk_loop_torque(
+        step, P1, P2, n_w, n_p, w0, dw, method, 0.0, 0.0, 0.0, 0.0, chains, seed, n_orbits,
+        start_lo, start_hi, given, pf, pi_, out_f, out_i, rec, hist,
+    )  # fmt: skip
+
+
+@nb.njit(cache=True, inline="always")
+def walk_loop_torque(
+    step,
+    P1,
+    P2,
+    n_w,
+    n_p,
+    w0,
+    dw,
+    method,
+    pre_theta,
+    pre_omega,
+    post_theta,
+    post_omega,
+    chains,
+    seed,
+    n_orbits,
+    start_lo,
+    start_hi,
+    given,
+    pf,
+    pi_,
+    out_f,
+    out_i,
+    rec,
+    hist,
+):
+    """`walk_loop` with a per-orbit increment around each step (the YORP torque's share of
+    the orbit, `spinmodel.walks.torque`): (pre_theta, pre_omega) added to the aphelion
+    state before ``step``, (post_theta, post_omega) after it, theta' then reduced to
+    [0, 2 pi). All four zero: `walk_loop`'s chains, bit for bit (the increments are not
+    added at all). A step that leaves the surrogate from the pre-incremented state ends the
+    chain at the last aphelion state, as without a torque.
+    """
+    torque = pre_theta != 0.0 or pre_omega != 0.0 or post_theta != 0.0 or post_omega != 0.0
     s = np.empty(4, np.uint64)
     n_stuck = pi_[_Q_N_STUCK]
     rec_every = pi_[_Q_RECORD_EVERY]
@@ -316,7 +366,15 @@ def walk_loop(
         slot = 0
         orbit = 0
         for i in range(n_orbits):
-            th1, w1, code = step(P1, P2, n_w, n_p, w0, dw, method, theta, omega, s)
+            if torque:
+                th1, w1, code = step(
+                    P1, P2, n_w, n_p, w0, dw, method, theta + pre_theta, omega + pre_omega, s
+                )
+                th1 += post_theta
+                th1 -= 2 * math.pi * math.floor(th1 * _INV_2PI)
+                w1 += post_omega
+            else:
+                th1, w1, code = step(P1, P2, n_w, n_p, w0, dw, method, theta, omega, s)
             if code != RUNNING:
                 break
             theta = th1
@@ -418,4 +476,5 @@ __all__ = [
     "observer_params",
     "uniform",
     "walk_loop",
+    "walk_loop_torque",
 ]

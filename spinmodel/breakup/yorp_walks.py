@@ -12,7 +12,8 @@ import math
 import numpy as np
 
 from .. import fast, yorp
-from ..errors import ParameterError, check_count, check_real
+from ..errors import ParameterError, check_count
+from ..walks.torque import orbit_increment
 from .fission import WalkTimes
 from .start import Start
 
@@ -29,15 +30,11 @@ def split_increment(y: float, e: float) -> tuple[float, float, float, float]:
         pre  = (Y I1 - pi Y J, Y J),     post = (Y (pi J - I1), Y J),
 
     whose sum with the free rotation of the pre-increment is the whole orbit's
-    (pi v, v), v = 2 Y J (`yorp.theta_shift_per_orbit`, `yorp.drift_per_orbit`).
+    (pi v, v), v = 2 Y J (`yorp.theta_shift_per_orbit`, `yorp.drift_per_orbit`). The
+    closed form is `spinmodel.walks.torque.orbit_increment`, which the surrogate walks with
+    the torque add around their steps.
     """
-    from scipy.integrate import quad
-
-    ecc = check_real("e", e, lo=0.0, hi=1.0)
-    jj = math.pi / math.sqrt(1.0 - ecc * ecc)
-    i1 = quad(lambda u: (u - ecc * math.sin(u)) / (1.0 - ecc * math.cos(u)), 0.0, math.pi,
-              epsabs=1e-13, epsrel=1e-13)[0]  # fmt: skip
-    return y * i1 - math.pi * y * jj, y * jj, y * (math.pi * jj - i1), y * jj
+    return orbit_increment(y, e)
 
 
 def split_map(theta, omega, e: float, sigma: float, y: float, tol: float = 1e-10):

@@ -13,7 +13,7 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..interp import padded_eval
-from ..walkkernel import LEFT_ABOVE, LEFT_BELOW, RUNNING, uniform, walk_loop
+from ..walkkernel import LEFT_ABOVE, LEFT_BELOW, RUNNING, uniform, walk_loop, walk_loop_torque
 from .interpolated import Surrogate
 
 
@@ -45,6 +45,20 @@ def walk_kernel(
 
 
 @nb.njit(cache=True)
+def torque_kernel(
+    P1, P2, n_w, n_p, w0, dw, method, pre_theta, pre_omega, post_theta, post_omega, chains,
+    seed, n_orbits, start_lo, start_hi, given, pf, pi_, out_f, out_i, rec, hist,
+):  # fmt: skip
+    """`walk_kernel` with the YORP torque's per-orbit increment
+    (`spinmodel.walkkernel.walk_loop_torque`, `spinmodel.walks.torque`)."""
+    walk_loop_torque(
+        _walk_step, P1, P2, n_w, n_p, w0, dw, method, pre_theta, pre_omega, post_theta,
+        post_omega, chains, seed, n_orbits, start_lo, start_hi, given, pf, pi_, out_f, out_i,
+        rec, hist,
+    )  # fmt: skip
+
+
+@nb.njit(cache=True)
 def _update_many(P, n_w, n_p, w0, dw, method, theta, omega, w_out):
     for k in range(theta.size):
         w_out[k] = random_theta_update(P, n_w, n_p, w0, dw, method, theta[k], omega[k])
@@ -55,6 +69,8 @@ class RandomThetaSurrogate(Surrogate):
 
     kind = "random-theta"
     walk_kernel = staticmethod(walk_kernel)
+    #: the walk kernel with the YORP torque's per-orbit increment (`spinmodel.walks.torque`)
+    torque_kernel = staticmethod(torque_kernel)
     redraws_angle = True
     #: linear: the convergence study shows it robust at low spin (docs/validation.md)
     default_interpolation = "linear"

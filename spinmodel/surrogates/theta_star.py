@@ -15,7 +15,7 @@ import numba as nb
 import numpy as np
 
 from ..interp import padded_eval_pair
-from ..walkkernel import LEFT_ABOVE, LEFT_BELOW, RUNNING, walk_loop
+from ..walkkernel import LEFT_ABOVE, LEFT_BELOW, RUNNING, walk_loop, walk_loop_torque
 from .interpolated import Surrogate
 
 _INV_PI = 1.0 / math.pi
@@ -59,6 +59,20 @@ def walk_kernel(
 
 
 @nb.njit(cache=True)
+def torque_kernel(
+    P1, P2, n_w, n_p, w0, dw, method, pre_theta, pre_omega, post_theta, post_omega, chains,
+    seed, n_orbits, start_lo, start_hi, given, pf, pi_, out_f, out_i, rec, hist,
+):  # fmt: skip
+    """`walk_kernel` with the YORP torque's per-orbit increment
+    (`spinmodel.walkkernel.walk_loop_torque`, `spinmodel.walks.torque`)."""
+    walk_loop_torque(
+        _walk_step, P1, P2, n_w, n_p, w0, dw, method, pre_theta, pre_omega, post_theta,
+        post_omega, chains, seed, n_orbits, start_lo, start_hi, given, pf, pi_, out_f, out_i,
+        rec, hist,
+    )  # fmt: skip
+
+
+@nb.njit(cache=True)
 def _update_many(P1, P2, n_w, n_p, w0, dw, method, theta, omega, t_out, w_out):
     for k in range(theta.size):
         t_out[k], w_out[k] = theta_star_update(P1, P2, n_w, n_p, w0, dw, method, theta[k], omega[k])
@@ -69,6 +83,8 @@ class ThetaStarSurrogate(Surrogate):
 
     kind = "theta-star"
     walk_kernel = staticmethod(walk_kernel)
+    #: the walk kernel with the YORP torque's per-orbit increment (`spinmodel.walks.torque`)
+    torque_kernel = staticmethod(torque_kernel)
     redraws_angle = False
     default_interpolation = "bicubic"
 

@@ -14,7 +14,7 @@ import numba as nb
 import numpy as np
 
 from ..interp import bspline_derivatives, bspline_weights
-from ..walkkernel import LEFT_ABOVE, LEFT_BELOW, RUNNING, walk_loop
+from ..walkkernel import LEFT_ABOVE, LEFT_BELOW, RUNNING, walk_loop, walk_loop_torque
 
 #: Newton on omega': stop when the step is below NEWTON_RTOL max(1, |omega'|).
 NEWTON_RTOL = 4.0 * np.finfo(float).eps
@@ -238,6 +238,20 @@ def walk_kernel(
     walk_loop(
         _walk_step, P1, P2, n_w, n_p, w0, dw, method, chains, seed, n_orbits, start_lo,
         start_hi, given, pf, pi_, out_f, out_i, rec, hist,
+    )  # fmt: skip
+
+
+@nb.njit(cache=True)
+def torque_kernel(
+    P1, P2, n_w, n_p, w0, dw, method, pre_theta, pre_omega, post_theta, post_omega, chains,
+    seed, n_orbits, start_lo, start_hi, given, pf, pi_, out_f, out_i, rec, hist,
+):  # fmt: skip
+    """`walk_kernel` with the YORP torque's per-orbit increment
+    (`spinmodel.walkkernel.walk_loop_torque`, `spinmodel.walks.torque`)."""
+    walk_loop_torque(
+        _walk_step, P1, P2, n_w, n_p, w0, dw, method, pre_theta, pre_omega, post_theta,
+        post_omega, chains, seed, n_orbits, start_lo, start_hi, given, pf, pi_, out_f, out_i,
+        rec, hist,
     )  # fmt: skip
 
 

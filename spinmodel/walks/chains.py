@@ -22,6 +22,7 @@ from ..walkkernel import (
     obs_start,
     observe_states,
 )
+from . import torque
 from .spec import WalkSpec
 
 #: The per-chain results a chunk returns, by name: fields of the kernels' records
@@ -72,9 +73,14 @@ def walk_chunk(spec: WalkSpec, tables: KernelTables | None, chains: np.ndarray) 
     if spec.method == EXACT:
         _exact_chains(spec, chains, out, pf, pi_)
     else:
-        kernel = kind_class(spec.method).walk_kernel
+        cls = kind_class(spec.method)
+        kernel, inc = cls.walk_kernel, ()
+        if spec.yorp != 0.0:  # the torque's per-orbit increment (spinmodel.walks.torque)
+            kernel = torque.torque_kernel(cls)
+            inc = torque.kernel_increment(spec.yorp, spec.e, cls.redraws_angle)
         args = (
             *tables,
+            *inc,
             chains,
             np.uint64(spec.seed),
             spec.orbits,

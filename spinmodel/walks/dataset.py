@@ -153,13 +153,8 @@ def assemble_dataset(spec: WalkSpec, parts: list[dict], surrogate, meta=None) ->
         surrogate_grid=surrogate.ds.attrs.get("grid_spec") if surrogate is not None else None,
         # the torque (WalkSpec.yorp), only when on: walks without it keep their attributes
         yorp_y_n2=spec.yorp if spec.yorp != 0.0 else None,
-        yorp_averaging=(
-            "the rotation-averaged torque applied at every spin, also below the orbital rate "
-            "at pericentre where the average does not hold (as the exact walks of "
-            "spinmodel.breakup.yorp_fission)"
-        )
-        if spec.yorp != 0.0
-        else None,
+        yorp_averaging=_yorp_averaging(spec),
+        **_yorp_increment(spec, surrogate),
     )
     if meta is not None:
         set_history(attrs, meta)
@@ -171,6 +166,34 @@ def assemble_dataset(spec: WalkSpec, parts: list[dict], surrogate, meta=None) ->
             {"long_name": v[2], **cf_units(v[3]), "ci95_low": v[1][0], "ci95_high": v[1][1]},
         )
     return ds
+
+
+def _yorp_averaging(spec: WalkSpec) -> str | None:
+    """How the walk applies the torque (None without one)."""
+    if spec.yorp == 0.0:
+        return None
+    how = (
+        "the exact map with the torque"
+        if spec.method == EXACT
+        else "the torque's share of each orbit added before and after the surrogate's "
+        "zero-torque step (spinmodel.walks.torque)"
+    )
+    return (
+        f"{how}; the rotation-averaged torque applied at every spin, also below the orbital "
+        "rate at pericentre where the average does not hold (as the exact walks of "
+        "spinmodel.breakup.yorp_fission)"
+    )
+
+
+def _yorp_increment(spec: WalkSpec, surrogate) -> dict:
+    """A surrogate walk's per-orbit increment (rad, n) as attributes (none otherwise)."""
+    if spec.yorp == 0.0 or spec.method == EXACT or surrogate is None:
+        return {}
+    from .torque import kernel_increment
+
+    inc = kernel_increment(spec.yorp, spec.e, bool(getattr(surrogate, "redraws_angle", False)))
+    names = ("pre_theta_rad", "pre_omega_n", "post_theta_rad", "post_omega_n")
+    return {f"yorp_increment_{n}": v for n, v in zip(names, inc, strict=True)}
 
 
 def spec_from_walk(ds: xr.Dataset) -> WalkSpec:

@@ -173,9 +173,11 @@ class WalkSpec:
         outside [hist_min, hist_max) are counted apart (``omega_hist_below``/``_above``);
         medians come from the exact quantiles of the recorded spins, not from it.
     yorp : float
-        The YORP torque's Y (units of n^2, signed; `spinmodel.radiation.Radiation.y`): the
-        exact method only, on the compiled engine's ``iterate_chains(..., yorp=Y)``, the
-        rotation average applied at every spin (as `spinmodel.breakup.yorp_fission`'s exact
+        The YORP torque's Y (units of n^2, signed; `spinmodel.radiation.Radiation.y`). The
+        exact method runs the compiled engine's ``iterate_chains(..., yorp=Y)``; a surrogate
+        kind adds the torque's share of each orbit before and after its step
+        (`spinmodel.walks.torque`, the kind's ``torque_kernel``). Either way the rotation
+        average is applied at every spin (as `spinmodel.breakup.yorp_fission`'s exact
         walks: the sea crosses slow rotation). 0 (default): no torque, the walk bit for bit.
     """
 
@@ -226,10 +228,19 @@ class WalkSpec:
         check_real("tol", self.tol, lo=0.0)
         check_real("yorp", self.yorp)
         if self.yorp != 0.0 and self.method != EXACT:
-            raise ParameterError(
-                f"yorp={self.yorp!r} with method={self.method!r}: the surrogate walks have no "
-                "torque yet; accepted: the exact method, or yorp=0"
-            )
+            from .torque import torque_kernel
+
+            if torque_kernel(kind_class(self.method)) is None:
+                raise ParameterError(
+                    f"yorp={self.yorp!r} with method={self.method!r}: that kind has no walk "
+                    "kernel with the torque (torque_kernel); accepted: "
+                    + ", ".join(
+                        repr(m)
+                        for m in (*REGISTRY, EXACT)
+                        if m == EXACT or torque_kernel(kind_class(m)) is not None
+                    )
+                    + ", or yorp=0"
+                )
         check_size("chains", self.chains, MAX_CHAINS, "fewer --chains")
         if self.omega0_max < self.omega0_min:
             raise ParameterError(

@@ -101,9 +101,20 @@ def test_exact_walk_drifts_at_the_closed_form_rate_without_gravity():
         assert math.copysign(1.0, dw[0]) == math.copysign(1.0, y)
 
 
-def test_surrogate_walk_with_a_torque_is_refused_in_the_library():
-    with pytest.raises(ParameterError, match="surrogate walks have no torque"):
-        WalkSpec(method="random-theta", e=0.9, sigma=0.2, chains=1, orbits=10, yorp=0.1)
+def test_a_kind_without_a_torque_kernel_is_refused_with_a_torque(monkeypatch):
+    """The shipped kinds take the torque (tests/walks/test_surrogate_yorp.py); a plug-in kind
+    written without ``torque_kernel`` (tests/plugin_kind.py) is refused with one, naming the
+    kinds that have it, and accepted without."""
+    from spinmodel.registry import SURROGATE_KINDS, register_kind
+
+    for kind in ("random-theta", "theta-star", "symplectic"):
+        WalkSpec(method=kind, e=0.9, sigma=0.2, chains=1, orbits=10, yorp=0.1)
+    monkeypatch.setitem(SURROGATE_KINDS, "constant-kick", "tests.plugin_kind:ConstantKick")
+    register_kind("constant-kick", "tests.plugin_kind:ConstantKick")
+    with pytest.raises(ParameterError, match="no walk kernel with the torque") as err:
+        WalkSpec(method="constant-kick", e=0.9, sigma=0.2, chains=1, orbits=10, yorp=0.1)
+    assert "'theta-star'" in str(err.value) and "'constant-kick'" not in str(err.value)[-80:]
+    WalkSpec(method="constant-kick", e=0.9, sigma=0.2, chains=1, orbits=10, yorp=0.0)
 
 
 @pytest.mark.parametrize(
