@@ -551,6 +551,15 @@ STEPS = [
         heavy=True,
     ),
     Step(
+        "yorp_surrogate_check",
+        f"{S}/yorp_surrogate_check.py --results docs/studies/yorp_surrogate_check.json"
+        " --out {out}",
+        "~15 min CPU (estimated: 3 cases x 1000 exact walks with the torque on the compiled"
+        " engine, ~4 min each, 2 x 1000 surrogate walks per case, four 127k-node stores; the"
+        " quick form measured ~20 s)",
+        heavy=True,
+    ),
+    Step(
         "yorp_thresholds",
         f"{S}/yorp_thresholds.py --results docs/studies/yorp_thresholds.json --out {{out}}",
         "~5 min (stated in the study and docs/yorp.md: 7 asteroids x 4 thresholds; not"
