@@ -25,34 +25,7 @@ def assemble_dataset(spec: WalkSpec, parts: list[dict], surrogate, meta=None) ->
     rec, hist, chain = cat["rec"], cat["hist"], cat["chains"]
     med = record_median(rec)
     captured = cat["captured"].astype(bool)
-    orbit = np.arange(spec.n_records) * spec.record_every
-    n_ = xr.Dataset(
-        coords={
-            "chain": (
-                "chain",
-                chain,
-                {"units": "1", "long_name": "chain index (its random stream)"},
-            ),
-            "orbit": (
-                "orbit",
-                orbit,
-                {
-                    "units": "1",
-                    "long_name": "orbit number of the recorded "
-                    "aphelion (one record every record_every orbits)",
-                },
-            ),
-            "omega_bin": (
-                "omega_bin",
-                spec.hist_min + spec.hist_bin * (np.arange(spec.n_bins) + 0.5),
-                {
-                    "units": "1",
-                    "spinmodel_units": "n",
-                    "long_name": "centre of omega histogram bin",
-                },
-            ),
-        }
-    )
+    n_ = _coordinates(spec, chain)
 
     def var(dims, data, units, long):
         return (dims, data, {**cf_units(units or "1"), "long_name": long})
@@ -127,6 +100,51 @@ def assemble_dataset(spec: WalkSpec, parts: list[dict], surrogate, meta=None) ->
     if not spec.capture_active:
         ds["captured"].attrs["comment"] = capture_note(spec)
     stats = ensemble_statistics(ds, spec)
+    attrs = _walk_attrs(spec, surrogate, meta)
+    ds.attrs = attrs
+    for k, v in stats.items():
+        ds[k] = (
+            (),
+            v[0],
+            {"long_name": v[2], **cf_units(v[3]), "ci95_low": v[1][0], "ci95_high": v[1][1]},
+        )
+    return ds
+
+
+def _coordinates(spec: WalkSpec, chain: np.ndarray) -> xr.Dataset:
+    """The walk dataset's coordinates: chain, recorded orbit, histogram bin."""
+    orbit = np.arange(spec.n_records) * spec.record_every
+    return xr.Dataset(
+        coords={
+            "chain": (
+                "chain",
+                chain,
+                {"units": "1", "long_name": "chain index (its random stream)"},
+            ),
+            "orbit": (
+                "orbit",
+                orbit,
+                {
+                    "units": "1",
+                    "long_name": "orbit number of the recorded "
+                    "aphelion (one record every record_every orbits)",
+                },
+            ),
+            "omega_bin": (
+                "omega_bin",
+                spec.hist_min + spec.hist_bin * (np.arange(spec.n_bins) + 0.5),
+                {
+                    "units": "1",
+                    "spinmodel_units": "n",
+                    "long_name": "centre of omega histogram bin",
+                },
+            ),
+        }
+    )
+
+
+def _walk_attrs(spec: WalkSpec, surrogate, meta) -> dict:
+    """The walk dataset's global attributes (provenance, the spec, the surrogate, the torque)."""
     attrs = provenance(
         kind="walk",
         method=spec.method,
@@ -158,14 +176,7 @@ def assemble_dataset(spec: WalkSpec, parts: list[dict], surrogate, meta=None) ->
     )
     if meta is not None:
         set_history(attrs, meta)
-    ds.attrs = attrs
-    for k, v in stats.items():
-        ds[k] = (
-            (),
-            v[0],
-            {"long_name": v[2], **cf_units(v[3]), "ci95_low": v[1][0], "ci95_high": v[1][1]},
-        )
-    return ds
+    return attrs
 
 
 def _yorp_averaging(spec: WalkSpec) -> str | None:

@@ -229,21 +229,7 @@ def run_ensemble(
 
         per = LANES * math.ceil(per / LANES)  # whole batches of lanes
     per = check_count("chunk_chains", per, minimum=1)
-    store = None
-    results: dict[int, dict] = {}  # keyed by a piece's first chain
-    if output is not None:
-        sd = spec.to_dict()
-        sd["surrogate_checksum"] = surrogate.ds.attrs.get("checksum") if surrogate else ""
-        sd["parts_layout"] = PARTS_LAYOUT
-        store = PartStore(output, sd, notice=notice)
-        store.resume("walk", discard_other=overwrite)
-        # NaN is meaningful in the records (after a chain stops), never in its start or
-        # in the histogram counts
-        results = store.load_valid(
-            store.keys(),
-            lambda k, a: _valid_piece(spec, k, a),
-            finite=("omega_start", "theta_start", "hist"),
-        )
+    store, results = _resume(spec, surrogate, output, notice, overwrite)
     done = np.zeros(spec.chains, dtype=bool)
     for k in sorted(results):
         if np.any(done[results[k]["chains"]]):  # pragma: no cover - pieces are disjoint
@@ -288,6 +274,26 @@ def run_ensemble(
         write_netcdf_atomic(ds, output)
         store.remove()
     return ds
+
+
+def _resume(spec: WalkSpec, surrogate, output, notice, overwrite):
+    """The checkpoint store of ``output`` (None without one) and its finished pieces,
+    keyed by a piece's first chain."""
+    if output is None:
+        return None, {}
+    sd = spec.to_dict()
+    sd["surrogate_checksum"] = surrogate.ds.attrs.get("checksum") if surrogate else ""
+    sd["parts_layout"] = PARTS_LAYOUT
+    store = PartStore(output, sd, notice=notice)
+    store.resume("walk", discard_other=overwrite)
+    # NaN is meaningful in the records (after a chain stops), never in its start or
+    # in the histogram counts
+    results = store.load_valid(
+        store.keys(),
+        lambda k, a: _valid_piece(spec, k, a),
+        finite=("omega_start", "theta_start", "hist"),
+    )
+    return store, results
 
 
 def _valid_piece(spec: WalkSpec, key: int, a: dict) -> bool:
