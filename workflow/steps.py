@@ -91,20 +91,17 @@ STEPS = [
             34,
             "1113.0 1113.5 1114.0 1114.5 1115.0 1115.5 1116.0 1116.5 1117.0 1117.5 1118.0 1118.5",
         ),
-        "~2 h (estimate: 12 bands, ~10 min each at q <= 34 on a loaded core)",
-        heavy=True,
+        "10 min 23 s (measured 2026-12-25, load 7-10, snakemake 0:10:22)",
     ),
     Step(
         "greene_s02_q55",
         _greene(0.2, 55, "1116.0 1116.5"),
-        "2443 s (measured, session 6, docs/portrait.md)",
-        heavy=True,
+        "3 min 11 s (measured 2026-12-25, load 7-10; session 6: 2443 s)",
     ),
     Step(
         "greene_s04_q34",
         _greene(0.4, 34, "1188.5 1189.0 1190.0 1190.5"),
-        "~40 min (estimate: 4 bands at q <= 34)",
-        heavy=True,
+        "2 min 04 s (measured 2026-12-25, load 5-7)",
     ),
     Step(
         "portrait_barrier_s02",

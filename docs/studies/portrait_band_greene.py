@@ -31,8 +31,10 @@ def run(*, sigma: float, qmax: int, bands: list[float]) -> dict:
 
     Returns
     -------
-    dict with ``bands`` (per band: lower edge, verdicts per noble) and, when two adjacent
-    bands of the list bracket it, ``barrier`` and ``barrier_err`` (n).
+    dict with ``bands`` (per band: lower edge, verdicts per noble), ``nobles`` (per band and
+    noble rotation number: verdict, residue per convergent period, spin range in n) and,
+    when two adjacent bands of the list bracket it, ``barrier``, ``barrier_err``,
+    ``omega_low`` and ``omega_high`` (n).
     """
     from spinmodel import SpinModel
     from spinmodel.portrait import islands as I
@@ -46,8 +48,15 @@ def run(*, sigma: float, qmax: int, bands: list[float]) -> dict:
         bt = I.band_circles(pm, m, qmax=qmax)
         tested[m] = bt
         res["bands"][f"{m / 2:g}"] = [t.verdict for t in bt.tests]
+        nobles = res.setdefault("nobles", {}).setdefault(f"{m / 2:g}", {})
         for t in bt.tests:
             lo, hi = bt.omega_range(t)
+            nobles[f"{t.nu:.4f}"] = {
+                "verdict": t.verdict,
+                "residue": {str(q): float(r) for q, r in zip(t.q, t.residue, strict=True)},
+                "omega_low": float(lo),
+                "omega_high": float(hi),
+            }
             rs = ", ".join(f"{q}:{r:+.4f}" for q, r in zip(t.q, t.residue, strict=True))
             print(
                 f"[{time.time() - t0:5.0f}s] sigma {sigma} band {m / 2:g}-{(m + 1) / 2:g} n "
@@ -61,6 +70,7 @@ def run(*, sigma: float, qmax: int, bands: list[float]) -> dict:
             highs = [tested[below].omega_range(t)[1] for t in tested[below].tests]
             w_low = max(h for h in highs if math.isfinite(h))
             res["barrier"], res["barrier_err"] = (w_low + w_high) / 2, (w_high - w_low) / 2
+            res["omega_low"], res["omega_high"] = w_low, w_high
             print(
                 f"BARRIER {sigma} {(w_low + w_high) / 2:.4f} {(w_high - w_low) / 2:.4f} "
                 f"{w_low:.4f} {w_high:.4f}",
@@ -88,6 +98,10 @@ def main(argv=None) -> None:
         if "barrier" in r:
             rec.value("barrier", r["barrier"], "n")
             rec.value("barrier_err", r["barrier_err"], "n")
+            rec.value("omega_low", r["omega_low"], "n")
+            rec.value("omega_high", r["omega_high"], "n")
+        # per band and noble: verdict, Greene's residue at each convergent q, spin range (n)
+        rec.value("nobles", r["nobles"])
 
 
 if __name__ == "__main__":
