@@ -21,7 +21,7 @@ from .common import claim_output, output_option, user_errors
     default=None,
     help="theta-star store to diagnose (default: the bundled one).",
 )
-@click.option("--exact", is_flag=True, help="Diagnose the exact map instead (fast engine).")
+@click.option("--exact", is_flag=True, help="Diagnose the exact map instead (compiled engine).")
 @click.option(
     "--interpolation",
     type=click.Choice(sorted(INTERPOLATIONS)),

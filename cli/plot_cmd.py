@@ -69,14 +69,14 @@ def plot_cmd(figure, datasets, body_spec, quick, orbits, chain, omega, dpi, outp
     fig4        surrogate surface d_omega(theta, omega)   (store)
     fig5        a 50,000-orbit section of a walk          (walk, record_every 1)
     fig6        orbits from the paper's resonance start   (trace or resonance verify)
-    stationary  spin distribution per method, overlaid    (one or more walks)
+    stationary  spin distribution per walk method         (one or more walks)
     capture     resonance-capture orbit CDF               (one or more walks)
     section     Poincare section around a resonance       (resonance scan [+ traces])
     breakup-atlas  q_max and time to fission over e, sigma (breakup atlas; required)
 
-    Without DATASETS the data are computed with toolkit defaults: exact orbits with the
-    compiled fast engine, walks on the bundled surrogate stores (capture: the theta-star
-    store). For section a resonance scan alone is completed with fast-engine traces.
+    Without DATASETS the data are computed with toolkit defaults: exact orbits on the
+    compiled exact engine, walks on the bundled surrogate stores (capture: the theta-star
+    store). For section a resonance scan alone is completed with traces on the engine.
     """
     from spinmodel import plot
 
