@@ -6,12 +6,14 @@
 DIR holds a ``spinmodel`` package of the commit before the torque entered the kernels
 (e.g. ``git archive f773741 spinmodel | tar -x -C DIR``). Each round runs, in fresh
 processes one after the other (side by side under the same load), the baseline's walk
-kernel, this tree's walk kernel (Y = 0) and this tree's torque kernel (Y = 0.069), for the
-theta-star and the random-theta kind on the given stores (e 0.9, sigma 0.2, e.g. those of
-docs/studies/yorp_surrogate_check.py), each timed after a warm-up call that loads the
-cached kernel. Reports orbits per second per run, the medians over the rounds and the
-ratios to the baseline, and whether this tree's Y = 0 chains equal the baseline's bit for
-bit (a hash of every recorded spin and final angle).
+kernel, this tree's walk kernel (Y = 0) and this tree's torque kernel (Y = 1e-5 n^2: the
+chains drift 1.4e-4 n per orbit, so that they stay in the store for the whole run; the
+kernel's cost does not depend on Y), for the theta-star and the random-theta kind on the
+given stores (e 0.9, sigma 0.2, e.g. those of docs/studies/yorp_surrogate_check.py), each
+timed after a warm-up call that loads the cached kernel. Reports orbits per second per
+run, the medians over the rounds and the ratios to the baseline, and whether this tree's
+Y = 0 chains equal the baseline's bit for bit (a hash of every recorded spin and final
+angle).
 """
 
 from __future__ import annotations
@@ -45,6 +47,8 @@ t0 = time.perf_counter()
 res = walk_chunk(spec, tables, ch)
 dt = time.perf_counter() - t0
 done = int(res["orbits_run"].sum())
+if done < chains * orbits:  # a chain that left the store would time the call overhead
+    raise SystemExit(f"only {done} of {chains * orbits} orbits run: chains left the store")
 h = hashlib.sha256(res["rec"].tobytes() + res["theta_final"].tobytes()).hexdigest()[:16]
 print(json.dumps({"orbits_per_s": done / dt, "orbits": done, "hash": h}))
 """
@@ -83,7 +87,7 @@ def main(argv=None) -> int:
     runs = {
         "baseline": (str(a.baseline), 0.0),
         "this_tree_y0": (None, 0.0),
-        "this_tree_torque": (None, 0.069),
+        "this_tree_torque": (None, 1e-5),
     }
     report = {}
     for kind, store in (("theta-star", a.store_ts), ("random-theta", a.store_rt)):
