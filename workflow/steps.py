@@ -43,8 +43,8 @@ class Step:
 
 #: The surrogate walks of docs/validation.md section B: file stem, method options.
 _SURROGATE_WALKS = (
-    ("fast_5n_lin", "--method fast"),
-    ("fast_20n_lin", "--method fast --resolution paper"),
+    ("fast_5n_lin", "--method random-theta"),
+    ("fast_20n_lin", "--method random-theta --resolution paper"),
     ("ts_bic", "--method theta-star --interpolation bicubic"),
     ("ts_lin", "--method theta-star --interpolation linear"),
 )
@@ -279,11 +279,11 @@ STEPS = [
     ),
     Step(
         "fast_walk_long",
-        "spinmodel walk --method fast --chains 64 --orbits 20000000 --seed 0"
+        "spinmodel walk --method random-theta --chains 64 --orbits 20000000 --seed 0"
         " --record-every 1000 --overwrite -o {out}/fast_5n_lin_long.nc",
         "~2 h (estimate: 1.28e9 fast-surrogate orbits at the 2e5 orbits/s of its quick form,"
         " 2 x 1.1e6 orbits in 11 s wall measured on the loaded machine)",
-        quick="spinmodel walk --method fast --chains 2 --orbits 1100000 --seed 0"
+        quick="spinmodel walk --method random-theta --chains 2 --orbits 1100000 --seed 0"
         " --record-every 1000 --overwrite -o {out}/fast_5n_lin_long.nc",
         heavy=True,
     ),
