@@ -102,3 +102,52 @@ def test_record_from_values_files(dv, tmp_path, monkeypatch):
     rec = dv.build_record("out", {"pending": {"rule_a": {"m": 2}, "rule_b": {"k": 1}}})
     assert dv.lookup(rec, "rule_a.m") == (3, "values")
     assert dv.lookup(rec, "rule_b.k") == (1, "pending")
+
+
+def test_an_unmarked_table_of_numbers_fails_on_the_marked_pages(dv, tmp_path):
+    """forecast.md, method.md, spin3d.md (dv.MARKED_PAGES): a table holding a decimal must
+    say what it is, results (then tagged) or inputs; elsewhere it is not checked."""
+    assert {"forecast.md", "method.md", "spin3d.md"} <= set(dv.MARKED_PAGES)
+    rec = {"values": {"r": {"x": 2.5}}, "pending": {}, "runs": {}}
+    table = "| a | b |\n| --- | --- |\n| 1e-12 | 3.7 |\n"
+    d = tmp_path / "docs"
+    d.mkdir()
+    (d / "forecast.md").write_text("text\n\n" + table)
+    (p,) = dv.check(rec, d)[0]
+    assert "forecast.md:3" in p and "3.7" in p
+    (d / "forecast.md").write_text("text\n\n<!--inputs-->\n\n" + table)
+    assert dv.check(rec, d)[0] == []
+    (d / "forecast.md").write_text("<!--results-->\n\n" + table)
+    (p,) = dv.check(rec, d)[0]
+    assert "without a tag" in p
+    (d / "forecast.md").unlink()
+    (d / "breakup.md").write_text(table)  # not a marked page
+    assert dv.check(rec, d)[0] == []
+
+
+def test_record_of_some_rules_keeps_the_others(dv, tmp_path, monkeypatch):
+    for rule, v in (("rule_a", 3), ("rule_b", 4)):
+        out = tmp_path / "workflow" / "out" / rule
+        out.mkdir(parents=True)
+        (out / "values.json").write_text(json.dumps({"values": {"m": v}, "provenance": {}}))
+        (out / "step.json").write_text(json.dumps({"command": "x", "wall_seconds": 1}))
+    monkeypatch.setattr(dv, "REPO", tmp_path)
+    old = {"values": {"rule_b": {"m": 9}}, "pending": {}, "runs": {"rule_b": {"step": {}}}}
+    rec = dv.build_record("out", old, {"rule_a"})
+    assert dv.lookup(rec, "rule_a.m") == (3, "values")
+    assert dv.lookup(rec, "rule_b.m") == (9, "values")  # not rebuilt from its folder
+
+
+def test_a_pending_entry_names_its_source_and_a_rule_without_values(dv):
+    rec = {"values": {"done": {"x": 1}}, "pending": {}, "runs": {}}
+    rules = {"done", "heavy"}
+    new = dv.set_pending(rec, "heavy", {"x": 2.5, "quoted_from": "session 6 run"}, rules)
+    assert dv.lookup(new, "heavy.x") == (2.5, "pending") and rec["pending"] == {}
+    for rule, entry, says in (
+        ("nope", {"quoted_from": "s"}, "not a rule"),
+        ("done", {"quoted_from": "s"}, "has recorded values"),
+        ("heavy", {"x": 1}, "quoted_from"),
+        ("heavy", [1], "JSON object"),
+    ):
+        with pytest.raises(ValueError, match=says):
+            dv.set_pending(rec, rule, entry, rules)

@@ -17,7 +17,8 @@ results table (a table after ``<!--results-->``) outside a tag and outside code 
 results number is one with a fraction or an exponent (integers in those tables are
 inputs).
 
-    python workflow/scripts/docvalues.py record [--mode out]   # values.json files -> record
+    python workflow/scripts/docvalues.py record [--mode out] [--rules A,B]  # values.json -> record
+    python workflow/scripts/docvalues.py pending --rule R < numbers.json  # a pending entry
     python workflow/scripts/docvalues.py fill                   # rewrite the tagged spans
     python workflow/scripts/docvalues.py check                  # exit 1 on any problem
     python workflow/scripts/docvalues.py coverage               # tags per page, pending list
@@ -100,12 +101,20 @@ def formatted(value, fmt: str | None) -> str:
     return format(value, fmt)
 
 
-def build_record(mode: str = "out", old: dict | None = None) -> dict:
+def build_record(mode: str = "out", old: dict | None = None, rules=None) -> dict:
     """The record from every workflow/<mode>/<rule>/values*.json, keeping old pending entries
-    for rules that have not written values."""
-    rec = {"values": {}, "pending": dict((old or {}).get("pending", {})), "runs": {}}
+    for rules that have not written values. With ``rules`` (names), only those rules'
+    entries are rebuilt and every other entry of ``old`` is kept as it is (several people
+    run rules at once; one of them records only the rules they ran)."""
+    old = old or {}
+    rec = {"values": {}, "pending": dict(old.get("pending", {})), "runs": {}}
+    if rules is not None:
+        rec["values"] = {k: v for k, v in old.get("values", {}).items() if k not in rules}
+        rec["runs"] = {k: v for k, v in old.get("runs", {}).items() if k not in rules}
     base = REPO / "workflow" / mode
     for d in sorted(p for p in base.iterdir() if p.is_dir()) if base.exists() else []:
+        if rules is not None and d.name not in rules:
+            continue
         vals = {}
         for f in sorted(d.glob("values*.json")):
             v = json.loads(f.read_text())
@@ -150,6 +159,34 @@ def fill(record: dict, root: Path = REPO / "docs") -> list[str]:
 
 
 RESULTS = re.compile(r"^<!--results(?::(?P<cols>[\d,]+))?-->$")
+#: Pages on which every table holding a number with a fraction or an exponent (outside tags
+#: and code spans) is marked: ``<!--results...-->`` (its numbers are then tagged) or
+#: ``<!--inputs-->`` (defaults, parameters the reader chooses, a paper's values). resonance.md,
+#: portrait.md join when their remaining tables are tagged (issue 28).
+MARKED_PAGES = ("forecast.md", "method.md", "spin3d.md")
+INPUTS = re.compile(r"^<!--inputs-->$")
+
+
+def unmarked_tables(text: str):
+    """(line number, untagged numbers) of every table with no results/inputs marker above it
+    that holds an untagged number with a fraction or an exponent."""
+    lines = text.splitlines()
+    i = 0
+    while i < len(lines):
+        if lines[i].lstrip().startswith("|") and (
+            i == 0 or not lines[i - 1].strip().startswith("|")
+        ):
+            j = i
+            while j < len(lines) and lines[j].lstrip().startswith("|"):
+                j += 1
+            above = next((lines[k].strip() for k in range(i - 1, -1, -1) if lines[k].strip()), "")
+            body = CODE.sub("", TAG.sub("", "\n".join(lines[i:j])))
+            nums = NUMBER.findall(body)
+            if nums and not (RESULTS.match(above) or INPUTS.match(above)):
+                yield i + 1, nums
+            i = j
+        else:
+            i += 1
 
 
 def results_tables(text: str):
@@ -208,6 +245,12 @@ def check(record: dict, root: Path = REPO / "docs") -> tuple[list[str], dict]:
                     f"docs/{page.name}:{line_no}: results table cell numbers without a tag: "
                     + ", ".join(nums[:6])
                 )
+        if page.name in MARKED_PAGES:
+            for line_no, nums in unmarked_tables(text):
+                problems.append(
+                    f"docs/{page.name}:{line_no}: a table of numbers without <!--results--> or "
+                    f"<!--inputs--> above it: {', '.join(nums[:6])}"
+                )
         cover[page.name] = (n, nv, npend)
     return problems, cover
 
@@ -221,22 +264,75 @@ def _header_line(text: str, line_no: int) -> int:
     return i + 1
 
 
+def set_pending(record: dict, rule: str, entry: dict, rules) -> dict:
+    """``record`` with ``entry`` as the pending numbers of ``rule`` (a rule of ``rules``
+    that has no recorded values; ``entry`` says in ``quoted_from`` where they come from)."""
+    if rule not in rules:
+        raise ValueError(f"rule {rule!r} is not a rule of workflow/steps.py")
+    if rule in record.get("values", {}):
+        raise ValueError(f"rule {rule!r} has recorded values; a pending entry would hide none")
+    if not isinstance(entry, dict) or not str(entry.get("quoted_from", "")).strip():
+        raise ValueError("a pending entry is a JSON object with a non-empty 'quoted_from'")
+    new = dict(record)
+    new["pending"] = {**record.get("pending", {}), rule: entry}
+    return new
+
+
+def _write(record: dict) -> None:
+    RECORD.parent.mkdir(parents=True, exist_ok=True)
+    tmp = RECORD.with_name("values.json.tmp")
+    tmp.write_text(json.dumps(record, indent=1, sort_keys=True) + "\n")
+    os.replace(tmp, RECORD)
+
+
+def _rule_names() -> set[str]:
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("wf_steps", REPO / "workflow" / "steps.py")
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules["wf_steps"] = mod  # dataclasses look their module up there
+    spec.loader.exec_module(mod)
+    return set(mod.BY_NAME)
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("what", choices=["record", "fill", "check", "coverage"])
+    p.add_argument("what", choices=["record", "fill", "check", "coverage", "pending"])
     p.add_argument("--mode", default="out", choices=["out", "quick"])
+    p.add_argument(
+        "--rules",
+        help="record: only these rules (comma-separated); every other entry is kept",
+    )
+    p.add_argument("--rule", help="pending: the rule whose numbers the JSON on stdin gives")
     a = p.parse_args(argv)
     rec = load_record()
     if a.what == "record":
-        new = build_record(a.mode, rec)
-        RECORD.parent.mkdir(parents=True, exist_ok=True)
-        tmp = RECORD.with_name("values.json.tmp")
-        tmp.write_text(json.dumps(new, indent=1, sort_keys=True) + "\n")
-        os.replace(tmp, RECORD)
+        rules = set(a.rules.split(",")) if a.rules else None
+        if rules and not rules <= _rule_names():
+            print(
+                f"error: --rules {a.rules}: not rules of workflow/steps.py: "
+                f"{', '.join(sorted(rules - _rule_names()))}",
+                file=sys.stderr,
+            )
+            return 2
+        new = build_record(a.mode, rec, rules)
+        _write(new)
         print(
             f"{RECORD.relative_to(REPO)}: {len(new['values'])} rules with values, "
             f"{len(new['pending'])} pending"
         )
+        return 0
+    if a.what == "pending":
+        try:
+            if not a.rule:
+                raise ValueError("pending needs --rule RULE")
+            new = set_pending(rec, a.rule, json.loads(sys.stdin.read()), _rule_names())
+        except (ValueError, json.JSONDecodeError) as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
+        _write(new)
+        count = len(flatten(new["pending"][a.rule]))
+        print(f"{RECORD.relative_to(REPO)}: pending {a.rule}: {count} numbers")
         return 0
     if a.what == "fill":
         probs = fill(rec)
