@@ -85,7 +85,8 @@ def plan_walk(
     delta_option : str
         The name the caller gives ``capture_delta_rad_day`` in error messages.
     yorp : float
-        The YORP torque's Y, units of n^2 (`WalkSpec.yorp`; the exact method only).
+        The YORP torque's Y, units of n^2 (`WalkSpec.yorp`; every method, the surrogate
+        kinds with the per-orbit increment of `spinmodel.walks.torque`).
 
     Returns
     -------
