@@ -12,7 +12,7 @@ cites, made by
 and committed; the workflow's rules yorp_boundary_c1e2 and yorp_boundary_c1e3 make them
 under workflow/out) and draws the figure (default OUT/yorp_boundary.png; docs/yorp.md's is
 docs/studies/yorp_boundary.png; a --quick run writes into OUT only). values.json holds
-each dataset's q_max and transit law over (host, radius, time).
+each dataset's q_max, transit law and their ratio over (host, radius, time).
 """
 
 from __future__ import annotations
@@ -133,6 +133,7 @@ def main(argv=None) -> None:
                         coefficient=0
                     ).values.tolist(),
                     "q_max_gravity_au": ds.q_max_gravity.values.tolist(),
+                    "ratio": (ds.q_max / ds.q_max_transit_law).isel(coefficient=0).values.tolist(),
                 },
             )
         fig = draw(sets, _study.artefact(a, a.figure, "yorp_boundary.png"))

@@ -78,6 +78,30 @@ def run(names: list[str], progress: Path, n_cells: int = 400, n_steps: int = 150
     return out
 
 
+def against_detections(row: dict, n_cells: int, n_steps: int, typical: float = 5e-3) -> dict:
+    """HY51's spin-up thresholds against the measured coefficients (data/yorp_detections.csv):
+    how many exceed each, by what factor, and the median time to fission (Myr) at the
+    ``typical`` coefficient (same assumptions as the table)."""
+    from spinmodel import bodies, yorp
+    from spinmodel.breakup import yorp_fission as yf
+
+    b = bodies.get(QUICK_BODY)
+    cs = sorted(d.coefficient for d in yorp.detections())
+    up10, up2g = row["up_1e+07"], row["up_2e+09"]
+    y = yorp.dimensionless(yorp.rate_from_coefficient(typical, R, RHO, b.a, b.e),
+                           b.n_rad_per_day, b.e)  # fmt: skip
+    med = yf.median_years(b, SIGMA, y, n_cells=n_cells, n_steps=n_steps)
+    return {
+        "measured_c": cs,
+        "above_10myr": sum(c > up10 for c in cs),
+        "above_2gyr": sum(c > up2g for c in cs),
+        "factor_2gyr_min": cs[0] / up2g,
+        "factor_2gyr_max": cs[-1] / up2g,
+        "typical_c": typical,
+        "median_myr_at_typical": med / 1e6,
+    }
+
+
 def main(argv=None) -> None:
     p = _study.parser(
         NAME,
@@ -116,6 +140,9 @@ def main(argv=None) -> None:
         rows = run(names, rec.path(f"{NAME}.json"), n_cells, n_steps)
         for name, row in rows.items():
             rec.value(name, row)
+        if QUICK_BODY in rows:
+            rec.value("hy51_against_detections", against_detections(rows[QUICK_BODY], n_cells,
+                                                                    n_steps))  # fmt: skip
         if a.results is not None:
             target = _study.artefact(a, a.results, f"{NAME}.json")
             if target != rec.path(f"{NAME}.json"):
