@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from types import SimpleNamespace
 
 import numpy as np
 import xarray as xr
@@ -23,6 +24,7 @@ from .parts import PartStore, run_chain
 from .provenance import provenance, set_history
 from .registry import BACKEND_ALIASES, EXACT_BACKENDS
 from .settings import BACKENDS, IntegratorSettings
+from .spinmap import SpinMap, map_attrs
 
 #: Largest trace accepted (orbits; held in memory, 24 bytes each) and checkpoint segments.
 MAX_TRACE_ORBITS = 2e8
@@ -258,7 +260,10 @@ class AphelionMap:
 def trace_dataset(
     theta, omega, amap: AphelionMap, *, body: str | None = None, first_orbit: int = 0
 ) -> xr.Dataset:
-    """Wrap aphelion states in a Dataset with units, long names and provenance."""
+    """Wrap aphelion states in a Dataset with units, long names and provenance.
+
+    ``amap`` names the map in the attributes: an `AphelionMap` (e, sigma, integrator) or
+    any map with a ``model`` and ``describe`` (a `SpinMapTrace`: its `map_attrs`)."""
     theta = np.asarray(theta, dtype=float)
     omega = np.asarray(omega, dtype=float)
     d_omega = np.concatenate([[np.nan], np.diff(omega)])
@@ -297,9 +302,10 @@ def trace_dataset(
         attrs=provenance(
             kind="trace",
             body=body,
-            e=amap.model.e,
-            sigma=amap.model.sigma,
+            e=getattr(amap.model, "e", None),
+            sigma=getattr(amap.model, "sigma", None),
             integrator=amap.describe(),
+            **getattr(amap, "extra_attrs", {}),
         ),
     )
 
@@ -310,7 +316,68 @@ def theta_star(theta_ap, omega_ap):
     return np.mod(np.asarray(theta_ap) + math.pi * np.asarray(omega_ap), math.pi)
 
 
-__all__ = ["AphelionMap", "theta_star", "trace_dataset", "solve_kepler", "cos_sin_true_anomaly"]
+__all__ = [
+    "AphelionMap",
+    "SpinMapTrace",
+    "run_trace",
+    "theta_star",
+    "trace_dataset",
+    "solve_kepler",
+    "cos_sin_true_anomaly",
+]
+
+
+class SpinMapTrace:
+    """A `spinmodel.spinmap.SpinMap` shaped for `run_trace` (what it reads of an
+    `AphelionMap`: ``model``, ``impl``, ``describe``, ``check_spin``, ``iterate_reduced``,
+    and ``turn``, the angle a counted turn removes).
+
+    The capabilities it looks for, by attribute: a map with ``model`` and a ``backend``
+    with ``trajectory`` (an `exact.ExactMap`) runs the backend's own reduced loop, the
+    same call as `AphelionMap.iterate_reduced` (so the same bits); a ``check_spin`` (the
+    map's or its backend's) refuses a start before any work; ``map_attrs``
+    (`spinmodel.spinmap.map_attrs`) names the map. Any other SpinMap runs ``m.iterate``
+    per checkpoint segment, its angle reduced modulo ``m.angle_period`` (one turn) at the
+    segment's end.
+    """
+
+    def __init__(self, m) -> None:
+        if not isinstance(m, SpinMap):
+            raise ParameterError(
+                f"amap={m!r} is neither an AphelionMap nor a SpinMap (spinmodel.spinmap); "
+                "accepted: an AphelionMap, an exact.ExactMap, a surrogate's spin_map(), a "
+                "portrait.periodic.ReversibleMap"
+            )
+        self.map = m
+        attrs = map_attrs(m)
+        self.model = SimpleNamespace(**{k: attrs.pop(k) for k in ("e", "sigma") if k in attrs})
+        name = attrs.pop("map", type(m).__name__)
+        #: the provenance string: the map's integrator, else its name
+        self.integrator = attrs.pop("integrator", name)
+        #: what else `map_attrs` says of the map (the trace dataset's attributes)
+        self.extra_attrs = attrs
+        self.impl = getattr(m, "backend", None)
+        self._trajectory = getattr(self.impl, "trajectory", None)
+        if getattr(m, "model", None) is None:
+            self._trajectory = None
+        self._check = getattr(m, "check_spin", None) or getattr(self.impl, "check_spin", None)
+        self.turn = 2 * math.pi if self._trajectory is not None else float(m.angle_period)
+
+    def describe(self) -> str:
+        return self.integrator
+
+    def check_spin(self, omega, name: str = "omega") -> None:
+        if self._check is not None:
+            self._check(omega, name)
+
+    def iterate_reduced(self, theta0: float, omega0: float, orbits: int):
+        """(angle reduced, spin, turns of ``turn`` removed), length ``orbits + 1``."""
+        if self._trajectory is not None:
+            return self._trajectory(self.map.model, theta0, omega0, orbits)
+        X = np.asarray(self.map.iterate(np.array([theta0, omega0]), orbits), dtype=float)
+        th, om = X[:, 0], X[:, 1]
+        red = np.concatenate([[th[0]], np.mod(th[1:], self.turn)])
+        return red, om, np.round((th - red) / self.turn)
 
 
 def run_trace(
@@ -331,8 +398,11 @@ def run_trace(
 
     Parameters
     ----------
-    amap : AphelionMap
-        Map and backend (the fast engine for long traces).
+    amap : AphelionMap or SpinMap
+        Map and backend (the fast engine for long traces); or any
+        `spinmodel.spinmap.SpinMap` (an `exact.ExactMap`: the same trace, bit for bit, as
+        the AphelionMap of its model and backend; a surrogate's ``spin_map()``; the
+        standard map), run through `SpinMapTrace`.
     theta0, omega0 : float
         Start at aphelion (rad, units of n).
     orbits : int
@@ -352,6 +422,8 @@ def run_trace(
     xarray.Dataset
         As `AphelionMap.trace`.
     """
+    if not hasattr(amap, "iterate_reduced"):  # a SpinMap, not an AphelionMap (or alike)
+        amap = SpinMapTrace(amap)
     orbits = check_count("orbits", orbits, minimum=1)
     theta0 = check_real("theta0", theta0)
     omega0 = check_real("omega0", omega0)
@@ -372,8 +444,8 @@ def run_trace(
     if output is not None:
         spec = {
             "kind": "trace",
-            "e": amap.model.e,
-            "sigma": amap.model.sigma,
+            "e": getattr(amap.model, "e", None),
+            "sigma": getattr(amap.model, "sigma", None),
             "integrator": amap.describe(),
             "theta0": theta0,
             "omega0": omega0,
@@ -409,9 +481,10 @@ def run_trace(
         on_start=on_start,
         finite=("theta_reduced", "omega", "turns"),
     )
+    turn = getattr(amap, "turn", 2 * math.pi)  # 2 pi, or a SpinMap's angle period
     theta = np.concatenate(
         [[theta0]]
-        + [segments[k]["theta_reduced"] + 2 * math.pi * segments[k]["turns"] for k in range(n_seg)]
+        + [segments[k]["theta_reduced"] + turn * segments[k]["turns"] for k in range(n_seg)]
     )
     omega = np.concatenate([[omega0]] + [segments[k]["omega"] for k in range(n_seg)])
     ds = trace_dataset(theta, omega, amap, body=body)

@@ -17,6 +17,21 @@ standard map) and the surrogates' `as_spin_map` implement the same protocol, so 
 orbits, residues, chaos maps and island areas take any of them. `MapBase` supplies
 ``iterate``, the finite-difference Jacobian and the names the portrait tools call
 (``advance`` = one application, ``step`` = map and Jacobian, ``wrap``).
+
+Optional capabilities (checked by attribute, never by a name string): what a tool needs
+beyond the protocol, with a fallback where one exists.
+
+* ``m.call_status(X) -> (X', status)``: one application that reports a failed state
+  (status != 0, X' NaN there) instead of raising. Chaos maps use it to keep going past a
+  failed cell; without it `call_status` here calls ``m(X)`` and, if that raises a
+  `SpinModelError` or `ArithmeticError`, retries the states one by one (the same numbers
+  for a map whose result for a state does not depend on the batch, as the engine's).
+* ``m.map_attrs() -> dict``: the attributes that describe the map in a dataset and in a
+  checkpoint's resume spec (e.g. ``e``, ``sigma``, ``integrator``). Without it `map_attrs`
+  here takes ``e`` and ``sigma`` from ``m.model``, ``integrator`` from ``m.describe()`` and
+  ``map`` from ``m.name``, where the map has them.
+* ``m.check_spin(omega, name)``: refuse a start the map cannot run (the CasADi backends'
+  spin limit), before any work or output; absent, nothing is refused.
 """
 
 from __future__ import annotations
@@ -27,7 +42,7 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from .errors import ParameterError
+from .errors import ParameterError, SpinModelError
 
 #: Step of the central finite-difference Jacobian (rad and n).
 FD_STEP = 1e-6
@@ -172,4 +187,53 @@ def as_map_base(m) -> MapBase:
     return _Adapted(m)
 
 
-__all__ = ["FD_STEP", "MapBase", "SpinMap", "UpdateMap", "as_map_base", "as_states"]
+def call_status(m, X) -> tuple[np.ndarray, np.ndarray]:
+    """(m(X), status) for X of shape (n, 2): ``m.call_status`` if the map has it, else
+    ``m(X)`` with a failing batch retried state by state (status 1 and NaN where a state
+    raises `SpinModelError` or `ArithmeticError`; status 1 where the result is not finite)."""
+    X = as_states(X)
+    own = getattr(m, "call_status", None)
+    if own is not None:
+        X1, st = own(X)
+        return np.asarray(X1, dtype=float), np.asarray(st)
+    try:
+        X1 = np.asarray(m(X), dtype=float)
+    except (SpinModelError, ArithmeticError):
+        X1 = np.full(X.shape, np.nan)
+        for i in range(X.shape[0]):
+            try:
+                X1[i] = np.asarray(m(X[i : i + 1]), dtype=float)[0]
+            except (SpinModelError, ArithmeticError):
+                pass
+    st = np.where(np.all(np.isfinite(X1), axis=-1), 0, 1)
+    return X1, st
+
+
+def map_attrs(m) -> dict:
+    """The attributes describing map ``m`` (``m.map_attrs()`` if it has it; else ``e`` and
+    ``sigma`` of ``m.model``, ``integrator`` = ``m.describe()``, ``map`` = ``m.name``,
+    each where the map has it)."""
+    own = getattr(m, "map_attrs", None)
+    if own is not None:
+        return dict(own())
+    out = {}
+    model = getattr(m, "model", None)
+    for key in ("e", "sigma"):
+        if hasattr(model, key):
+            out[key] = float(getattr(model, key))
+    if callable(getattr(m, "describe", None)):
+        out["integrator"] = str(m.describe())
+    out["map"] = str(getattr(m, "name", type(m).__name__))
+    return out
+
+
+__all__ = [
+    "FD_STEP",
+    "MapBase",
+    "SpinMap",
+    "UpdateMap",
+    "as_map_base",
+    "as_states",
+    "call_status",
+    "map_attrs",
+]

@@ -1,8 +1,12 @@
 """Chaos indicator of an area-preserving map: MEGNO and finite-time Lyapunov exponents.
 
 The indicator is computed for any map given as a vectorised callable ``step(x, y) ->
-(x', y')`` (so that it can be tested on the standard map), and for the exact aphelion map
-of the spin problem on a (theta, omega) grid (`chaos_map`).
+(x', y')`` (`megno`), and on a (theta, omega) grid for any `spinmodel.spinmap.SpinMap`
+(`chaos_map(m, ...)`, `line_fractions(m, ...)`: an `exact.ExactMap`, a surrogate's
+``spin_map()``, the standard map) or, as before, for the exact aphelion map of (e, sigma)
+on the compiled engine (`chaos_map(e, sigma, ...)`). A map that has the optional
+capability ``call_status`` (`spinmodel.spinmap`) reports failed cells itself; any other is
+called through `spinmodel.spinmap.call_status`.
 
 Method
 ------
@@ -41,14 +45,18 @@ from .. import fast
 from ..errors import ParameterError, check_count, check_real
 from ..executor import Chunk, SerialExecutor
 from ..provenance import provenance
+from ..spinmap import MapBase, SpinMap, call_status, map_attrs
 
 __all__ = [
     "DEFAULT_THRESHOLD",
     "DEFAULT_D0",
     "megno",
     "chaos_map",
+    "chaos_map_of",
     "classify",
+    "EngineMap",
     "line_fractions",
+    "line_fractions_of",
     "sea_fraction",
 ]
 
@@ -193,22 +201,67 @@ def sea_fraction(megno_values, threshold: float = DEFAULT_THRESHOLD, axis: int =
 
 
 # ----------------------------------------------------------------------------- spin map
+class EngineMap(MapBase):
+    """The exact aphelion map of (e, sigma) on the compiled engine, as `chaos_map(e, sigma,
+    ...)` has always run it: a `SpinMap` (angle period pi) with the capabilities
+    ``call_status`` (the engine's own per-node status, `spinmodel.fast.map_nodes` with
+    ``raise_on_fail=False``) and ``map_attrs`` (e, sigma, tol, the chaos map's attributes).
+    `spinmodel.exact.ExactMap` on the engine is the same map, bit for bit; it has no
+    ``call_status``, so a failed cell there costs a retry of its batch state by state."""
+
+    angle_period = math.pi
+
+    def __init__(self, e: float, sigma: float, tol: float = 1e-10) -> None:
+        self.e, self.sigma, self.tol = e, sigma, tol
+        self.name = f"aphelion map (fast tol={tol:g})"
+
+    def call_status(self, X):
+        X = np.asarray(X, dtype=float)
+        th1, w1, st = fast.map_nodes(
+            X[:, 0].copy(), X[:, 1].copy(), self.e, self.sigma, self.tol, raise_on_fail=False
+        )
+        return np.column_stack([th1, w1]), st
+
+    def __call__(self, X):
+        X = np.asarray(X, dtype=float)
+        flat = X.reshape(-1, 2)
+        th1, w1, _ = fast.map_nodes(
+            flat[:, 0].copy(), flat[:, 1].copy(), self.e, self.sigma, self.tol
+        )
+        return np.column_stack([th1, w1]).reshape(X.shape)
+
+    def map_attrs(self) -> dict:
+        return {"e": self.e, "sigma": self.sigma, "tol": self.tol}
+
+
+def _map_form(args, kwargs) -> bool:
+    """The first argument (positional, or the keyword ``m``) is a SpinMap: the map form."""
+    return isinstance(args[0] if args else kwargs.get("m"), SpinMap)
+
+
+def _check_map(m):
+    if not isinstance(m, SpinMap):
+        raise ParameterError(
+            f"map={m!r} does not implement SpinMap (spinmodel.spinmap); accepted: an "
+            "exact.ExactMap, a surrogate's spin_map(), a portrait.periodic.ReversibleMap"
+        )
+    return m
+
+
 def _spin_rows(
-    e: float,
-    sigma: float,
+    m,
     theta: np.ndarray,
     omega: np.ndarray,
     orbits: int,
-    tol: float,
     d0: float,
     seed: int,
     stop_above: float | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """MEGNO and FTLE of the exact map on the grid theta x omega (one executor chunk)."""
+    """MEGNO and FTLE of the map ``m`` on the grid theta x omega (one executor chunk)."""
 
     def step(th, w):
-        th1, w1, st = fast.map_nodes(th, w, e, sigma, tol, raise_on_fail=False)
-        return th1, w1, st
+        X1, st = call_status(m, np.column_stack([th, w]))
+        return X1[:, 0], X1[:, 1], st
 
     tt, ww = np.meshgrid(theta, omega)
     res = megno(
@@ -217,7 +270,7 @@ def _spin_rows(
         ww.ravel(),
         orbits,
         d0=d0,
-        period_x=math.pi,
+        period_x=float(m.angle_period),
         seed=seed,
         stop_above=stop_above,
     )
@@ -229,27 +282,25 @@ def _spin_rows(
     )
 
 
-def line_fractions(
-    e: float,
-    sigma: float,
-    omega,
-    n_theta: int,
-    orbits: int,
-    *,
-    tol: float = 1e-10,
-    threshold: float = DEFAULT_THRESHOLD,
-    d0: float = DEFAULT_D0,
-    seed: int = 0,
-    stop_above: float | None = DEFAULT_STOP,
-) -> np.ndarray:
-    """Chaotic fraction of arbitrary spin lines of the exact map (the cells of `chaos_map`).
+def _cells(m, n_theta: int) -> np.ndarray:
+    """The cell centres (j + 1/2) L / n_theta of [0, L), L the map's angle period."""
+    return (np.arange(n_theta) + 0.5) * float(m.angle_period) / n_theta
 
-    Parameters
-    ----------
+
+def line_fractions(*args, **kwargs) -> np.ndarray:
+    """Chaotic fraction of arbitrary spin lines (the cells of `chaos_map`), in two forms:
+
+    * ``line_fractions(m, omega, n_theta, orbits, **kw)``: any `SpinMap` ``m``
+      (`line_fractions_of`);
+    * ``line_fractions(e, sigma, omega, n_theta, orbits, *, tol=1e-10, **kw)``: the exact
+      map of (e, sigma) on the compiled engine (`EngineMap`).
+
+    Parameters (both forms)
+    -----------------------
     omega : array_like
         Aphelion spins of the lines, units of n (any order, any spacing).
     n_theta, orbits, tol, threshold, d0, seed, stop_above
-        As in `chaos_map` (cells at theta = (j + 1/2) pi / n_theta).
+        As in `chaos_map` (cells at theta = (j + 1/2) L / n_theta).
 
     Returns
     -------
@@ -257,24 +308,73 @@ def line_fractions(
         The fraction of each line's cells with <Y> above ``threshold`` (NaN where every
         cell failed).
     """
+    if _map_form(args, kwargs):
+        return line_fractions_of(*args, **kwargs)
+    return _line_fractions_engine(*args, **kwargs)
+
+
+def _line_fractions_engine(e, sigma, omega, n_theta, orbits, *, tol: float = 1e-10, **kw):
+    return line_fractions_of(EngineMap(e, sigma, tol), omega, n_theta, orbits, **kw)
+
+
+def line_fractions_of(
+    m,
+    omega,
+    n_theta: int,
+    orbits: int,
+    *,
+    threshold: float = DEFAULT_THRESHOLD,
+    d0: float = DEFAULT_D0,
+    seed: int = 0,
+    stop_above: float | None = DEFAULT_STOP,
+) -> np.ndarray:
+    """`line_fractions` of a `SpinMap` ``m``."""
+    m = _check_map(m)
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
     n_theta = check_count("n_theta", n_theta, minimum=1)
     orbits = check_count("orbits", orbits, minimum=1)
-    theta = (np.arange(n_theta) + 0.5) * math.pi / n_theta
-    mg, _, _ = _spin_rows(e, sigma, theta, omega, orbits, tol, d0, seed, stop_above)
+    mg, _, _ = _spin_rows(m, _cells(m, n_theta), omega, orbits, d0, seed, stop_above)
     return sea_fraction(mg, threshold)
 
 
-def chaos_map(
-    e: float,
-    sigma: float,
+def chaos_map(*args, **kwargs) -> xr.Dataset:
+    """MEGNO chaos map of a map on a (theta, omega) grid, in two forms:
+
+    * ``chaos_map(m, omega_min, omega_max, n_omega, n_theta, orbits, **kw)``: any
+      `spinmodel.spinmap.SpinMap` ``m`` (`chaos_map_of`, whose parameters these are);
+    * ``chaos_map(e, sigma, omega_min, omega_max, n_omega, n_theta, orbits, *, tol=1e-10,
+      **kw)``: the exact aphelion map of eccentricity e in (0, 1) and triaxiality
+      sigma = (B - A)/C in (0, 1) on the compiled engine (`EngineMap`; ``tol`` its
+      tolerance, `spinmodel.fast.map_nodes`), the form of the portrait and of the CLI.
+
+    The first argument (or the keyword ``m``) decides: a `SpinMap` is the map, anything
+    else is e (keywords as named above work in both forms). Both give the
+    same dataset for the same map (`ExactMap(SpinModel(e, sigma), "engine", tol=tol)` and
+    the second form: the same bits); its attributes name the map (`spinmodel.spinmap.
+    map_attrs`: e, sigma and tol in the second form).
+    """
+    if _map_form(args, kwargs):
+        return chaos_map_of(*args, **kwargs)
+    return _chaos_map_engine(*args, **kwargs)
+
+
+def _chaos_map_engine(
+    e, sigma, omega_min, omega_max, n_omega, n_theta, orbits, *, tol: float = 1e-10, **kw
+) -> xr.Dataset:
+    e = check_real("e", e, lo=0.0, hi=1.0, lo_open=True, hi_open=True)
+    sigma = check_real("sigma", sigma, lo=0.0, hi=1.0, lo_open=True, hi_open=True)
+    m = EngineMap(e, sigma, tol)
+    return chaos_map_of(m, omega_min, omega_max, n_omega, n_theta, orbits, **kw)
+
+
+def chaos_map_of(
+    m,
     omega_min: float,
     omega_max: float,
     n_omega: int,
     n_theta: int,
     orbits: int,
     *,
-    tol: float = 1e-10,
     executor=None,
     progress: Callable[[int], None] | None = None,
     threshold: float = DEFAULT_THRESHOLD,
@@ -283,21 +383,22 @@ def chaos_map(
     seed: int = 0,
     stop_above: float | None = DEFAULT_STOP,
 ) -> xr.Dataset:
-    """MEGNO chaos map of the exact aphelion map on a (theta, omega) grid.
+    """MEGNO chaos map of the `SpinMap` ``m`` on a (theta, omega) grid.
 
     Parameters
     ----------
-    e, sigma : float
-        Eccentricity in (0, 1) and triaxiality (B - A)/C.
+    m : SpinMap
+        The map (`spinmodel.exact.ExactMap`, a surrogate's ``spin_map()``, a
+        `portrait.periodic.ReversibleMap`, `EngineMap`); with a process executor it is
+        sent to the workers, so it must pickle.
     omega_min, omega_max : float
-        Spin range of the grid lines, units of n (inclusive; ``omega_max > omega_min``).
+        Spin (action) range of the grid lines, units of n for the spin maps (inclusive;
+        ``omega_max > omega_min``).
     n_omega, n_theta : int
         Grid lines in omega (>= 2) and cells per line in theta; theta takes the cell centres
-        ``(j + 1/2) pi / n_theta`` of [0, pi) (the map is pi-periodic in theta).
+        ``(j + 1/2) L / n_theta`` of [0, L), L = ``m.angle_period`` (pi for the spin map).
     orbits : int
-        Orbits of the exact map per cell (MEGNO horizon N).
-    tol : float
-        Tolerance of the compiled engine (`spinmodel.fast.map_nodes`).
+        Applications of the map per cell (MEGNO horizon N).
     executor : spinmodel.executor.Executor, optional
         Default serial; rows of the grid are spread over it.
     progress : callable, optional
@@ -309,7 +410,7 @@ def chaos_map(
     rows_per_chunk : int, optional
         Omega lines per chunk (default: about four chunks per worker).
     seed : int
-        Seed of the initial tangent directions.
+        Seed of the initial tangent directions (chunk k uses ``seed + k``).
     stop_above : float or None
         A cell is no longer iterated once its <Y> exceeds this (must exceed ``threshold``;
         None: every cell runs ``orbits`` orbits).
@@ -318,10 +419,10 @@ def chaos_map(
     -------
     xarray.Dataset
         ``megno``, ``lyapunov`` and ``iterations`` on (omega, theta), ``chaotic`` (int8
-        flag), ``sea_fraction`` on omega, with units, long names and provenance.
+        flag), ``sea_fraction`` on omega, with units, long names and provenance (the map's
+        `spinmodel.spinmap.map_attrs`).
     """
-    e = check_real("e", e, lo=0.0, hi=1.0, lo_open=True, hi_open=True)
-    sigma = check_real("sigma", sigma, lo=0.0, hi=1.0, lo_open=True, hi_open=True)
+    m = _check_map(m)
     omega_min = check_real("omega_min", omega_min)
     omega_max = check_real("omega_max", omega_max)
     if omega_max <= omega_min:
@@ -334,7 +435,7 @@ def chaos_map(
         raise ParameterError(f"stop_above={stop_above!r} is not above threshold={threshold!r}")
     executor = executor or SerialExecutor()
     omega = np.linspace(omega_min, omega_max, n_omega)
-    theta = (np.arange(n_theta) + 0.5) * math.pi / n_theta
+    theta = _cells(m, n_theta)
     per = rows_per_chunk or max(1, math.ceil(n_omega / (4 * max(1, executor.workers))))
     keys = list(range(math.ceil(n_omega / per)))
     rows = {k: np.arange(k * per, min((k + 1) * per, n_omega)) for k in keys}
@@ -342,7 +443,7 @@ def chaos_map(
         Chunk(
             key=k,
             func=_spin_rows,
-            args=(e, sigma, theta, omega[rows[k]], orbits, tol, d0, seed + k, stop_above),
+            args=(m, theta, omega[rows[k]], orbits, d0, seed + k, stop_above),
             label=f"omega {omega[rows[k][0]]:g}..{omega[rows[k][-1]]:g} n",
         )
         for k in keys
@@ -357,15 +458,14 @@ def chaos_map(
             progress(len(rows[k]))
 
     executor.run(chunks, on_result)
-    return _assemble(
-        e, sigma, theta, omega, mg, ly, it, orbits, tol, threshold, d0, seed, stop_above
-    )
+    settings = {"orbits": orbits, "threshold": threshold, "d0": d0, "seed": seed}
+    return _assemble(map_attrs(m), theta, omega, mg, ly, it, settings, stop_above)
 
 
-def _assemble(
-    e, sigma, theta, omega, mg, ly, it, orbits, tol, threshold, d0, seed, stop_above
-) -> xr.Dataset:
+def _assemble(attrs, theta, omega, mg, ly, it, settings, stop_above) -> xr.Dataset:
+    orbits, threshold = settings["orbits"], settings["threshold"]
     chaotic = classify(mg, threshold)
+    spin = "e" in attrs  # a spin map: (theta, omega) in rad and n
     ds = xr.Dataset(
         {
             "megno": (
@@ -412,28 +512,32 @@ def _assemble(
             ),
         },
         coords={
-            "omega": (
-                "omega",
-                omega,
-                {"units": "1", "spinmodel_units": "n", "long_name": "aphelion spin of the line"},
-            ),
-            "theta": (
-                "theta",
-                theta,
-                {"units": "rad", "long_name": "aphelion angle (cell centre, mod pi)"},
-            ),
+            "omega": ("omega", omega, _LINE_ATTRS[spin]),
+            "theta": ("theta", theta, _CELL_ATTRS[spin]),
         },
     )
+    first = {k: attrs.pop(k, None) for k in ("e", "sigma")}
     ds.attrs = provenance(
         kind="chaos_map",
-        e=e,
-        sigma=sigma,
+        **first,
         orbits=orbits,
-        tol=tol,
+        tol=attrs.pop("tol", None),
         indicator="MEGNO (two-trajectory, renormalised every orbit)",
         megno_threshold=threshold,
-        shadow_distance=d0,
-        seed=seed,
+        shadow_distance=settings["d0"],
+        seed=settings["seed"],
         megno_stop_above=stop_above,
+        **attrs,
     )
     return ds
+
+
+#: The coordinates' attributes: a spin map's (rad, n), any other map's (its own units).
+_LINE_ATTRS = {
+    True: {"units": "1", "spinmodel_units": "n", "long_name": "aphelion spin of the line"},
+    False: {"units": "1", "long_name": "action of the line (the map's second coordinate)"},
+}
+_CELL_ATTRS = {
+    True: {"units": "rad", "long_name": "aphelion angle (cell centre, mod pi)"},
+    False: {"units": "1", "long_name": "angle (cell centre, mod the map's angle period)"},
+}

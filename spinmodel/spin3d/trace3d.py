@@ -1,6 +1,14 @@
 """The 3D trace of the library (`run_trace3d`, the library side of ``trace --model 3d``): a
 checkpointed, resumable run of `AphelionMap3D.iterate` from planar-like start values.
 
+The 3D map is not a `spinmodel.spinmap.SpinMap`: its state has 8 components (phi, a unit
+quaternion, three body rates) and no (angle, spin) pair with a reversor (theta, omega) ->
+(-theta, omega) and an angle period, which the protocol's tools (periodic orbits, residues,
+island areas, chaos maps over a (theta, omega) grid) need. It has its own protocol,
+`TraceMap3D`: what `run_trace3d` and `spinmodel.spin3d.aphelion.trace_dataset3d` read of
+a map. `AphelionMap3D` implements it, and `run_trace3d` takes either a `SpinModel3D` (its
+map built from ``backend``, ``tol`` and the torque, as always) or any `TraceMap3D`.
+
 Split from spinmodel/spin3d/aphelion.py (the map and `trace_dataset3d`; issue 27), which does
 not import this module: ``spinmodel.spin3d.run_trace3d`` is the name to use.
 """
@@ -9,6 +17,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 import xarray as xr
@@ -31,8 +40,36 @@ from .model import (
 CHECKPOINT_EVERY_3D = {"fast": 20, "cvodes": 10, "idas": 10}
 
 
+@runtime_checkable
+class TraceMap3D(Protocol):
+    """What `run_trace3d` and `trace_dataset3d` read of a 3D map (`AphelionMap3D` has it).
+
+    * ``model``: a `SpinModel3D` (``state(theta, omega, obliquity=, node=, wobble=)``,
+      ``e``, ``sigma``, ``rho``, ``kappa``);
+    * ``iterate(x, orbits, record_every=1) -> (states, info)``: states (n + 1, 8) from x
+      (phi reduced), info ``turns``, ``quat_drift``, ``orbit`` of each recorded state;
+      continuing from a recorded state must give the same states as one call;
+    * ``check_start(x)``: refuse a start the map cannot run (before any work);
+    * ``describe()`` (the provenance string) and ``yorp_attrs()`` (the torque's
+      attributes, {} without one).
+
+    Optional: ``checkpoint_every``, the default orbits per checkpoint piece (else
+    `CHECKPOINT_EVERY_3D` of the map's ``backend``, 20 for an unknown one).
+    """
+
+    model: SpinModel3D
+
+    def iterate(self, x, orbits: int, record_every: int = 1): ...
+
+    def check_start(self, x) -> None: ...
+
+    def describe(self) -> str: ...
+
+    def yorp_attrs(self) -> dict: ...
+
+
 def run_trace3d(
-    model: SpinModel3D,
+    model: SpinModel3D | TraceMap3D,
     theta0: float,
     omega0: float,
     orbits: int,
@@ -67,7 +104,11 @@ def run_trace3d(
 
     Parameters
     ----------
-    model : SpinModel3D
+    model : SpinModel3D or TraceMap3D
+        The model, whose `AphelionMap3D` is built from ``backend``, ``tol`` and the
+        torque; or a 3D map itself (`AphelionMap3D` or any `TraceMap3D`: the same trace,
+        bit for bit, as its model with its settings), with ``backend``, ``tol`` and the
+        torque left at their defaults (the map has its own).
     theta0 : float
         Long-axis angle from pericentre, rad (before the tilt).
     omega0 : float
@@ -113,18 +154,17 @@ def run_trace3d(
     omega0 = check_real("omega0", omega0)
     orbits = check_count("orbits", orbits)
     record_every = check_count("record_every", record_every)
-    x0 = model.state(
+    torque = {"yorp": yorp, "yorp_c2": yorp_c2, "yorp_obliquity": yorp_obliquity}
+    amap = _trace_map(model, backend, tol, torque)
+    x0 = amap.model.state(
         theta0,
         omega0,
         obliquity=math.radians(obl),
         node=math.radians(node),
         wobble=math.radians(wob),
     )
-    amap = AphelionMap3D(
-        model, backend, tol=tol, yorp=yorp, yorp_c2=yorp_c2, yorp_obliquity=yorp_obliquity
-    )
     amap.check_start(x0)
-    every, sizes = _pieces(orbits, record_every, checkpoint_every, backend)
+    every, sizes = _pieces(orbits, record_every, checkpoint_every, _default_every(amap))
     start = {
         "theta0": theta0,
         "omega0": omega0,
@@ -184,10 +224,38 @@ def run_trace3d(
     return ds
 
 
-def _pieces(orbits, record_every, checkpoint_every, backend):
+def _trace_map(model, backend, tol, torque) -> TraceMap3D:
+    """The map of `run_trace3d`: built from a `SpinModel3D`, or the `TraceMap3D` given."""
+    if isinstance(model, SpinModel3D):
+        return AphelionMap3D(model, backend, tol=tol, **torque)
+    if not isinstance(model, TraceMap3D):
+        raise ParameterError(
+            f"model={model!r} is neither a SpinModel3D nor a 3D map; accepted: a "
+            "SpinModel3D, an AphelionMap3D or any spinmodel.spin3d.trace3d.TraceMap3D"
+        )
+    given = {"backend": (backend, "fast"), "tol": (tol, FAST_TOL)}
+    given.update({k: (v, 0.0) for k, v in torque.items()})
+    for name, (value, default) in given.items():
+        if value != default:
+            raise ParameterError(
+                f"{name}={value!r} with a 3D map, which has its own; accepted: the map's "
+                f"settings (AphelionMap3D(model, backend, tol=..., yorp=...)), or a SpinModel3D"
+            )
+    return model
+
+
+def _default_every(amap) -> int:
+    """Default orbits per piece: the map's ``checkpoint_every``, else its backend's."""
+    own = getattr(amap, "checkpoint_every", None)
+    if own is not None:
+        return check_count("checkpoint_every", own)
+    return CHECKPOINT_EVERY_3D.get(getattr(amap, "backend", None), 20)
+
+
+def _pieces(orbits, record_every, checkpoint_every, default_every):
     """Orbits per checkpoint piece of `run_trace3d` and the pieces' sizes (the last shorter)."""
     if checkpoint_every is None:
-        checkpoint_every = record_every * math.ceil(CHECKPOINT_EVERY_3D[backend] / record_every)
+        checkpoint_every = record_every * math.ceil(default_every / record_every)
     every = check_count("checkpoint_every", checkpoint_every)
     if every % record_every:
         raise ParameterError(
