@@ -288,7 +288,9 @@ def _cells(m, n_theta: int) -> np.ndarray:
 
 
 def line_fractions(*args, **kwargs) -> np.ndarray:
-    """Chaotic fraction of arbitrary spin lines (the cells of `chaos_map`), in two forms:
+    """Chaotic fraction of arbitrary spin lines (the cells of `chaos_map`).
+
+    Two forms:
 
     * ``line_fractions(m, omega, n_theta, orbits, **kw)``: any `SpinMap` ``m``
       (`line_fractions_of`);
@@ -338,7 +340,9 @@ def line_fractions_of(
 
 
 def chaos_map(*args, **kwargs) -> xr.Dataset:
-    """MEGNO chaos map of a map on a (theta, omega) grid, in two forms:
+    """MEGNO chaos map of a `SpinMap`, or of the exact map of (e, sigma), on a grid.
+
+    Two forms:
 
     * ``chaos_map(m, omega_min, omega_max, n_omega, n_theta, orbits, **kw)``: any
       `spinmodel.spinmap.SpinMap` ``m`` (`chaos_map_of`, whose parameters these are);

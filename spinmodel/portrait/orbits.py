@@ -189,8 +189,9 @@ def standard_map(K: float) -> ReversibleMap:
 # ---------------------------------------------------------------- orbits
 @dataclass(frozen=True)
 class PeriodicOrbit:
-    """A periodic orbit Phi^k(x_0) = x_0 + (m L, 0) with its linear stability: the
-    toolkit's one periodic-point type (issue 27). The resonance finders return its
+    """A periodic orbit Phi^k(x_0) = x_0 + (m L, 0) with its linear stability.
+
+    The toolkit's one periodic-point type (issue 27). The resonance finders return its
     subclass `spinmodel.resonances.common.Resonance` (theta, omega, half_turns and the
     paper's Omega); CasADi Newton (`spinmodel.resonances.points.solve_periodic_point`)
     returns it too.

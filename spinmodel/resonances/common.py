@@ -156,11 +156,14 @@ def warn_deprecated(old: str, new: str) -> None:
 
 
 class FixedPoint(metaclass=DeprecatedRecord):
-    """Deprecated alias of `Resonance` (kept for one release): ``FixedPoint(theta=...,
-    omega=..., ...)`` warns and returns ``Resonance.from_point(...)``; ``isinstance(r,
-    FixedPoint)`` is ``isinstance(r, Resonance)``. Every attribute a FixedPoint had reads
-    the same on a Resonance; only `dataclasses.replace` of ``theta``/``omega``/
-    ``half_turns`` (now properties) is gone: replace ``points``/``winding``."""
+    """Deprecated alias of `Resonance`, kept for one release (calling it warns).
+
+    ``FixedPoint(theta=..., omega=..., ...)`` warns and returns
+    ``Resonance.from_point(...)``; ``isinstance(r, FixedPoint)`` is ``isinstance(r,
+    Resonance)``. Every attribute a FixedPoint had reads the same on a Resonance; only
+    `dataclasses.replace` of ``theta``/``omega``/``half_turns`` (now properties) is gone:
+    replace ``points``/``winding``.
+    """
 
     replaced_by = Resonance
 

@@ -37,11 +37,14 @@ from .common import (
 
 
 class PeriodicPoint(metaclass=DeprecatedRecord):
-    """Deprecated alias of `PeriodicOrbit` (kept for one release): `solve_periodic_point`
-    returns a `PeriodicOrbit`, whose ``x`` (= ``points[0]``), ``monodromy``, ``residual``,
-    ``iterations`` and ``stability`` are what a PeriodicPoint had. ``PeriodicPoint(x,
-    monodromy, residual, iterations, stability)`` warns and builds a period-1 orbit of
-    winding 0; ``isinstance(o, PeriodicPoint)`` is ``isinstance(o, PeriodicOrbit)``."""
+    """Deprecated alias of `PeriodicOrbit`, kept for one release (calling it warns).
+
+    `solve_periodic_point` returns a `PeriodicOrbit`, whose ``x`` (= ``points[0]``),
+    ``monodromy``, ``residual``, ``iterations`` and ``stability`` are what a
+    PeriodicPoint had. ``PeriodicPoint(x, monodromy, residual, iterations, stability)``
+    warns and builds a period-1 orbit of winding 0; ``isinstance(o, PeriodicPoint)`` is
+    ``isinstance(o, PeriodicOrbit)``.
+    """
 
     replaced_by = PeriodicOrbit
 
