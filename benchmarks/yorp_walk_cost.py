@@ -11,9 +11,10 @@ chains drift 1.4e-4 n per orbit, so that they stay in the store for the whole ru
 kernel's cost does not depend on Y), for the theta-star and the random-theta kind on the
 given stores (e 0.9, sigma 0.2, e.g. those of docs/studies/yorp_surrogate_check.py), each
 timed after a warm-up call that loads the cached kernel. Reports orbits per second per
-run, the medians over the rounds and the ratios to the baseline, and whether this tree's
-Y = 0 chains equal the baseline's bit for bit (a hash of every recorded spin and final
-angle).
+run, the medians over the rounds, the median over the rounds of each round's speed ratio
+to the baseline (the load changes between rounds, not within one), and whether this
+tree's Y = 0 chains equal the baseline's bit for bit (a hash of every recorded spin and
+final angle).
 """
 
 from __future__ import annotations
@@ -100,10 +101,15 @@ def main(argv=None) -> int:
                 hashes[name].add(res["hash"])
                 print(f"{kind} round {r} {name}: {res['orbits_per_s']:.4g} orbits/s", flush=True)
         med = {k: statistics.median(v) for k, v in got.items()}
+        # the ratio within each round (the runs side by side), then the median over rounds
+        ratio = {
+            k: statistics.median(x / b for x, b in zip(got[k], got["baseline"], strict=True))
+            for k in ("this_tree_y0", "this_tree_torque")
+        }
         report[kind] = {
             "median_orbits_per_s": med,
-            "ratio_y0_to_baseline": med["this_tree_y0"] / med["baseline"],
-            "ratio_torque_to_baseline": med["this_tree_torque"] / med["baseline"],
+            "ratio_y0_to_baseline": ratio["this_tree_y0"],
+            "ratio_torque_to_baseline": ratio["this_tree_torque"],
             "y0_bit_identical_to_baseline": hashes["this_tree_y0"] == hashes["baseline"]
             and len(hashes["baseline"]) == 1,
             "runs": got,
