@@ -83,6 +83,13 @@ STEPS = [
         "28 s wall, 5 s CPU (measured, this session: 3 CVODES orbits, DOP853, one Jacobian)",
         quick=f"{S}/method_tolerance.py --out {{out}} --quick",
     ),
+    Step(
+        "resonance_results",
+        f"{S}/resonance_results.py --out {{out}}",
+        "~8 min on a quiet core (the page's measured parts: find 13 s, verify 93 s, the fast"
+        " scan 228 s, the CasADi scan 150 s); the quick form measured 47 s CPU, 9 min 21 s"
+        " wall at this session's load",
+    ),
     # --- the barrier (docs/portrait.md, docs/validation.md)
     Step(
         "greene_s02_q34",
