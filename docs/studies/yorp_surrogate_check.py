@@ -52,8 +52,14 @@ CASES = {
 }
 #: (e, sigma): store spin range (n), below the lowest spin a case's walks reach, above fission
 STORES = {(0.9, 0.2): (-205.0, 205.0), (0.9, 0.4): (-60.0, 225.0)}
+#: (e, sigma): (omega step n, angles) of the resolution check's stores (half the step,
+#: twice the angles): walks on them say how much of a difference is the store's
+FINE = {(0.9, 0.2): (0.05, 61)}
 KINDS = ("theta-star", "random-theta")
 METHODS = ("walks", "theta_star_walks", "random_theta_walks", "diffusion")
+#: the same surrogate walks from the exact walks' start states, and on the finer stores
+EXTRA = ("theta_star_walks_paired", "random_theta_walks_paired", "theta_star_walks_fine",
+         "random_theta_walks_fine")  # fmt: skip
 
 
 def summary(mt) -> dict:
@@ -64,17 +70,19 @@ def summary(mt) -> dict:
     } | {"chains": int(mt.chains)}  # fmt: skip
 
 
-def build_stores(out: Path, e: float, sigma: float, quick: bool) -> dict:
-    """The case's stores (built once, reused on a rerun) and their check against the map."""
+def build_stores(out: Path, e: float, sigma: float, quick: bool, fine: bool = False) -> dict:
+    """The case's stores (built once, reused on a rerun) and their check against the map;
+    ``fine``: the resolution check's stores (`FINE`)."""
     from spinmodel.check import check_store
     from spinmodel.executor import SerialExecutor
     from spinmodel.grid import GridBuild, GridSpec
 
     lo, hi = STORES[(e, sigma)]
-    step, pts = (1.0, 9) if quick else (0.1, 31)
+    step, pts = (1.0, 9) if quick else FINE[(e, sigma)] if fine else (0.1, 31)
     got = {}
     for kind in KINDS:
-        path = out / f"{'ts' if kind == 'theta-star' else 'rt'}_e{e:g}_s{sigma:g}.nc"
+        stem = f"{'ts' if kind == 'theta-star' else 'rt'}_e{e:g}_s{sigma:g}"
+        path = out / f"{stem}{'_fine' if fine else ''}.nc"
         if not path.exists():
             t0 = time.time()
             spec = GridSpec(kind=kind, e=e, sigma=sigma, omega_min=lo, omega_max=hi,
@@ -136,7 +144,16 @@ def _errors(d, v) -> dict:
     }
 
 
-def surrogate_walks(kind, e, sigma, y, wf, path, chains, n_max, barrier) -> dict:
+def exact_starts(chains: int, barrier: float, seed: int = 0) -> tuple:
+    """The start states of `yorp_fission.yorp_walk_times` (angles, then spins, from one
+    generator): the paired surrogate walks start where the exact walks do."""
+    rng = np.random.default_rng(seed)
+    thetas = rng.uniform(0.0, math.pi, chains)
+    spins = rng.uniform(0.0, barrier, chains)
+    return tuple(zip(thetas.tolist(), spins.tolist(), strict=True))
+
+
+def surrogate_walks(kind, e, sigma, y, wf, path, chains, n_max, barrier, paired=False) -> dict:
     from spinmodel.breakup.fission import WalkTimes
     from spinmodel.breakup.times import from_chains
     from spinmodel.surrogates import load
@@ -145,7 +162,8 @@ def surrogate_walks(kind, e, sigma, y, wf, path, chains, n_max, barrier) -> dict
     spec = WalkSpec(method=kind, e=e, sigma=sigma, chains=chains, orbits=n_max,
                     record_every=n_max, omega0_min=0.0, omega0_max=float(barrier), seed=7,
                     fission_omega=wf, threshold=1e9, capture="off", yorp=y,
-                    detector=CaptureDetector(n_stuck=n_max + 1))  # fmt: skip
+                    detector=CaptureDetector(n_stuck=n_max + 1),
+                    starts=exact_starts(chains, barrier) if paired else ())  # fmt: skip
     ds = run_ensemble(spec, load(path))
     fo = ds.fission_orbit.values.astype(float)
     t = np.where(fo >= 0, fo, math.inf)
@@ -156,7 +174,7 @@ def surrogate_walks(kind, e, sigma, y, wf, path, chains, n_max, barrier) -> dict
     }
 
 
-def case_rows(name: str, opts: dict, done: dict, progress: Path, stores: dict) -> dict:
+def case_rows(name: str, opts: dict, done: dict, progress: Path, stores: dict, fine=None) -> dict:
     """Every method of case ``name``; each kept in ``done`` (and ``progress``) as it ends."""
     from spinmodel.breakup import yorp_fission as yf
     from spinmodel.breakup.start import Start
@@ -187,6 +205,16 @@ def case_rows(name: str, opts: dict, done: dict, progress: Path, stores: dict) -
              lambda kind=kind: surrogate_walks(kind, e, sigma, y, wf, stores[kind]["path"],
                                                opts["chains"], opts["max_orbits"],
                                                br.omega_upper))  # fmt: skip
+    for kind in KINDS:  # the exact walks' start states: the difference is the map's
+        keep(f"{kind.replace('-', '_')}_walks_paired",
+             lambda kind=kind: surrogate_walks(kind, e, sigma, y, wf, stores[kind]["path"],
+                                               opts["exact_walks"], opts["max_orbits"],
+                                               br.omega_upper, paired=True))  # fmt: skip
+    for kind in KINDS if fine else ():
+        keep(f"{kind.replace('-', '_')}_walks_fine",
+             lambda kind=kind: surrogate_walks(kind, e, sigma, y, wf, fine[kind]["path"],
+                                               opts["chains"], opts["max_orbits"],
+                                               br.omega_upper))  # fmt: skip
 
     def diffusion():
         res = yf.yorp_fission_times(e, sigma, y, wf, st, barrier=br, table=tab, kick_chains=0,
@@ -215,7 +243,9 @@ def agreement(row: dict) -> dict:
     and do the two intervals overlap."""
     out = {}
     ex = row["walks"]
-    for m in ("theta_star_walks", "random_theta_walks", "diffusion"):
+    for m in ("theta_star_walks", "random_theta_walks", "diffusion", *EXTRA):
+        if m not in row:
+            continue
         r = row[m]
         out[m] = {
             q: {
@@ -264,14 +294,21 @@ def main(argv=None) -> None:
             print(f"{name}: e {e}, sigma {sigma}, Y {CASES[name][3]:+g}", flush=True)
             if (e, sigma) not in stores:
                 stores[(e, sigma)] = build_stores(rec.out, e, sigma, q)
-            rows[name] = case_rows(name, opts, done, progress, stores[(e, sigma)])
+                if (e, sigma) in FINE and not q:
+                    stores[(e, sigma, "fine")] = build_stores(rec.out, e, sigma, q, fine=True)
+            fine = stores.get((e, sigma, "fine"))
+            rows[name] = case_rows(name, opts, done, progress, stores[(e, sigma)], fine)
             rows[name]["stores"] = stores[(e, sigma)]
+            if fine:
+                rows[name]["stores_fine"] = fine
             rows[name]["agreement"] = agreement(rows[name])
             _study.write_json(progress, done)
         for name, row in rows.items():
             errs = {k: v for k, v in row["one_orbit"].items() if isinstance(v, dict)}
             print(name, "one orbit:", json.dumps(errs))
-            for m in METHODS:
+            for m in (*METHODS, *EXTRA):
+                if m not in row:
+                    continue
                 r = row[m]
                 print(f"  {m:<20} chains {r['chains']:>5}  Q1 {r['q25']:.1f} "
                       f"[{r['q25_low']:.1f}, {r['q25_high']:.1f}]  median {r['median']:.1f} "

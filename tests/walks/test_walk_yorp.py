@@ -29,10 +29,18 @@ def _equal_datasets(a, b):
         assert np.array_equal(a[name].values, b[name].values, equal_nan=True), name
 
 
-@pytest.mark.parametrize("method", [("--method", "exact", "--orbits", "60"), ("--orbits", "2000")])
+@pytest.mark.parametrize(
+    "method",
+    [
+        ("--method", "exact", "--orbits", "60"),
+        ("--orbits", "2000"),
+        ("--method", "theta-star", "--orbits", "2000"),
+        ("--method", "symplectic", "--orbits", "2000"),
+    ],
+)
 def test_zero_torque_walk_is_todays_bit_for_bit(tmp_path, method):
-    """--yorp 0 (exact method, and the default random-theta surrogate) against no option:
-    every variable identical."""
+    """--yorp 0 (exact method, the default random-theta surrogate, theta-star, symplectic)
+    against no option: every variable identical."""
     common = ("walk", *HY51, *method, "--chains", "3", "--workers", "1", "--seed", "4")
     a, b = tmp_path / "a.nc", tmp_path / "b.nc"
     ra = run(*common, "-o", a)
@@ -74,6 +82,39 @@ def test_exact_walk_with_the_torque_follows_the_engine_and_records_it(tmp_path):
     # rerunning the recorded spec gives the same chains
     again = run_ensemble(spec, None)
     assert np.array_equal(again.omega.values, ds.omega.values)
+
+
+@pytest.mark.parametrize("method", ["random-theta", "theta-star", "symplectic"])
+def test_surrogate_walk_with_the_torque_runs_and_records_it(tmp_path, method):
+    """`walk --method KIND --yorp C` on the bundled store: the dataset records the torque and
+    the increment (its spin parts sum to the drift per orbit the dataset states), the spec
+    read back from the file reproduces the chains, and the torque moves the spin (the
+    chains differ from the zero-torque walk's)."""
+    out, free = tmp_path / "w.nc", tmp_path / "f.nc"
+    args = ("walk", *HY51, "--method", method, "--chains", "2", "--orbits", "300",
+            "--record-every", "1", "--workers", "1", "--seed", "2")  # fmt: skip
+    res = run(*args, "--yorp", "0.5", "-o", out)
+    assert res.exit_code == 0, res.output
+    assert "with the YORP torque" in res.output
+    assert run(*args, "-o", free).exit_code == 0
+    with xr.open_dataset(out) as ds, xr.open_dataset(free) as f0:
+        ds.load()
+        f0.load()
+    a = ds.attrs
+    assert a["yorp_coefficient"] == 0.5 and "surrogate's" in a["yorp_averaging"]
+    v = a["yorp_drift_n_per_orbit"]
+    assert a["yorp_increment_pre_omega_n"] + a["yorp_increment_post_omega_n"] == pytest.approx(
+        v, rel=1e-12
+    )
+    if method == "random-theta":
+        assert a["yorp_increment_pre_theta_rad"] == 0.0
+    spec = spec_from_walk(ds)
+    assert spec.yorp == a["yorp_y_n2"] and spec.method == method
+    from spinmodel.surrogates import load
+
+    again = run_ensemble(spec, load(a["surrogate"]))
+    assert np.array_equal(again.omega.values, ds.omega.values, equal_nan=True)
+    assert not np.array_equal(ds.omega.values, f0.omega.values, equal_nan=True)
 
 
 def test_exact_walk_drifts_at_the_closed_form_rate_without_gravity():
@@ -120,8 +161,6 @@ def test_a_kind_without_a_torque_kernel_is_refused_with_a_torque(monkeypatch):
 @pytest.mark.parametrize(
     ("args", "message"),
     [
-        (("walk", *HY51, "--yorp", "0.5"), "--method fast: the surrogate walks have no"),
-        (("walk", *HY51, "--method", "theta-star", "--yorp-rate", "1e-8"), "--method exact"),
         (
             ("walk", "--e", "0.9", "--sigma", "0.2", "--method", "exact", "--yorp", "0.1"),
             "need the orbit",
