@@ -192,6 +192,7 @@ def test_trace_grid_area_portrait_plot_run_on_an_orbit(tmp_path):
         "--max-period",
         "1",
         "--no-area",
+        "--no-barrier",  # the barrier search (Greene, minutes) is not what is tested here
         "--sea-orbits",
         "10",
         "-o",
