@@ -22,15 +22,22 @@ exact map (`check.check_store`, 200 off-node points). Per case:
    (`torque.one_orbit`) and the exact zero-torque map + increment (`split_map`) against the
    compiled engine with the torque (`fast.map_nodes(..., yorp=Y)`): rms, max and mean of
    the omega error over the drift v;
-2. walks to fission: theta-star and random-theta + increment (`run_ensemble`, capture off),
-   the exact walks with the torque (`yorp_fission.yorp_walk_times("exact")`, the compiled
-   engine; seed 0, the chains of docs/studies/yorp_methods_check.py for the sigma 0.2
-   cases) and the drift-diffusion + transit: quartiles with 95 % intervals.
+2. walks to fission: theta-star and random-theta + increment (`run_ensemble`, capture off,
+   seed 7), the exact walks with the torque (`yorp_fission.yorp_walk_times("exact")`, the
+   compiled engine; seed 0, the chains of docs/studies/yorp_methods_check.py for the sigma
+   0.2 cases) and the drift-diffusion + transit: quartiles with 95 % intervals;
+3. paired walks: the same surrogate walks and the split walks (exact zero-torque map +
+   increment) from the exact walks' own start states (`exact_starts`), so that the start
+   sample's noise (the time to leave the sea is mostly the start's distance to the
+   barrier over the drift) cancels and a difference is the map's;
+4. a resolution check for the sigma 0.2 cases: the surrogate walks (unpaired and paired)
+   on stores of half the spin step and twice the angles (`FINE`).
 
 Writes OUT/yorp_surrogate_check.json (resumable: each case's methods are kept as they
 finish, with the options that made them) and values.json; --results copies the table
 (docs/yorp.md quotes docs/studies/yorp_surrogate_check.json; a --quick run never writes
-there). ~15 min CPU (the exact walks: ~4 min per case).
+there). 16.5 min wall for the first run at load ~6 without items 3-4 (the exact walks:
+107-339 s per case), ~8 min more for them (the fine stores: ~170 s each).
 """
 
 from __future__ import annotations
@@ -58,8 +65,9 @@ FINE = {(0.9, 0.2): (0.05, 61)}
 KINDS = ("theta-star", "random-theta")
 METHODS = ("walks", "theta_star_walks", "random_theta_walks", "diffusion")
 #: the same surrogate walks from the exact walks' start states, and on the finer stores
-EXTRA = ("theta_star_walks_paired", "random_theta_walks_paired", "theta_star_walks_fine",
-         "random_theta_walks_fine")  # fmt: skip
+EXTRA = ("split_walks", "theta_star_walks_paired", "random_theta_walks_paired",
+         "theta_star_walks_fine", "random_theta_walks_fine", "theta_star_walks_fine_paired",
+         "random_theta_walks_fine_paired")  # fmt: skip
 
 
 def summary(mt) -> dict:
@@ -215,6 +223,17 @@ def case_rows(name: str, opts: dict, done: dict, progress: Path, stores: dict, f
              lambda kind=kind: surrogate_walks(kind, e, sigma, y, wf, fine[kind]["path"],
                                                opts["chains"], opts["max_orbits"],
                                                br.omega_upper))  # fmt: skip
+        keep(f"{kind.replace('-', '_')}_walks_fine_paired",
+             lambda kind=kind: surrogate_walks(kind, e, sigma, y, wf, fine[kind]["path"],
+                                               opts["exact_walks"], opts["max_orbits"],
+                                               br.omega_upper, paired=True))  # fmt: skip
+
+    def split():  # the exact zero-torque map + increment, from the exact walks' starts
+        wt = yf.yorp_walk_times("split", e, sigma, y, wf, st, n_chains=opts["exact_walks"],
+                                n_max=opts["max_orbits"], seed=0, chunk_size=16)  # fmt: skip
+        return summary(from_chains("split_walks", wt))
+
+    keep("split_walks", split)
 
     def diffusion():
         res = yf.yorp_fission_times(e, sigma, y, wf, st, barrier=br, table=tab, kick_chains=0,
