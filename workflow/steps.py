@@ -558,30 +558,31 @@ STEPS = [
         "yorp_surrogate_check",
         f"{S}/yorp_surrogate_check.py --results docs/studies/yorp_surrogate_check.json"
         " --out {out}",
-        "~15 min CPU (estimated: 3 cases x 1000 exact walks with the torque on the compiled"
-        " engine, ~4 min each, 2 x 1000 surrogate walks per case, four 127k-node stores; the"
-        " quick form measured ~20 s)",
+        "~28 min wall at load ~6 (measured in four resumed parts: 16.5 min for the stores,"
+        " exact walks (107-339 s per case), surrogate walks and drift-diffusion; 6.2 min for"
+        " the two 0.05 n stores (~170 s each) and their walks; 4.3 min for the split walks;"
+        " 1 min for the paired walks); the quick form measured ~20 s",
         heavy=True,
     ),
     Step(
         "yorp_thresholds",
         f"{S}/yorp_thresholds.py --results docs/studies/yorp_thresholds.json --out {{out}}",
-        "~5 min (stated in the study and docs/yorp.md: 7 asteroids x 4 thresholds; not"
-        " re-measured; the quick form, 1 body on 100 cells, measured 68 s wall, 33 s CPU)",
+        "278 s wall (measured 2026-12-25 at load ~10: 7 asteroids x 4 thresholds; the quick"
+        " form, 1 body on 100 cells, measured 68 s wall, 33 s CPU)",
     ),
     Step(
         "yorp_boundary_c1e2",
         "spinmodel breakup --yorp 0.01 --overwrite -o {out}/yorp_boundary_c1e-2.nc",
-        "9 min (measured, docs/yorp.md: 2 hosts x 4 radii x 4 times; quick, 1 radius:"
-        " 14 s measured)",
+        "530 s wall (measured 2026-12-25 at load ~10, docs/yorp.md: 2 hosts x 4 radii x 4"
+        " times; quick, 1 radius: 14 s measured)",
         quick="spinmodel breakup --yorp 0.01 --radius-m 100 --overwrite"
         " -o {out}/yorp_boundary_c1e-2.nc",
     ),
     Step(
         "yorp_boundary_c1e3",
         "spinmodel breakup --yorp 0.001 --overwrite -o {out}/yorp_boundary_c1e-3.nc",
-        "7 min (measured, docs/yorp.md: 2 hosts x 4 radii x 4 times; quick, 1 radius:"
-        " 35 s wall, 15 s CPU measured)",
+        "362 s wall (measured 2026-12-25 at load ~12, docs/yorp.md: 2 hosts x 4 radii x 4"
+        " times; quick, 1 radius: 35 s wall, 15 s CPU measured)",
         quick="spinmodel breakup --yorp 0.001 --radius-m 100 --overwrite"
         " -o {out}/yorp_boundary_c1e-3.nc",
     ),
