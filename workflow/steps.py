@@ -567,22 +567,22 @@ STEPS = [
     Step(
         "yorp_thresholds",
         f"{S}/yorp_thresholds.py --results docs/studies/yorp_thresholds.json --out {{out}}",
-        "278 s wall (measured 2026-12-25 at load ~10: 7 asteroids x 4 thresholds; the quick"
-        " form, 1 body on 100 cells, measured 68 s wall, 33 s CPU)",
+        "~5 min (stated in the study and docs/yorp.md: 7 asteroids x 4 thresholds; not"
+        " re-measured; the quick form, 1 body on 100 cells, measured 68 s wall, 33 s CPU)",
     ),
     Step(
         "yorp_boundary_c1e2",
         "spinmodel breakup --yorp 0.01 --overwrite -o {out}/yorp_boundary_c1e-2.nc",
-        "530 s wall (measured 2026-12-25 at load ~10, docs/yorp.md: 2 hosts x 4 radii x 4"
-        " times; quick, 1 radius: 14 s measured)",
+        "9 min (measured, docs/yorp.md: 2 hosts x 4 radii x 4 times; quick, 1 radius:"
+        " 14 s measured)",
         quick="spinmodel breakup --yorp 0.01 --radius-m 100 --overwrite"
         " -o {out}/yorp_boundary_c1e-2.nc",
     ),
     Step(
         "yorp_boundary_c1e3",
         "spinmodel breakup --yorp 0.001 --overwrite -o {out}/yorp_boundary_c1e-3.nc",
-        "362 s wall (measured 2026-12-25 at load ~12, docs/yorp.md: 2 hosts x 4 radii x 4"
-        " times; quick, 1 radius: 35 s wall, 15 s CPU measured)",
+        "7 min (measured, docs/yorp.md: 2 hosts x 4 radii x 4 times; quick, 1 radius:"
+        " 35 s wall, 15 s CPU measured)",
         quick="spinmodel breakup --yorp 0.001 --radius-m 100 --overwrite"
         " -o {out}/yorp_boundary_c1e-3.nc",
     ),
