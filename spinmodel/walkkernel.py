@@ -272,27 +272,9 @@ _INV_2PI = 0.5 / math.pi
 
 @nb.njit(cache=True, inline="always")
 def walk_loop(
-    step,
-    P1,
-    P2,
-    n_w,
-    n_p,
-    w0,
-    dw,
-    method,
-    chains,
-    seed,
-    n_orbits,
-    start_lo,
-    start_hi,
-    given,
-    pf,
-    pi_,
-    out_f,
-    out_i,
-    rec,
-    hist,
-):
+    step, P1, P2, n_w, n_p, w0, dw, method, chains, seed, n_orbits, start_lo, start_hi, given,
+    pf, pi_, out_f, out_i, rec, hist,
+):  # fmt: skip
     """Run chains of a surrogate map whose one-orbit step is ``step`` (module docstring).
 
     Each chain seeds its stream from (seed, chain), draws omega_0 uniform in

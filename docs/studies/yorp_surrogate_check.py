@@ -49,6 +49,8 @@ from pathlib import Path
 
 import _study
 import numpy as np
+from breakup_surrogate_times import check  # grid --check's errors at 200 off-node points
+from yorp_methods_check import summary  # a MethodTimes as the tables' numbers
 
 NAME = "yorp_surrogate_check"
 #: case: (e, sigma, fission spin n, Y n^2)
@@ -70,18 +72,9 @@ EXTRA = ("split_walks", "theta_star_walks_paired", "random_theta_walks_paired",
          "random_theta_walks_fine_paired")  # fmt: skip
 
 
-def summary(mt) -> dict:
-    return {
-        k: float(getattr(mt, k))
-        for k in ("median", "median_low", "median_high", "q25", "q25_low", "q25_high",
-                  "q75", "q75_low", "q75_high", "fraction", "capped_mean")
-    } | {"chains": int(mt.chains)}  # fmt: skip
-
-
 def build_stores(out: Path, e: float, sigma: float, quick: bool, fine: bool = False) -> dict:
     """The case's stores (built once, reused on a rerun) and their check against the map;
     ``fine``: the resolution check's stores (`FINE`)."""
-    from spinmodel.check import check_store
     from spinmodel.executor import SerialExecutor
     from spinmodel.grid import GridBuild, GridSpec
 
@@ -97,16 +90,8 @@ def build_stores(out: Path, e: float, sigma: float, quick: bool, fine: bool = Fa
                             omega_step=step, theta_points=pts)  # fmt: skip
             GridBuild(spec, path, block_rows=64).run(SerialExecutor())
             print(f"  {path.name}: built in {time.time() - t0:.0f} s", flush=True)
-        res = check_store(path, samples=200, seed=0)
-        chk = {}
-        for k in range(res.sizes["case"]):
-            key = f"{res.variable.values[k]}/{res.method.values[k]}"
-            chk[key] = {
-                "max": float(res.max_error.values[k]),
-                "p99": float(res.p99_error.values[k]),
-            }
         got[kind] = {"path": str(path), "omega": [lo, hi], "step": step, "theta_points": pts,
-                     "check": chk}  # fmt: skip
+                     "check": check(path)}  # fmt: skip
     return got
 
 
