@@ -24,7 +24,7 @@ CHEAP = {
     "bodies": None,
     "trace --omega0 200 --orbits 400": ["--orbits", "4"],
     "trace --e 0.99 --sigma 0.1 --integrator idas": ["--orbits", "2"],
-    "trace --integrator fast --orbits 1000000": ["--orbits", "20000"],  # 2 checkpoints
+    "trace --integrator engine --orbits 1000000": ["--orbits", "20000"],  # 2 checkpoints
     "grid --kind theta-star": ["--omega-max", "901.56"],  # 7 of the 771 rows
     "grid --check ts.nc": ["--samples", "4"],
     "walk": ["--chains", "3", "--orbits", "20000"],
