@@ -567,22 +567,22 @@ STEPS = [
     Step(
         "yorp_thresholds",
         f"{S}/yorp_thresholds.py --results docs/studies/yorp_thresholds.json --out {{out}}",
-        "~5 min (stated in the study and docs/yorp.md: 7 asteroids x 4 thresholds; not"
-        " re-measured; the quick form, 1 body on 100 cells, measured 68 s wall, 33 s CPU)",
+        "278 s wall (measured 2026-12-25 at load ~10: 7 asteroids x 4 thresholds; the quick"
+        " form, 1 body on 100 cells, measured 68 s wall, 33 s CPU)",
     ),
     Step(
         "yorp_boundary_c1e2",
         "spinmodel breakup --yorp 0.01 --overwrite -o {out}/yorp_boundary_c1e-2.nc",
-        "9 min (measured, docs/yorp.md: 2 hosts x 4 radii x 4 times; quick, 1 radius:"
-        " 14 s measured)",
+        "530 s wall (measured 2026-12-25 at load ~10, docs/yorp.md: 2 hosts x 4 radii x 4"
+        " times; quick, 1 radius: 14 s measured)",
         quick="spinmodel breakup --yorp 0.01 --radius-m 100 --overwrite"
         " -o {out}/yorp_boundary_c1e-2.nc",
     ),
     Step(
         "yorp_boundary_c1e3",
         "spinmodel breakup --yorp 0.001 --overwrite -o {out}/yorp_boundary_c1e-3.nc",
-        "7 min (measured, docs/yorp.md: 2 hosts x 4 radii x 4 times; quick, 1 radius:"
-        " 35 s wall, 15 s CPU measured)",
+        "362 s wall (measured 2026-12-25 at load ~12, docs/yorp.md: 2 hosts x 4 radii x 4"
+        " times; quick, 1 radius: 35 s wall, 15 s CPU measured)",
         quick="spinmodel breakup --yorp 0.001 --radius-m 100 --overwrite"
         " -o {out}/yorp_boundary_c1e-3.nc",
     ),
@@ -602,8 +602,9 @@ STEPS = [
         "yorp_boundary_grid",
         f"{S}/yorp_boundary_grid.py --results docs/studies/yorp_boundary_grid_c1e-2.nc"
         " --figure docs/studies/yorp_boundary_grid.png --out {out}",
-        "~15 min CPU (estimate from the quick form: 16 q_max in 54 s CPU, 152 s wall at load"
-        " ~3; the full form is 8 (e, sigma) cells x 32 q_max; resumable by cell)",
+        "1919 s wall (measured 2026-12-25 at load 7-10: 8 (e, sigma) cells x 32 q_max, 108-446 s"
+        " a cell; CPU not measured, ~15 min estimated from the quick form's 54 s CPU for 16"
+        " q_max); a rerun keeps the finished cells (OUT/cells) and takes seconds",
     ),
 ]
 

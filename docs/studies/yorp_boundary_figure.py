@@ -85,6 +85,20 @@ def draw(sets: dict, figure: Path) -> Path:
     return figure
 
 
+def reaching(ds, years: float = 1e7) -> dict:
+    """The radius (m) at which the Sun's q_max within ``years`` is Granvik et al.'s mean
+    q* = 0.076 au and HY51's q = 0.082 au (log-log between the table's radii)."""
+    from spinmodel.breakup.yorp_boundary import GRANVIK_Q_STAR_AU, radius_reaching
+
+    h = [str(x) for x in ds.host_name.values].index("Sun")
+    q = ds.q_max.isel(host=h, coefficient=0).sel(time=years).values
+    r = ds.radius.values
+    return {
+        "radius_at_q_star_10myr_m": radius_reaching(r, q, GRANVIK_Q_STAR_AU),
+        "radius_at_hy51_10myr_m": radius_reaching(r, q, 0.082),
+    }
+
+
 def load(paths: list[Path]) -> dict:
     """label -> loaded boundary dataset, one per file (one coefficient each)."""
     import xarray as xr
@@ -134,6 +148,7 @@ def main(argv=None) -> None:
                     ).values.tolist(),
                     "q_max_gravity_au": ds.q_max_gravity.values.tolist(),
                     "ratio": (ds.q_max / ds.q_max_transit_law).isel(coefficient=0).values.tolist(),
+                    **reaching(ds),
                 },
             )
         fig = draw(sets, _study.artefact(a, a.figure, "yorp_boundary.png"))

@@ -139,7 +139,10 @@ def main(argv=None) -> None:
     with _study.Record(NAME, a) as rec:
         rows = run(names, rec.path(f"{NAME}.json"), n_cells, n_steps)
         for name, row in rows.items():
-            rec.value(name, row)
+            rec.value(name.replace(" ", "_"), row)  # keys without spaces (docs' tags)
+        for yrs in YEARS:
+            extra = [r[f"up_{yrs:.0e}"] / r[f"transit_bound_{yrs:.0e}"] - 1 for r in rows.values()]
+            rec.value(f"sea_adds_{yrs:.0e}", [min(extra), max(extra)])
         if QUICK_BODY in rows:
             rec.value("hy51_against_detections", against_detections(rows[QUICK_BODY], n_cells,
                                                                     n_steps))  # fmt: skip

@@ -213,9 +213,11 @@ def grid_summary(ds, q_star: float = GRANVIK_Q_STAR_AU, horizon_yr: float = 1e7)
 
     Per host, e and sigma (keys ``HOST.e0.9684.s0.2``): q_max and the ratio to the law over
     (radius, horizon), the gravity-only q_max, the radius whose q_max is ``q_star`` within
-    ``horizon_yr``; per host: the largest ratio among cells whose q_max exceeds 2.5 times the
-    gravity-only boundary (where the law is meant to hold), and the share of cells where
-    the sea matters (ratio above `SEA_MATTERS`).
+    ``horizon_yr``; per host: the largest ratio and where it is, the largest ratio among
+    cells whose q_max exceeds 2.5 times the gravity-only boundary (where the law is meant to
+    hold), the number of cells where the sea matters (ratio above `SEA_MATTERS`), and the
+    largest change of q_max between the first and the last sigma, far from and near the
+    gravity-only boundary.
     """
     out: dict = {"q_star_au": q_star, "horizon_for_q_star_yr": horizon_yr,
                  "sea_matters_ratio": SEA_MATTERS}  # fmt: skip
@@ -240,13 +242,38 @@ def grid_summary(ds, q_star: float = GRANVIK_Q_STAR_AU, horizon_yr: float = 1e7)
                     "omega_barrier_n": float(ds.omega_barrier.values[i, j]),
                     "radius_at_q_star_m": radius_reaching(ds.radius.values, q[:, k_t], q_star),
                 }
+        ratios = ds.q_max_law_ratio.values[h]
+        at = np.unravel_index(int(np.nanargmax(ratios)), ratios.shape)
         out[key] = {
             "cells": cells,
+            "max_ratio": float(ratios[at]),
+            "max_ratio_at": {
+                "e": float(ds.e.values[at[0]]),
+                "sigma": float(ds.sigma.values[at[1]]),
+                "radius_m": float(ds.radius.values[at[2]]),
+                "horizon_yr": float(ds.horizon.values[at[3]]),
+            },  # fmt: skip
+            **_sigma_effect(ds, h),
             "max_ratio_far": float(max(far_ratio)) if far_ratio else math.nan,
             "cells_sea_matters": n_matter,
             "cells_total": n_all,
         }
     return out
+
+
+def _sigma_effect(ds, h: int) -> dict:
+    """The largest relative change of q_max between the grid's first and last sigma, where
+    q_max is above 2.5 times the gravity-only boundary at both ("far") and elsewhere."""
+    if ds.sizes["sigma"] < 2:
+        return {}
+    q = ds.q_max.values[h]
+    far = q > 2.5 * ds.q_max_gravity.values[h][..., None, None]
+    both = far[:, 0] & far[:, -1]
+    d = np.abs(q[:, -1] / q[:, 0] - 1.0)
+    return {
+        "sigma_effect_far": float(d[both].max()) if both.any() else math.nan,
+        "sigma_effect_near": float(d[~both].max()) if (~both).any() else math.nan,
+    }
 
 
 __all__ = [

@@ -76,3 +76,41 @@ def test_radius_reaching_inverts_a_power_law():
     q = [7.6 / r for r in radii]  # q ~ 1/R, as the transit law
     assert yb.radius_reaching(radii, q, 7.6 / 550.0) == pytest.approx(550.0, rel=1e-12)
     assert math.isnan(yb.radius_reaching(radii, q, 1.0))  # beyond the grid
+
+
+#: docs/yorp.md's sections whose numbers come from the yorp rules of this module's studies.
+TAGGED_SECTIONS = (
+    "The torque",
+    "Measured YORP",
+    "The break-up boundary with radiation",
+    "When has 2006 HY51 been spared?",
+)
+
+
+def test_the_tagged_numbers_of_yorp_md_agree_with_the_record(tmp_path):
+    """docs/yorp.md is not among docvalues' pages (PAGES), so its tags are checked here, in
+    the sections whose numbers the yorp_* rules make: every tag's number is its value in
+    workflow/record/values.json, and every decimal of a results table there is tagged."""
+    import importlib.util
+    import re
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    spec = importlib.util.spec_from_file_location(
+        "docvalues_yorp", root / "workflow" / "scripts" / "docvalues.py"
+    )
+    dv = importlib.util.module_from_spec(spec)
+    sys.modules["docvalues_yorp"] = dv
+    spec.loader.exec_module(dv)
+    text = (root / "docs" / "yorp.md").read_text()
+    parts = re.split(r"(?m)^## ", text)
+    mine = [p for p in parts if p.split("\n", 1)[0].strip() in TAGGED_SECTIONS]
+    assert len(mine) == len(TAGGED_SECTIONS)
+    docs = tmp_path / "docs"
+    docs.mkdir()
+    (docs / "yorp.md").write_text("\n".join("## " + p for p in mine))
+    dv.PAGES = ("yorp.md",)
+    problems, cover = dv.check(dv.load_record(), docs)
+    assert not problems, "\n".join(problems)
+    assert cover["yorp.md"][0] >= 150  # tags in these sections
