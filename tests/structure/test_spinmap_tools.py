@@ -146,6 +146,45 @@ def test_run_trace_refuses_what_is_not_a_map():
         run_trace(object(), 0.3, 20.0, 2)
 
 
+@pytest.fixture(scope="module")
+def theta_star():
+    from spinmodel import surrogates
+    from spinmodel.bundled import bundled_path
+
+    return surrogates.load(bundled_path("2006 HY51", 0.2, "theta-star"))
+
+
+def test_a_surrogate_map_goes_through_traces_and_chaos_maps(theta_star, tmp_path):
+    # the theta-star store's map (a SpinMap by as_spin_map) against its own update, called
+    # directly: a trace inside the paper's island (regular: rounding does not grow) ...
+    m = theta_star.spin_map()
+    ds = run_trace(m, res.PAPER_THETA0, res.PAPER_OMEGA0, 40, checkpoint_every=15,
+                   output=tmp_path / "s.nc")  # fmt: skip
+    th, w = [res.PAPER_THETA0], [res.PAPER_OMEGA0]
+    for _ in range(40):
+        t1, w1 = theta_star.update(np.array(th[-1:]), np.array(w[-1:]))
+        th.append(float(t1[0]))
+        w.append(float(w1[0]))
+    # theta grows to 2.4e5 rad and is reduced modulo pi at each segment's end (the direct
+    # loop keeps it lifted): measured differences 1.7e-10 rad and 3.1e-10 n
+    assert np.allclose(ds.theta.values, th, rtol=0.0, atol=1e-8)
+    assert np.allclose(ds.omega.values, w, rtol=0.0, atol=1e-9)
+    assert 966.48 < ds.omega.values.min() and ds.omega.values.max() < 966.52  # in the island
+    assert ds.attrs["integrator"] == "theta-star surrogate"
+    # ... and a chaos map against megno on the update itself (one chunk, the same seed)
+    from spinmodel.portrait.chaos import megno
+
+    cm = chaos_map(m, 950.0, 951.0, 2, 4, 30, rows_per_chunk=2, stop_above=None)
+    tt, ww = np.meshgrid(cm.theta.values, cm.omega.values)
+
+    def step(x, y):
+        t1, w1 = theta_star.update(x, y)
+        return t1, w1, np.where(np.isfinite(t1) & np.isfinite(w1), 0, 1)
+
+    ref = megno(step, tt.ravel(), ww.ravel(), 30, d0=1e-6, period_x=math.pi, seed=0)
+    assert np.array_equal(cm.megno.values.ravel(), ref["megno"], equal_nan=True)
+
+
 # ---------------------------------------------------------------- 3D traces
 def test_run_trace3d_of_an_aphelion_map3d_equals_the_model_form(tmp_path):
     model = SpinModel3D(0.9684, 0.2, 0.5)
