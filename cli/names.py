@@ -26,6 +26,8 @@ record ``integrator_backend = "fast"`` and ``integrator = "fast tol=..."``), and
 
 from __future__ import annotations
 
+import re
+
 import click
 
 from spinmodel.registry import BACKEND_ALIASES, INTEGRATORS, KIND_ALIASES, WALK_METHODS
@@ -108,3 +110,9 @@ def library_backend(name: str) -> str:
 def scan_refine(name: str) -> str:
     """The ``refine=`` of `spinmodel.resonance.scan_fixed_points` for the CLI's backend."""
     return LIBRARY_REFINE[name]
+
+
+def shown_backend(description: str) -> str:
+    """A backend's provenance description (``fast tol=1e-10``, ``spin3d fast DOP853 ...``)
+    in the CLI's words, for printing (the dataset keeps the library's)."""
+    return re.sub(r"\bfast\b", "engine", description)

@@ -16,7 +16,7 @@ from .common import (
     output_option,
     user_errors,
 )
-from .names import library_backend
+from .names import library_backend, shown_backend
 from .progress import ResumableProgress
 
 
@@ -219,9 +219,9 @@ def trace_cmd(
     om = ds.omega.values
     click.echo(
         f"{time_text(orbits, b, 'd')} of {b.name if b else 'e=' + str(e)} (e={e}, "
-        f"sigma={sigma}) with {amap.describe()}: omega from {spin_text(om[0], b, '.3f')} "
-        f"to {spin_text(om[-1], b, '.3f')}, range [{om.min():.3f}, {om.max():.3f}] n; "
-        f"wrote {output}"
+        f"sigma={sigma}) with {shown_backend(amap.describe())}: omega from "
+        f"{spin_text(om[0], b, '.3f')} to {spin_text(om[-1], b, '.3f')}, "
+        f"range [{om.min():.3f}, {om.max():.3f}] n; wrote {output}"
     )
 
 
@@ -305,7 +305,7 @@ def _trace_3d(
     obl = np.degrees(ds.obliquity.values)
     click.echo(
         f"{time_text(orbits, b, 'd')} of {b.name if b else 'e=' + str(e)} in 3D (e={e}, "
-        f"sigma={sigma}, rho={rho}) with {ds.attrs['integrator']}: omega_z from "
+        f"sigma={sigma}, rho={rho}) with {shown_backend(ds.attrs['integrator'])}: omega_z from "
         f"{spin_text(wz[0], b, '.3f')} to {spin_text(wz[-1], b, '.3f')}, obliquity from "
         f"{obl[0]:.3f} to {obl[-1]:.3f} deg; wrote {output}"
     )

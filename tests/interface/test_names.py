@@ -32,6 +32,11 @@ def result_of(path) -> xr.Dataset:
     return ds
 
 
+def printed(res, out) -> str:
+    """Standard output without the output's name and the wall times ("in 2.1 s")."""
+    return re.sub(r"\bin [0-9.]+ s\b", "in T s", res.stdout.replace(str(out), "OUT"))
+
+
 def same_run(tmp_path, old_args, new_args, old, new, *, out_option=("-o",)):
     """Run ``old_args`` and ``new_args``; the old prints one deprecation line naming
     ``new`` and writes the dataset the new one writes (beyond the run's attributes)."""
@@ -44,6 +49,7 @@ def same_run(tmp_path, old_args, new_args, old, new, *, out_option=("-o",)):
     assert deprecations(res_new) == [] and "DeprecationWarning" not in res_new.output
     da, db = result_of(a), result_of(b)
     assert da.identical(db), (da, db)
+    assert printed(res_old, a) == printed(res_new, b)
     return da
 
 
@@ -53,6 +59,8 @@ def test_trace_integrator_fast_is_engine(tmp_path):
     ds = same_run(tmp_path, (*args, "fast"), (*args, "engine"), "--integrator fast",
                   "--integrator engine")  # fmt: skip
     assert ds.attrs["integrator"].startswith("fast tol=")  # the library's provenance word
+    res = run(*args, "engine", "-o", tmp_path / "shown.nc")
+    assert " with engine tol=1e-10: " in res.stdout, res.stdout  # the CLI's word, printed
 
 
 @pytest.mark.slow
