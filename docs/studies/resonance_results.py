@@ -10,7 +10,7 @@ The same library calls as the page's commands, in one run:
   theta = 0 from (0, 966.5 n);
 * ``spinmodel resonance verify``: 400 CVODES orbits from the paper's start (band, largest
   theta offset, circulations);
-* ``spinmodel resonance scan --omega-min 900 --omega-max 1100 --refine fast --no-island``:
+* ``spinmodel resonance scan --omega-min 900 --omega-max 1100 --integrator engine --no-island``:
   counts, the lowest elliptic point, criterion agreement on the restoring roots, the rows
   of the table "Along the restoring roots", the largest residual and |det - 1|;
 * ``spinmodel resonance scan`` (955-975 n, CasADi refinement, islands with N = 100): the
