@@ -86,9 +86,9 @@ STEPS = [
     Step(
         "resonance_results",
         f"{S}/resonance_results.py --out {{out}}",
-        "~8 min on a quiet core (the page's measured parts: find 13 s, verify 93 s, the fast"
-        " scan 228 s, the CasADi scan 150 s); the quick form measured 47 s CPU, 9 min 21 s"
-        " wall at this session's load",
+        "20 min 48 s wall (measured, this session under load ~10: find 116 s, period 2"
+        " 232 s, verify 520 s, the engine scan 41 s, the CasADi scan 281 s); ~8 min on a"
+        " quiet core (estimate from the page's timings); the quick form measured 47 s CPU",
     ),
     # --- the barrier (docs/portrait.md, docs/validation.md)
     Step(
