@@ -90,6 +90,13 @@ STEPS = [
         " 232 s, verify 520 s, the engine scan 41 s, the CasADi scan 281 s); ~8 min on a"
         " quiet core (estimate from the page's timings); the quick form measured 47 s CPU",
     ),
+    Step(
+        "resonance_period2",
+        f"{S}/resonance_period2.py --out {{out}}",
+        "6 s wall, 1.7 s CPU (measured, this session: the symmetric period-2 orbits of"
+        " 962.5-963.5 n)",
+        quick=f"{S}/resonance_period2.py --out {{out}} --quick",
+    ),
     # --- the barrier (docs/portrait.md, docs/validation.md)
     Step(
         "greene_s02_q34",

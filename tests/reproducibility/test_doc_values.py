@@ -105,9 +105,10 @@ def test_record_from_values_files(dv, tmp_path, monkeypatch):
 
 
 def test_an_unmarked_table_of_numbers_fails_on_the_marked_pages(dv, tmp_path):
-    """forecast.md, method.md, spin3d.md (dv.MARKED_PAGES): a table holding a decimal must
-    say what it is, results (then tagged) or inputs; elsewhere it is not checked."""
-    assert {"forecast.md", "method.md", "spin3d.md"} <= set(dv.MARKED_PAGES)
+    """forecast.md, method.md, resonance.md, spin3d.md (dv.MARKED_PAGES): a table holding a
+    decimal must say what it is, results (then tagged) or inputs; elsewhere it is not
+    checked."""
+    assert {"forecast.md", "method.md", "resonance.md", "spin3d.md"} <= set(dv.MARKED_PAGES)
     rec = {"values": {"r": {"x": 2.5}}, "pending": {}, "runs": {}}
     table = "| a | b |\n| --- | --- |\n| 1e-12 | 3.7 |\n"
     d = tmp_path / "docs"

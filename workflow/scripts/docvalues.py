@@ -161,9 +161,9 @@ def fill(record: dict, root: Path = REPO / "docs") -> list[str]:
 RESULTS = re.compile(r"^<!--results(?::(?P<cols>[\d,]+))?-->$")
 #: Pages on which every table holding a number with a fraction or an exponent (outside tags
 #: and code spans) is marked: ``<!--results...-->`` (its numbers are then tagged) or
-#: ``<!--inputs-->`` (defaults, parameters the reader chooses, a paper's values). resonance.md,
-#: portrait.md join when their remaining tables are tagged (issue 28).
-MARKED_PAGES = ("forecast.md", "method.md", "spin3d.md")
+#: ``<!--inputs-->`` (defaults, parameters the reader chooses, a paper's values). portrait.md
+#: joins when its remaining tables are tagged (issue 28).
+MARKED_PAGES = ("forecast.md", "method.md", "resonance.md", "spin3d.md")
 INPUTS = re.compile(r"^<!--inputs-->$")
 
 
