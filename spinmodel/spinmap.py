@@ -13,12 +13,12 @@ solvers do with one calling convention:
 
 The exact map is `spinmodel.exact.ExactMap` (backends as classes: the compiled engine,
 CVODES, IDAS); `portrait.periodic.ReversibleMap` (a map built from callables, e.g. the
-standard map) and the surrogates' `as_spin_map` implement the same protocol (the 3D map does
-not: `spin3d.trace3d.TraceMap3D` is its own), so periodic
-orbits, residues, island areas, chaos maps (`portrait.chaos.chaos_map(m, ...)`) and planar
-traces (`aphelion.run_trace(m, ...)`) take any of them. `MapBase` supplies
-``iterate``, the finite-difference Jacobian and the names the portrait tools call
-(``advance`` = one application, ``step`` = map and Jacobian, ``wrap``).
+standard map) and the surrogates' `as_spin_map` implement the same protocol (the 3D map
+does not: `spin3d.trace3d.TraceMap3D` is its own), so periodic orbits, residues, island
+areas, chaos maps (`portrait.chaos.chaos_map(m, ...)`) and planar traces
+(`aphelion.run_trace(m, ...)`) take any of them. `MapBase` supplies ``iterate``, the
+finite-difference Jacobian and the names the portrait tools call (``advance`` = one
+application, ``step`` = map and Jacobian, ``wrap``).
 
 Optional capabilities (checked by attribute, never by a name string): what a tool needs
 beyond the protocol, with a fallback where one exists.
