@@ -151,11 +151,8 @@ YORP_REFUSALS = {
     "portrait": "the phase portrait and its invariant circles belong to the area-preserving "
     "map with zero flux; the torque destroys every rotational circle (docs/yorp.md), so "
     "there is nothing to draw",
-    "walk": "the surrogate and exact walks of `spinmodel walk` have no torque yet; the walks "
-    "with YORP (exact and split) run to fission in `spinmodel breakup --body NAME --yorp C "
-    "--walks N`",
     "grid": "a surrogate grid tabulates the zero-torque map; the torque is added per orbit by "
-    "the walks that use it (`spinmodel breakup --yorp`)",
+    "the walks that use it (`spinmodel walk --yorp`, `spinmodel breakup --yorp`)",
     "resonance": "spin-orbit resonances are periodic orbits of the area-preserving map; the "
     "torque's flux moves every orbit through them",
     "forecast": "the forecast has no torque yet",

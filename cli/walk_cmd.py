@@ -161,10 +161,11 @@ def walk_cmd(
     With no arguments: the paper's random-theta ensemble (its "fast method") for 2006 HY51
     at sigma = 0.2 (100 chains x 5e6 orbits) on the bundled surrogate. An interrupted run
     resumes from the chains it finished (kept in OUTPUT.parts/).
-    With --yorp C or --yorp-rate R (a body or an orbit; --method exact only, the compiled
-    engine with the torque on, the rotation average applied at every spin as in the walks
-    of `spinmodel breakup --yorp`) the walk feels the YORP torque; --yorp 0 is the walk
-    without it, bit for bit.
+    With --yorp C or --yorp-rate R (a body or an orbit) the walk feels the YORP torque: the
+    exact method on the compiled engine with the torque on, a surrogate method with the
+    torque's share of each orbit added before and after its step (docs/yorp.md); the
+    rotation average is applied at every spin, as in the walks of `spinmodel breakup
+    --yorp`. --yorp 0 is the walk without it, bit for bit.
     """
     from spinmodel.executor import make_executor
 
@@ -178,8 +179,9 @@ def walk_cmd(
 
 
 def _refuse_radiation(radiation, body_spec, method):
-    """Refuse a torque the walk cannot take (no orbit, a surrogate method), before the
-    workers start; returns the body (or None) when a torque is given."""
+    """Refuse a torque the walk cannot take (no orbit), before the workers start; returns
+    the body (or None) when a torque is given. A kind without a torque kernel is refused
+    by `WalkSpec`."""
     from spinmodel.errors import ParameterError
 
     if radiation is None:
@@ -189,12 +191,6 @@ def _refuse_radiation(radiation, body_spec, method):
         raise ParameterError(
             "--yorp / --yorp-rate need the orbit (mean motion and semimajor axis); accepted: "
             "--body NAME or an orbit (--a/--q/--period-years with --e)"
-        )
-    if method != "exact" and not radiation.is_zero:
-        raise ParameterError(
-            f"--yorp / --yorp-rate with --method {method}: the surrogate walks have no "
-            "per-orbit torque yet; accepted: --method exact, or the split walks of "
-            "`spinmodel breakup --body NAME --yorp C --split-walks N`"
         )
     return b
 
