@@ -321,7 +321,9 @@ def folders(tmp_path_factory):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("cmd", list(COMMANDS))
+@pytest.mark.parametrize(
+    "cmd", list(COMMANDS), ids=[c.encode("ascii", "replace").decode() for c in COMMANDS]
+)
 def test_quoted_command_runs(cmd, folders):
     pytest.importorskip("matplotlib")
     import xarray as xr
