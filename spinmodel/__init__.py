@@ -16,8 +16,8 @@ subcommand                 library
                            3D: `SpinModel3D`, `AphelionMap3D`, `run_trace3d`;
                            the compiled engine `fast` (`one_orbit`, `trajectory`, ...)
 ``resonance``              `find_fixed_point`, `scan_fixed_points`,
-                           `fixed_points_dataset`, `verify_orbit`, `FixedPoint`;
-                           any CasADi map: `solve_periodic_point`, `PeriodicPoint`
+                           `fixed_points_dataset`, `verify_orbit`, `Resonance`;
+                           any CasADi map: `solve_periodic_point` (a `PeriodicOrbit`)
 ``portrait``               `portrait`, `chaos_map`, `megno`, `find_barrier`,
                            `find_symmetric_orbits`, `PeriodicOrbit`, `Stability`
 ``breakup``                the subpackage `breakup` (``barrier``, ``q_max``,
@@ -50,6 +50,7 @@ _LAZY = {
     # bodies
     "Body": "bodies",
     # resonances and periodic orbits
+    "Resonance": "resonance",
     "FixedPoint": "resonance",
     "FixedPointError": "resonance",
     "find_fixed_point": "resonance",
@@ -166,6 +167,7 @@ __all__ = [
     "Body",
     "bodies",
     # resonances and periodic orbits
+    "Resonance",
     "FixedPoint",
     "FixedPointError",
     "find_fixed_point",

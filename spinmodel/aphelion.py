@@ -32,8 +32,14 @@ MAX_SEGMENTS = 1e6
 
 
 def check_backend(backend: str) -> str:
-    """Return ``backend`` if known, else raise `ParameterError` listing the accepted ones."""
-    known = (*BACKENDS, *(b for b in EXACT_BACKENDS if b not in BACKEND_ALIASES.values()))
+    """Return ``backend`` if known, else raise `ParameterError` listing the accepted ones.
+
+    ``"engine"`` (the compiled engine's name in the registry and on the CLI) is returned as
+    ``"fast"``, this class's name for it (the provenance strings keep ``fast tol=...``).
+    """
+    if backend in BACKEND_ALIASES.values() and backend not in BACKENDS:
+        return next(k for k, v in BACKEND_ALIASES.items() if v == backend)
+    known = tuple(dict.fromkeys((*BACKENDS, *EXACT_BACKENDS)))
     if backend not in known:
         raise ParameterError(
             f"integrator={backend!r} is unknown; accepted: " + ", ".join(repr(b) for b in known)

@@ -1,7 +1,8 @@
 """Spin-orbit resonances: periodic points of the exact aphelion map and their stability.
 
 The implementation is the package `spinmodel.resonances`, one module per concept
-(`common`: constants and the FixedPoint type; `points`: periodic points of a CasADi map;
+(`common`: constants and the resonance record `Resonance` (a `PeriodicOrbit`; `FixedPoint`
+its deprecated alias); `points`: periodic points of a CasADi map;
 `fixed`: Newton from a guess and the paper's criterion; `islands`; `scan`; `datasets`;
 `verify`); this module is its public face and keeps every name it had (issue 27).
 
@@ -51,6 +52,7 @@ from .resonances.common import (  # noqa: F401
     PARABOLIC_TOL,
     FixedPoint,
     FixedPointError,
+    Resonance,
 )
 from .resonances.datasets import (  # noqa: F401
     fixed_points_dataset,
@@ -86,6 +88,7 @@ __all__ = [
     "PAPER_ORBITS",
     "PAPER_THETA0",
     "PeriodicPoint",
+    "Resonance",
     "Stability",
     "classify",
     "criterion_agreement",
