@@ -120,9 +120,10 @@ READER_INPUTS = {
         "walk.nc": (
             "spinmodel walk --method theta-star --omega0-min 966.45 --omega0-max 966.55"
             " --n-stuck 1000 --seed 1 -o walk.nc",
-            "the quick forms of the quoted walks writing walk.nc capture no chain (refused:"
-            " 'no captured chain'); this walk starts in the 966.5 n island and counts 1000"
-            " orbits there as a capture, so find --from-walk has an endpoint to refine",
+            "the quoted walks writing walk.nc are random-theta walks, which never stop a"
+            " chain (quickstart.md's, as written: 8 x 1e6 orbits, 0 captured; resonance.md"
+            " says the walk needs captured chains); this theta-star walk starts in the"
+            " 966.5 n island and counts 1000 orbits there as a capture",
         )
     },
 }
