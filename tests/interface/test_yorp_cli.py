@@ -91,7 +91,7 @@ def test_a_detection_through_the_cli_records_its_coefficient(tmp_path):
         (("trace", "--yorp", "0.01", "--omega0", "100"), "slower than the orbital rate"),
         (("trace", "--e", "0.9", "--sigma", "0.2", "--yorp", "0.01"), "need the orbit"),
         (("portrait", "--yorp", "0.01"), "destroys every rotational circle"),
-        (("walk", "--yorp-rate", "1e-8"), "spinmodel breakup --body NAME --yorp C"),
+        (("walk", "--e", "0.9", "--sigma", "0.2", "--yorp", "0.1"), "need the orbit"),
         (
             ("resonance", "find", "--yorp", "0.01"),
             "--yorp with `spinmodel resonance find`: spin-orbit resonances",
