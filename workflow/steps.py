@@ -207,6 +207,20 @@ STEPS = [
         " --overwrite -o {out}/hyp.nc",  # the full command: portrait_regimes needs its sea and circles
     ),
     Step(
+        "nereid_portraits",
+        "spinmodel portrait --body Nereid --omega-min 0 --omega-max 12 --max-period 1"
+        " --overwrite -o {out}/nereid.nc && "
+        + " && ".join(
+            f"spinmodel portrait --body Nereid --sigma {sg} --omega-min 0 --omega-max 12"
+            f" --max-period 1 --no-area --barrier-side above --overwrite -o {{out}}/nereid_{sg}.nc"
+            for sg in ("0.01", "0.02", "0.05", "0.1", "0.2")
+        ),
+        "5 min 31 s wall, 3 min 47 s CPU (measured, this session at load ~5; docs/portrait.md:"
+        " 52 s, then 22-36 s for each of the 5 sigmas)",
+        quick="spinmodel portrait --body Nereid --omega-min 0 --omega-max 12 --max-period 1"
+        " --overwrite -o {out}/nereid.nc",
+    ),
+    Step(
         "portrait_regimes",
         f"{S}/portrait_regimes.py --portrait {{hyperion_portrait}}/hyp.nc"
         " --figure docs/studies/portrait_hyperion.png --out {out}",
