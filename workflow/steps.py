@@ -207,6 +207,22 @@ STEPS = [
         " --overwrite -o {out}/hyp.nc",  # the full command: portrait_regimes needs its sea and circles
     ),
     Step(
+        "hyperion_body_portrait",
+        "spinmodel portrait --body Hyperion --omega-min 0 --omega-max 4 --overwrite"
+        " -o {out}/hyp_body.nc",
+        "14 s (stated in docs/portrait.md, not re-measured; the catalogue's Hyperion, e = 0.1230)",
+        quick="spinmodel portrait --body Hyperion --omega-min 0 --omega-max 4 --overwrite"
+        " -o {out}/hyp_body.nc",
+    ),
+    Step(
+        "hy51_portrait",
+        'spinmodel portrait --body "2006 HY51" --sigma 0.2 --overwrite -o {out}/p.nc',
+        "5 min 36 s wall, 4 min 21 s CPU (measured, docs/portrait.md: island table, chaos map,"
+        " both circles)",
+        quick='spinmodel portrait --body "2006 HY51" --sigma 0.2 --sea-orbits 50'
+        " --omega-max 961 --barrier-qmax 8 --barrier-refine 0 --overwrite -o {out}/p.nc",
+    ),
+    Step(
         "nereid_portraits",
         "spinmodel portrait --body Nereid --omega-min 0 --omega-max 12 --max-period 1"
         " --overwrite -o {out}/nereid.nc && "
