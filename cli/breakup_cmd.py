@@ -367,7 +367,7 @@ def _boundary(sigmas, ykw, body_kw, output, overwrite):
     for h, name in enumerate(ds.host_name.values):
         click.echo(f"{name} ({ds.host_luminosity_lsun.values[h]:.3g} L_sun): q_max in au, "
                    f"C = {c:g}; without radiation {ds.q_max_gravity.values[h]:.4g} au")  # fmt: skip
-        click.echo("    radius   " + "  ".join(f"{t:>10.3g} yr" for t in ds.time.values))
+        click.echo("    radius   " + "  ".join(f"{t:>10.3g} yr" for t in ds.horizon.values))
         for j, r in enumerate(ds.radius.values):
             row = "  ".join(f"{q:>13.4g}" for q in ds.q_max.values[h, 0, j])
             click.echo(f"  {r:>6g} m  {row}")

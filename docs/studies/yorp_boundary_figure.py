@@ -49,12 +49,12 @@ def draw(sets: dict, figure: Path) -> Path:
     colours = plt.cm.viridis([0.05, 0.35, 0.65, 0.9])
     for h, ax in enumerate(axes):
         for s, (lab, ds) in enumerate(sets.items()):
-            for k, t in enumerate(ds.time.values):
-                q = ds.q_max.isel(host=h, coefficient=0, time=k)
+            for k, t in enumerate(ds.horizon.values):
+                q = ds.q_max.isel(host=h, coefficient=0, horizon=k)
                 tag = f"{t / 1e6:g} Myr, {lab}" if h == len(hosts) - 1 else None
                 ax.loglog(ds.radius.values, q, STYLES[s % len(STYLES)], marker="o", ms=3,
                           color=colours[k % len(colours)], label=tag)  # fmt: skip
-                law = ds.q_max_transit_law.isel(host=h, coefficient=0, time=k)
+                law = ds.q_max_transit_law.isel(host=h, coefficient=0, horizon=k)
                 ax.loglog(ds.radius.values, law, ":", color=colours[k % len(colours)], lw=0.8)
         qg = float(first.q_max_gravity.isel(host=h))
         ax.axhline(qg, color="k", lw=1.2)
@@ -91,7 +91,7 @@ def reaching(ds, years: float = 1e7) -> dict:
     from spinmodel.breakup.yorp_boundary import GRANVIK_Q_STAR_AU, radius_reaching
 
     h = [str(x) for x in ds.host_name.values].index("Sun")
-    q = ds.q_max.isel(host=h, coefficient=0).sel(time=years).values
+    q = ds.q_max.isel(host=h, coefficient=0).sel(horizon=years).values
     r = ds.radius.values
     return {
         "radius_at_q_star_10myr_m": radius_reaching(r, q, GRANVIK_Q_STAR_AU),
@@ -115,7 +115,10 @@ def load(paths: list[Path]) -> dict:
                     f"--boundary {p}: not a one-coefficient YORP boundary dataset "
                     "(accepted: the output of `spinmodel breakup --yorp C -o FILE`)"
                 )
-            sets[label(float(ds.coefficient.values[0]))] = ds.load()
+            ds = ds.load()
+            if "time" in ds.dims:  # written before the axis was named horizon (2026-12-25)
+                ds = ds.rename(time="horizon")
+            sets[label(float(ds.coefficient.values[0]))] = ds
     return sets
 
 
@@ -141,7 +144,7 @@ def main(argv=None) -> None:
                 {
                     "host": [str(h) for h in ds.host_name.values],
                     "radius_m": ds.radius.values.tolist(),
-                    "time_yr": ds.time.values.tolist(),
+                    "time_yr": ds.horizon.values.tolist(),
                     "q_max_au": ds.q_max.isel(coefficient=0).values.tolist(),
                     "q_max_transit_law_au": ds.q_max_transit_law.isel(
                         coefficient=0

@@ -450,13 +450,15 @@ def boundary_dataset(
     fission_hours: float = 3.0,
     progress=None,
 ):
-    """q_max over (host, coefficient, radius, time) with the transit law beside it.
+    """q_max over (host, coefficient, radius, horizon) with the transit law beside it.
 
-    ``hosts``: (name, mass M_sun, luminosity L_sun) triples.
+    ``hosts``: (name, mass M_sun, luminosity L_sun) triples. ``horizon`` is the time
+    available (yr), named as in `yorp_boundary.boundary_grid_dataset` (a coordinate named
+    ``time`` reads as a CF time axis); every variable has CF units and a long_name.
     """
     import xarray as xr
 
-    from ..provenance import provenance
+    from ..provenance import cf_units, provenance
     from .boundary import q_max as q_max_gravity
 
     cs = [float(c) for c in coefficients]
@@ -486,27 +488,31 @@ def boundary_dataset(
                     done += 1
                     if progress is not None:
                         progress(done, total)
-    dims = ("host", "coefficient", "radius", "time")
+    dims = ("host", "coefficient", "radius", "horizon")
     ds = xr.Dataset(
         {
             "q_max": (dims, qm, {"units": "au", "long_name": "largest pericentre at which the "
                                  "median time to fission (drift-diffusion from the default "
-                                 "start, plus the transit above the sea) is within the time"}),
+                                 "start, plus the transit above the sea) is within the horizon"}),
             "q_max_transit_law": (dims, law, {"units": "au", "long_name": "the transit law "
                                               "q = [L G1 C t (1-e)^1.5 / (2 pi rho R^2 omega_f "
                                               "(1+e)^0.5)]^0.5"}),
             "q_max_gravity": ("host", np.array(qg), {"units": "au", "long_name": "largest "
                                                       "break-up pericentre without radiation"}),
-            "host_mass_msun": ("host", np.array([m for _, m, _ in hosts]), {"units": "M_sun"}),
+            "host_mass_msun": ("host", np.array([m for _, m, _ in hosts]),
+                               {**cf_units("M_sun"), "long_name": "host mass in solar masses"}),
             "host_luminosity_lsun": ("host", np.array([lum for _, _, lum in hosts]),
-                                     {"units": "L_sun"}),
+                                     {"units": "1", "spinmodel_units": "L_sun",
+                                      "long_name": "host luminosity in solar luminosities"}),
         },
         coords={
-            "host_name": ("host", [n for n, _, _ in hosts]),
+            "host_name": ("host", [n for n, _, _ in hosts], {"long_name": "host"}),
             "coefficient": ("coefficient", np.array(cs), {"units": "1", "long_name":
                             "YORP coefficient C (Scheeres 2007)"}),
-            "radius": ("radius", np.array(radii_m, float), {"units": "m"}),
-            "time": ("time", np.array(years, float), {"units": "yr"}),
+            "radius": ("radius", np.array(radii_m, float),
+                       {"units": "m", "long_name": "mean radius of the body"}),
+            "horizon": ("horizon", np.array(years, float),
+                        {"units": "yr", "long_name": "time available for the spin-up"}),
         },
     )  # fmt: skip
     ds.attrs.update(

@@ -68,6 +68,24 @@ OUTPUTS = {
     "breakup_verdict": ["breakup", "--body", "2006 HY51"],
     "breakup_atlas": ["breakup", "--e-count", "2", "--sigma", "0.2", "--workers", "1"],
     "forecast": ["forecast", "--body", "2006 HY51", "--period-hours", "84", "--samples", "10"],
+    # with the YORP torque (issue 30): each command that runs it
+    "trace_yorp": [
+        "trace",
+        *("--body", "2006 HY51", "--yorp", "0.01", "--omega0", "600"),
+        *("--integrator", "engine", "--orbits", "3"),
+    ],
+    "trace_3d_yorp": [
+        "trace",
+        *("--model", "3d", "--body", "2006 HY51", "--yorp", "0.01", "--omega0", "600"),
+        *("--orbits", "2"),
+    ],
+    "walk_yorp": [
+        "walk",
+        *("--method", "theta-star", "--body", "2006 HY51", "--yorp", "0.01"),
+        *("--chains", "2", "--orbits", "50", "--workers", "1"),
+    ],
+    "breakup_yorp_body": ["breakup", "--body", "2006 HY51", "--yorp", "0.01"],
+    "breakup_yorp_boundary": ["breakup", "--yorp", "0.01", "--radius-m", "1000"],
 }
 
 

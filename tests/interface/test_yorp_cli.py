@@ -210,7 +210,7 @@ def test_the_boundary_follows_the_transit_law(tmp_path):
         assert np.all(np.diff(q) > 0)
         assert q[-1] == pytest.approx(law[-1], rel=0.01)
         assert np.all(q >= law * 0.999)  # the transit starts at the barrier, not at rest
-        assert ds.q_max.attrs["units"] == "au" and ds.time.attrs["units"] == "yr"
+        assert ds.q_max.attrs["units"] == "au" and ds.horizon.attrs["units"] == "yr"
         assert list(ds.host_name.values) == ["Sun"]
 
 
