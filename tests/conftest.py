@@ -47,6 +47,14 @@ def pytest_sessionstart(session):
         )
 
 
+def pytest_collection_modifyitems(config, items):
+    """The notebooks (docs/notebooks, run by nbmake) are in the slow tier: each starts a
+    kernel and runs a tour of the toolkit (10-15 s apiece in the last CI run)."""
+    for item in items:
+        if item.path.suffix == ".ipynb":
+            item.add_marker(pytest.mark.slow)
+
+
 HY51_E = 0.9684
 HY51_SIGMA = 0.2
 

@@ -221,6 +221,7 @@ def test_body_options_reject_bad_orbit_in_library_too():
 
 
 # ---------------------------------------------------------------- two methods for fission times
+@pytest.mark.slow
 def test_fission_time_theta_star_walks_agree_with_exact_walks_and_the_test_has_power(tmp_path):
     # e = 0.9, sigma = 0.4, started at 20 n above the slow layer, fission at 69.52 n (0.4 x
     # the barrier 173.8 n; docs/breakup.md section 4). Method 1: exact walks (fast.iterate).

@@ -122,6 +122,7 @@ def test_the_split_error_is_small_against_the_drift():
     assert math.sqrt(np.mean(dw**2)) < 0.1 * abs(v)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("y", [Y, -Y])
 def test_the_methods_agree(sea, y):
     """Drift-diffusion + transit, the kick chain + drift and the split walks (walked to
@@ -144,6 +145,7 @@ def test_the_methods_agree(sea, y):
     assert side == pytest.approx(1.0, abs=1e-6)
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not yf._fast_has_yorp(), reason="the compiled engine has no yorp= yet")
 @pytest.mark.parametrize("y", [Y, -Y])
 def test_split_walks_agree_with_exact_walks(sea, y):

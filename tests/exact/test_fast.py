@@ -291,6 +291,7 @@ def test_iterate_equals_repeated_map_nodes_bit_for_bit():
             assert th_h[k] == th[0] and w_h[k] == w[0]
 
 
+@pytest.mark.slow
 def test_iterate_chains_equals_repeated_map_nodes_bit_for_bit_whatever_the_other_lanes_hold():
     """Each chain of iterate_chains is map_nodes (lanes) applied repeatedly, bit for bit;
     a node's orbit does not depend on the nodes beside it in the lanes, nor on whether the

@@ -228,6 +228,7 @@ def test_backends_agree_at_nonzero_obliquity():
         np.testing.assert_allclose(other[5:], x_c[5:], atol=1e-9 * 200)
 
 
+@pytest.mark.slow
 def test_jacobian_matches_finite_differences():
     model = SpinModel3D(0.9684, SIGMA, RHO)
     amap = AphelionMap3D(model, "cvodes")

@@ -29,7 +29,7 @@ def test_sigma_zero_is_the_closed_form_drift(backend, e, y):
         assert jp[1, 2] == pytest.approx(2 * math.pi / math.sqrt(1 - e * e), rel=1e-8)
 
 
-@pytest.mark.parametrize("backend", ["cvodes", "idas"])
+@pytest.mark.parametrize("backend", ["cvodes", pytest.param("idas", marks=pytest.mark.slow)])
 def test_the_map_with_yorp_stays_area_preserving(backend):
     """The rotation-averaged torque does not depend on omega: zero divergence, det J = 1
     (the circles break by the map's flux, not by contraction: spinmodel/yorp.py)."""

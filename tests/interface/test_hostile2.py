@@ -417,6 +417,7 @@ def test_row11_full_disk_while_locking_leaves_no_lock(tmp_path, monkeypatch):
 
 
 # ----------------------------------------------------------------------------- row 13
+@pytest.mark.slow
 def test_row13_casadi_diagnostics_are_not_printed_before_the_error(tmp_path, capfd):
     out = tmp_path / "r.nc"
     res = run("resonance", "verify", "--e", 0.999999, "--sigma", 0.5, "--orbits", 3, "-o", out)

@@ -145,6 +145,7 @@ def test_zero_torque_trace_is_todays_bit_for_bit(tmp_path):
         assert y.attrs["yorp_radius_m"] == 609.0
 
 
+@pytest.mark.slow
 def test_zero_torque_breakup_is_todays_bit_for_bit(tmp_path):
     a, b = tmp_path / "a.nc", tmp_path / "b.nc"
     common = ("breakup", *ORBIT, "--fission-hours", "100", "--max-orbits", "2000")
@@ -197,6 +198,7 @@ def test_cooling_age_sets_the_luminosity(tmp_path):
         assert ds.attrs["yorp_cooling_age_myr"] == 1000.0
 
 
+@pytest.mark.slow
 def test_the_boundary_follows_the_transit_law(tmp_path):
     """`spinmodel breakup --yorp C` without a body: q_max over time for one radius and the
     Sun, against the closed-form transit law q ~ (C t L)^(1/2) / R (within 1 % at 4.5 Gyr,

@@ -21,6 +21,7 @@ def test_noble_numbers_and_convergents():
     assert G.continued_fraction(0.4375) == [0, 2, 3, 2]
 
 
+@pytest.mark.slow
 def test_golden_circle_critical_K():
     # K at which the positive residue of F_{n-1}/F_n reaches 1/4, for growing F_n:
     # the sequence must converge to K_c from above (Greene's picture).

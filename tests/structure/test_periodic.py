@@ -249,6 +249,7 @@ def test_spin_map_fd_jacobian_matches_variational(low_spin_point):
     assert np.max(np.abs(Jv - Jf)) < 1e-4 * max(1.0, np.max(np.abs(Jv)))
 
 
+@pytest.mark.slow
 def test_spin_map_orbits_off_the_lines_near_912_75n():
     # Below 913 n the symmetric period-2 chain around each restoring point is hyperbolic
     # (docs/portrait.md, "Islands"); the scan finds the orbits beside it.

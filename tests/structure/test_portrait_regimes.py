@@ -41,6 +41,7 @@ def _orbit(model, theta0, omega0, orbits):
     return np.asarray(w)
 
 
+@pytest.mark.slow
 def test_hyperion_circles_found_without_a_bracket(hyperion):
     _, rep = hyperion
     up, low = rep.above, rep.below
@@ -128,6 +129,7 @@ def test_spin_orbit_ratios_of_map_orbits():
     assert any(abs(v - 4.7236) < 1e-4 for v in nus) and any(abs(v - 5.2764) < 1e-4 for v in nus)
 
 
+@pytest.mark.slow
 def test_cli_hyperion_portrait_reports_the_regime(tmp_path):
     out = tmp_path / "hyp.nc"
     res = CliRunner().invoke(

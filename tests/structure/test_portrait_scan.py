@@ -22,6 +22,7 @@ def orbits():
     return I.symmetric_orbits(pm, 962.8, 963.3, 1)
 
 
+@pytest.mark.slow
 def test_scan_finds_both_restoring_points_at_the_period_doubling(orbits):
     got = sorted((round(o.points[0][0], 6), o.points[0][1]) for o in orbits)
     assert [t for t, _ in got] == [0.0, round(math.pi / 2, 6)]

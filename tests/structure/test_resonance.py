@@ -101,6 +101,7 @@ def paper_point(hy51):
     return res.find_fixed_point(hy51, *PAPER)
 
 
+@pytest.mark.slow
 def test_paper_endpoint_converges_to_elliptic_fixed_point(paper_point):
     """Sec. "Spin-orbit resonances": the Fig. 6 start sits near a stable resonance at ~966.5 n,
     aphelion angle a multiple of pi/2."""
@@ -237,6 +238,7 @@ def test_cli_bad_input_one_line(tmp_path):
     assert not out.exists()
 
 
+@pytest.mark.slow
 def test_cli_find_from_walk(tmp_path):
     walk = xr.Dataset(
         {
@@ -263,6 +265,7 @@ def test_cli_find_from_walk(tmp_path):
     )
 
 
+@pytest.mark.slow
 def test_cli_verify_default_is_paper_fig6(tmp_path):
     out = tmp_path / "v.nc"
     result = run("verify", "--integrator", "fast", "-o", str(out))
