@@ -27,6 +27,7 @@ import numpy as np
 
 from .. import fast
 from ..errors import ParameterError, check_count, check_real
+from ..spinmap import SpinMap
 from .barrier import Barrier
 from .kick import kick_statistics
 
@@ -332,7 +333,27 @@ def _walk_chunk(e, sigma, omega0, omega_fission, thetas, n_max, tol):
     return out
 
 
-def walk_times(
+def walk_times(*args, **kwargs) -> WalkTimes:
+    """First passage of |omega| to ``omega_fission`` (units of n; retrograde spins break up
+    too) along exact chains, or along any SpinMap: the first argument (or the keyword ``m``)
+    decides, as in `portrait.chaos_map`.
+
+    * ``walk_times(e, sigma, omega_fission, omega0=0.0, n_chains=64, n_max=100_000, seed=0,
+      executor=None, chunk_size=8, tol=1e-10, omega0_range=None)``: the exact map on the
+      compiled engine (`fast.iterate`). Start angles uniform in [0, pi) from ``seed``,
+      spins ``omega0`` or, with ``omega0_range``, uniform in that band, drawn after the
+      angles (`WalkTimes.starts`); ``n_max`` caps each chain; ``executor`` runs the chunks.
+    * ``walk_times(m, omega_fission, ...)``: any `spinmodel.spinmap.SpinMap`
+      (`spinmodel.breakup.map_walks.walk_times_of`; an ExactMap on the engine: the same bits).
+    """
+    if isinstance(args[0] if args else kwargs.get("m"), SpinMap):
+        from .map_walks import walk_times_of
+
+        return walk_times_of(*args, **kwargs)
+    return _walk_times_engine(*args, **kwargs)
+
+
+def _walk_times_engine(
     e: float,
     sigma: float,
     omega_fission: float,
@@ -345,23 +366,7 @@ def walk_times(
     tol: float = 1e-10,
     omega0_range: tuple[float, float] | None = None,
 ) -> WalkTimes:
-    """First passage of |omega| to ``omega_fission`` along exact chains (`fast.iterate`).
-
-    Parameters
-    ----------
-    e, sigma : float
-    omega_fission : float
-        Fission spin, units of n (|omega| counts: retrograde spins break up too).
-    omega0 : float
-        Start spin, units of n; start angles uniform in [0, pi) from ``seed``.
-    n_chains, n_max : int
-        Chains and the orbit cap per chain.
-    executor : spinmodel.executor.Executor, optional
-        Runs the chains (default: serial in this process).
-    omega0_range : (float, float), optional
-        Start spins uniform in this band (units of n) instead of ``omega0``, one per chain,
-        drawn after the angles from the same ``seed`` (`WalkTimes.starts`).
-    """
+    """`walk_times` of (e, sigma): the chains on `fast.iterate` (parameters there)."""
     from ..executor import Chunk, SerialExecutor
 
     n_chains = check_count("n_chains", n_chains)
