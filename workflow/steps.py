@@ -210,15 +210,16 @@ STEPS = [
         "hyperion_body_portrait",
         "spinmodel portrait --body Hyperion --omega-min 0 --omega-max 4 --overwrite"
         " -o {out}/hyp_body.nc",
-        "14 s (stated in docs/portrait.md, not re-measured; the catalogue's Hyperion, e = 0.1230)",
+        "20 s wall (measured, this session under load; docs/portrait.md: 14 s; the catalogue's"
+        " Hyperion, e = 0.1230)",
         quick="spinmodel portrait --body Hyperion --omega-min 0 --omega-max 4 --overwrite"
         " -o {out}/hyp_body.nc",
     ),
     Step(
         "hy51_portrait",
         'spinmodel portrait --body "2006 HY51" --sigma 0.2 --overwrite -o {out}/p.nc',
-        "5 min 36 s wall, 4 min 21 s CPU (measured, docs/portrait.md: island table, chaos map,"
-        " both circles)",
+        "6 min 21 s wall, 4 min 11 s CPU (measured, this session at load ~5; docs/portrait.md:"
+        " 5 min 36 s wall; island table, chaos map, both circles)",
         quick='spinmodel portrait --body "2006 HY51" --sigma 0.2 --sea-orbits 50'
         " --omega-max 961 --barrier-qmax 8 --barrier-refine 0 --overwrite -o {out}/p.nc",
     ),
