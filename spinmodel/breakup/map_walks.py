@@ -25,7 +25,7 @@ import math
 import numpy as np
 
 from ..errors import IntegrationError, check_count, check_real
-from ..walks.mapwalk import advance_chains, check_map
+from ..walks.mapwalk import advance_chains, check_map, wrap_period_of
 from .fission import WalkTimes, _walk_chunk
 
 
@@ -51,7 +51,8 @@ def _map_chunk(m, starts, omega_fission, thetas, n_max, segment, wrap_period, fi
     if ends.failed.any():
         j = int(np.flatnonzero(ends.failed)[0])
         raise IntegrationError(
-            f"chain {first_chain + j} (theta0={thetas[j]!r}, omega0={starts[j]!r}): the map "
+            f"chain {first_chain + j} (theta0={float(thetas[j])!r}, omega0={float(starts[j])!r}): "
+            "the map "
             f"step after orbit {int(ends.orbits[j])} failed (non-finite state or an error) "
             f"on {getattr(m, 'name', type(m).__name__)}"
         )
@@ -86,6 +87,8 @@ def walk_times_of(
     n_chains = check_count("n_chains", n_chains)
     n_max = check_count("n_max", n_max)
     chunk_size = check_count("chunk_size", chunk_size)
+    segment = check_count("segment", segment)
+    wrap_period = wrap_period_of(m, wrap_period)  # refused here, not inside a chunk
     rng = np.random.default_rng(seed)
     thetas = rng.uniform(0.0, math.pi, n_chains)
     if omega0_range is not None:
