@@ -460,15 +460,14 @@ STEPS = [
     Step(
         "breakup_fission_times",
         f"{S}/breakup_fission_times.py --out {{out}}",
-        "~3 h (estimate: 740 exact walks up to 2e4 orbits)",
-        heavy=True,
+        "~4 min (measured 2026-12-25, load 5-10: 190 s wall for five cases, the sixth,"
+        " e0.9_s0.2_up, run just before in 33 s)",
     ),
     Step(
         "breakup_exact_more_e09_s02",
         f"{S}/breakup_exact_more.py --case e0.9_s0.2_up --chains 1000 --seed 2"
         " --fission {breakup_fission_times} --out {out}",
-        "~1 h (estimate)",
-        heavy=True,
+        "13 s wall, 12 s CPU (measured 2026-12-25)",
     ),
     Step(
         "breakup_exact_more_e09_s04",
@@ -490,9 +489,9 @@ STEPS = [
     ),
     Step(
         "breakup_surrogate_times_e09_s02",
-        f"{S}/breakup_surrogate_times.py --case e0.9_s0.2_up --chains 2000 --fission"
+        f"{S}/breakup_surrogate_times.py --case e0.9_s0.2_up --chains 2000 --seeds 8 --fission"
         " {breakup_fission_times} --more {breakup_exact_more_e09_s02} --out {out}",
-        "~10 min (estimate)",
+        "~2 min (one seed: 16 s wall measured 2026-12-25; 8 theta-star seeds ~10 s each)",
     ),
     Step(
         "breakup_surrogate_times_e09_s04",

@@ -212,8 +212,16 @@ def run(
     out: Path,
     more: list[Path] = (),
     coarse: bool = False,
+    seeds: int = 1,
 ) -> dict:
-    """Steps 1-4 above for ``case``; returns (and writes OUT/surrogate_<CASE>.json) the record."""
+    """Steps 1-4 above for ``case``; returns (and writes OUT/surrogate_<CASE>.json) the record.
+
+    ``seeds`` > 1: also the theta-star walks from seeds 8 .. 6 + seeds (``seed_spread``: each
+    run's mean, their spread, and the pooled runs against the exact walks). The map is
+    chaotic (K_eff > 100), so a change of the store at rounding level (e.g. an engine
+    change of 1e-12 n) gives a new, independent sample of walks: one run's KS p is one
+    draw, and the spread of the run means says how far the next draw may move.
+    """
     out.mkdir(parents=True, exist_ok=True)
     first = json.loads((fission / f"fission_{case}.json").read_text())
     e, sigma = first["e"], first["sigma"]
@@ -248,6 +256,24 @@ def run(
         "random_phase/exact": compare(fin["random_phase"], fin["exact"]),
         "random_phase/theta_star": compare(fin["random_phase"], fin["theta_star"]),
     }
+    if seeds > 1:
+        runs = res.setdefault("seed_runs", {})
+        for sd in range(8, 7 + seeds):
+            if str(sd) not in runs:
+                t_sd, _ = theta_star_walks(store, e, sigma, omega0, wf, chains, cap, seed=sd)
+                runs[str(sd)] = [float(x) for x in t_sd]
+                res_path.write_text(json.dumps(res, indent=1))
+        pooled = [ts] + [np.array(runs[str(sd)]) for sd in range(8, 7 + seeds)]
+        means = [float(np.mean(t[np.isfinite(t)])) for t in pooled]
+        allt = np.concatenate(pooled)
+        res["seed_spread"] = {
+            "runs": len(pooled),
+            "chains_per_run": chains,
+            "run_means": means,
+            "run_mean_sd": float(np.std(means, ddof=1)),
+            "pooled": summary(allt),
+            "pooled/exact": compare(allt[np.isfinite(allt)], fin["exact"]),
+        }
     res_path.write_text(json.dumps(res, indent=1))
     print(f"{case}: e {e}, sigma {sigma}, start {omega0} n, fission {wf:.4f} n, cap {cap}")
     print(
@@ -301,9 +327,14 @@ def run(
         f"  as an orbit (Sun, 3 h fission): a = {body.a:.4f} au, q = {body.q:.4f} au, "
         f"P = {body.period_yr:.5f} yr; in years:"
     )
+    res["years"] = {}
     for k, s in res["summary"].items():
         m = s["mean_finished"]
         y = body.years
+        res["years"][k] = {
+            "mean": [y(v) for v in m],
+            "quartiles": [[y(v) for v in vab] for vab in s["quartiles"]],
+        }
         mtxt = f"mean {y(m[0]):.3g} [{y(m[1]):.3g}, {y(m[2]):.3g}]"
         q = ", ".join(f"{y(v):.3g} [{y(a):.3g}, {y(b):.3g}]" for v, a, b in s["quartiles"])
         print(f"  {k:13s} {mtxt}; quartiles {q} yr")
@@ -335,6 +366,12 @@ def main(argv=None) -> None:
         help="folders of exact_<CASE>_seed*/ (breakup_exact_more.py --out; default: every "
         "workflow/out/breakup_exact_more*)",
     )
+    p.add_argument(
+        "--seeds",
+        type=_study.positive(),
+        default=1,
+        help="theta-star runs from seeds 7, 8, ... (their spread and pooled times; quick: 2)",
+    )
     a = _study.parse(p, argv)
     _study.need(
         a.fission / f"fission_{a.case}.json",
@@ -348,9 +385,12 @@ def main(argv=None) -> None:
             out=a.out,
             more=a.more if a.more is not None else _study.found("breakup_exact_more*", a.quick),
             coarse=a.quick,
+            seeds=min(a.seeds, 2) if a.quick else a.seeds,
         )
-        for k in ("summary", "compare", "orbit", "fokker_planck_from_store"):
+        for k in ("summary", "compare", "orbit", "fokker_planck_from_store", "years"):
             rec.value(k, r[k])
+        if "seed_spread" in r:
+            rec.value("seed_spread", r["seed_spread"])
 
 
 if __name__ == "__main__":
