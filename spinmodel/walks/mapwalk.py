@@ -15,11 +15,16 @@ to [0, P) as ``a - P floor(a / P)``, the engine's formula (`spinmodel.fast.itera
 ``wrap``). P (``wrap_period``) is a multiple of the map's ``angle_period`` L: by default
 2 pi where L divides 2 pi (the exact map, the surrogates, the standard map: the aphelion
 angle as the engine and the walk kernels store it), else L. With ``segment=1`` (the
-default) every orbit starts from a reduced angle, as in the compiled walks.
+default) every orbit starts from a reduced angle, as in the compiled walks. Segments end
+at orbits segment, 2 segment, ... of every chain: a call cut short because another chain
+of the batch ended goes on lifted, so a chain's states do not depend on its batch (for a
+map whose result for a state does not, `spinmap.call_status`). The states handed to the
+observer and the final state are reduced.
 """
 
 from __future__ import annotations
 
+import hashlib
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -28,12 +33,16 @@ import numpy as np
 import xarray as xr
 
 from ..errors import ParameterError, SpinModelError, check_count, check_real
-from ..provenance import cf_units, provenance
+from ..io import write_netcdf_atomic
+from ..parts import PartStore
+from ..provenance import cf_units, provenance, set_history
 from ..spinmap import SpinMap, as_states, call_status, map_attrs
 from ..walkkernel import (
     COMPLETED,
     FAILED,
     FISSION,
+    NF,
+    NI,
     ChainOutputs,
     chain_uniforms,
     obs_start,
@@ -167,7 +176,7 @@ def advance_chains(
         top = min(rows, orbits - start)
         r = 0
         while live.size and r < top:
-            k = min(segment, top - r)
+            k = min(segment - (start + r) % segment, top - r)  # to the segment's end
             S = _segment(m, X[live], k, ends)
             kk, nl = S.shape[0], live.size
             if kk == 0:  # a map whose iterate returned no orbit: nothing more to run
@@ -179,8 +188,11 @@ def advance_chains(
             first = np.where(ended, hit.argmax(axis=0), kk)
             broke = ended & bad[np.minimum(first, kk - 1), np.arange(nl)]
             good = np.where(broke, first, np.minimum(first + 1, kk))
-            S[..., 0] = S[..., 0] - P * np.floor(S[..., 0] / P)
-            buf[r : r + kk, live] = S
+            R = S.copy()
+            R[..., 0] = S[..., 0] - P * np.floor(S[..., 0] / P)
+            if (start + r + kk) % segment == 0:  # a segment's end: go on reduced
+                S = R
+            buf[r : r + kk, live] = R
             for j in np.flatnonzero(ended):
                 buf[r + good[j] : r + kk, live[j]] = np.nan
             has = good > 0
@@ -200,6 +212,7 @@ def advance_chains(
         start += top
         if start >= orbits:
             break
+    X[:, 0] = X[:, 0] - P * np.floor(X[:, 0] / P)  # chains that ended inside a segment
     return ChainEnds(state=X, orbits=done, stopped=stopped, failed=failed)
 
 
@@ -232,59 +245,9 @@ def _starts(starts, seed, omega0_range):
     return X.copy(), False
 
 
-def map_walk(
-    m,
-    starts,
-    orbits: int,
-    *,
-    fission_omega: float | None = None,
-    threshold: float | None = None,
-    record_every: int | None = None,
-    seed: int = 0,
-    omega0_range: tuple[float, float] | None = None,
-    segment: int = 1,
-    wrap_period: float | None = None,
-    progress: Callable[[int], None] | None = None,
-) -> xr.Dataset:
-    """Chains of any `SpinMap` ``m`` as a walk Dataset (the names of `run_ensemble`'s).
-
-    Parameters
-    ----------
-    m : SpinMap
-    starts : int or array of shape (n, 2)
-        A number of chains, their starts drawn as the walk kernels draw them
-        (`draw_starts`: seed ``seed``, spins in ``omega0_range``), or (theta, omega) starts.
-    orbits : int
-        Orbit cap per chain.
-    fission_omega : float, optional
-        A chain stops after the first orbit with |omega| > fission_omega (the observer's
-        rule, `spinmodel.walkkernel.observe`); none: no fission.
-    threshold : float, optional
-        ``first_above`` records the first orbit with omega > threshold (absent without one).
-    record_every : int, optional
-        Orbits between recorded spins (default ``orbits // 1000``, at least 1).
-    segment, wrap_period
-        Orbits per ``m.iterate`` call and the angle's reduction (module notes).
-    progress : callable, optional
-        Called with the orbits each block advanced.
-
-    Returns
-    -------
-    xarray.Dataset
-        On ``chain``: omega_start, theta_start, omega_final, theta_final (reduced to
-        [0, P)), omega_min, omega_max, omega_median, orbits_run, fission_orbit, stop_reason
-        (completed, fission, failed map step), first_above (with a threshold); ``omega`` on
-        (chain, orbit). No capture detector (its step is a body's), no histogram.
-    """
-    m = check_map(m)
-    orbits = check_count("orbits", orbits, minimum=1)
-    record_every = check_count(
-        "record_every", max(1, orbits // 1000) if record_every is None else record_every
-    )
-    seed = check_count("seed", seed, minimum=0)
-    X, drawn = _starts(starts, seed, omega0_range)
-    fis = math.inf if fission_omega is None else check_real("fission_omega", fission_omega, lo=0.0)
-    thr = math.inf if threshold is None else check_real("threshold", threshold)
+def _run_chains(m, X, orbits, fis, thr, record_every, segment, wrap_period, progress) -> dict:
+    """The observer's results of chains from ``X``: ``f``, ``i`` (`ChainOutputs` rows) and
+    ``rec``, with the stop reason, orbits run and final state set."""
     n, n_rec = X.shape[0], orbits // record_every + 1
     pf, pi_ = observer_params(
         width=math.inf, delta=0.0, fission=fis, threshold=thr, hist_lo=0.0, hist_bin=1.0,
@@ -317,10 +280,135 @@ def map_walk(
     )
     fl["theta_final"], fl["omega_final"] = ends.state[:, 0], ends.state[:, 1]
     it["orbits_run"] = ends.orbits
-    return _map_walk_dataset(
-        m, out, orbits, record_every, seed, fission_omega, threshold,
-        omega0_range if drawn else None, segment, wrap_period_of(m, wrap_period),
+    return {"f": out.f, "i": out.i, "rec": out.rec}
+
+
+def map_walk(
+    m,
+    starts,
+    orbits: int,
+    *,
+    fission_omega: float | None = None,
+    threshold: float | None = None,
+    record_every: int | None = None,
+    seed: int = 0,
+    omega0_range: tuple[float, float] | None = None,
+    segment: int = 1,
+    wrap_period: float | None = None,
+    progress: Callable[[int], None] | None = None,
+    output=None,
+    chunk_chains: int | None = None,
+    overwrite: bool = False,
+    notice: Callable[[str], None] | None = None,
+) -> xr.Dataset:
+    """Chains of any `SpinMap` ``m`` as a walk Dataset (the names of `run_ensemble`'s).
+
+    Parameters
+    ----------
+    m : SpinMap
+    starts : int or array of shape (n, 2)
+        A number of chains, their starts drawn as the walk kernels draw them
+        (`draw_starts`: seed ``seed``, spins in ``omega0_range``), or (theta, omega) starts.
+    orbits : int
+        Orbit cap per chain.
+    fission_omega : float, optional
+        A chain stops after the first orbit with |omega| > fission_omega (the observer's
+        rule, `spinmodel.walkkernel.observe`); none: no fission.
+    threshold : float, optional
+        ``first_above`` records the first orbit with omega > threshold (absent without one).
+    record_every : int, optional
+        Orbits between recorded spins (default ``orbits // 1000``, at least 1).
+    segment, wrap_period
+        Orbits per ``m.iterate`` call and the angle's reduction (module notes).
+    progress : callable, optional
+        Called with the orbits each block of a chunk advanced.
+    output : path, optional
+        netCDF file written at the end (atomically); finished chunks of chains are kept in
+        ``OUTPUT.parts/`` meanwhile, so an interrupted run resumes where it stopped (a
+        folder of other settings is refused, or discarded with ``overwrite``; the map is
+        identified by its `spinmap.map_attrs` only).
+    chunk_chains : int, optional
+        Chains per chunk (advanced together; default all, or 64 with ``output``). The
+        chains do not depend on it.
+    notice : callable, optional
+        One-line notices (a damaged checkpoint piece recomputed).
+
+    Returns
+    -------
+    xarray.Dataset
+        On ``chain``: omega_start, theta_start, omega_final, theta_final (reduced to
+        [0, P)), omega_min, omega_max, omega_median, orbits_run, fission_orbit, stop_reason
+        (completed, fission, failed map step), first_above (with a threshold); ``omega`` on
+        (chain, orbit). No capture detector (its step is a body's), no histogram.
+    """
+    m = check_map(m)
+    orbits = check_count("orbits", orbits, minimum=1)
+    record_every = check_count(
+        "record_every", max(1, orbits // 1000) if record_every is None else record_every
+    )
+    seed = check_count("seed", seed, minimum=0)
+    segment = check_count("segment", segment, minimum=1)
+    P = wrap_period_of(m, wrap_period)
+    X, drawn = _starts(starts, seed, omega0_range)
+    fis = math.inf if fission_omega is None else check_real("fission_omega", fission_omega, lo=0.0)
+    thr = math.inf if threshold is None else check_real("threshold", threshold)
+    n = X.shape[0]
+    per = check_count("chunk_chains", chunk_chains or (64 if output is not None else n))
+    settings = dict(
+        orbits=orbits, record_every=record_every, seed=seed, segment=segment,
+        wrap_period=P, fission_omega=fission_omega, threshold=threshold,
+        omega0_range=list(omega0_range) if drawn else None,
     )  # fmt: skip
+    store, pieces = _resume(m, X, settings, per, output, overwrite, notice)
+    try:
+        for lo in range(0, n, per):
+            if lo in pieces:
+                continue
+            res = _run_chains(m, X[lo : lo + per], orbits, fis, thr, record_every, segment, P,
+                              progress)  # fmt: skip
+            if store is not None:
+                store.save(lo, res)
+            pieces[lo] = res
+    finally:
+        if store is not None:
+            store.discard_if_empty()
+    cat = {k: np.concatenate([pieces[lo][k] for lo in sorted(pieces)]) for k in ("f", "i", "rec")}
+    out = ChainOutputs(cat["f"], cat["i"], cat["rec"], np.zeros((n, 3), np.int64))
+    ds = _map_walk_dataset(
+        m, out, orbits, record_every, seed, fission_omega, threshold,
+        omega0_range if drawn else None, segment, P,
+    )  # fmt: skip
+    if store is not None:
+        set_history(ds.attrs, store.meta())
+        write_netcdf_atomic(ds, output)
+        store.remove()
+    return ds
+
+
+def _resume(m, X, settings, per, output, overwrite, notice):
+    """The checkpoint folder of ``output`` (None without one) and its valid pieces, keyed
+    by their first chain."""
+    if output is None:
+        return None, {}
+    spec = {
+        **settings,
+        "map": {k: v for k, v in map_attrs(m).items()},
+        "angle_period": float(m.angle_period),
+        "starts_sha256": hashlib.sha256(np.ascontiguousarray(X).tobytes()).hexdigest(),
+        "chains": int(X.shape[0]),
+        "chunk_chains": per,
+        "layout": "map-walk 1",
+    }
+    store = PartStore(output, spec, notice=notice)
+    store.resume("map walk", discard_other=overwrite)
+    n_rec = settings["orbits"] // settings["record_every"] + 1
+
+    def valid(key, a):
+        k = min(per, X.shape[0] - key) if 0 <= key < X.shape[0] and key % per == 0 else -1
+        shapes = {"f": (k, NF), "i": (k, NI), "rec": (k, n_rec)}
+        return k > 0 and all(name in a and a[name].shape == sh for name, sh in shapes.items())
+
+    return store, store.load_valid(store.keys(), valid, finite=("f",))
 
 
 def _map_walk_dataset(m, out, orbits, record_every, seed, fission, threshold, band, segment, P):

@@ -251,3 +251,34 @@ def test_map_walk_refuses_bad_input_in_one_line():
         map_walk(m, [[0.0, 1.0]], 0)
     with pytest.raises(ParameterError, match="does not implement SpinMap"):
         map_walk("map", [[0.0, 1.0]], 10)
+
+
+def test_a_map_walk_resumes_from_its_checkpoint_and_does_not_depend_on_its_chunks(tmp_path):
+    m = standard_map(2.5)
+    kw = dict(fission_omega=12.0, record_every=7, seed=5, omega0_range=(-1.0, 1.0))
+    whole = map_walk(m, 9, 400, segment=5, **kw)
+    assert {FISSION, COMPLETED} <= set(whole.stop_reason.values.tolist())
+    out = tmp_path / "walk.nc"
+    calls = []
+
+    class Interrupt(Exception):
+        pass
+
+    def stop_after_first_chunk(n):
+        calls.append(n)
+        if len(calls) == 2:  # inside the second chunk of chains
+            raise Interrupt
+
+    with pytest.raises(Interrupt):
+        map_walk(
+            m, 9, 400, segment=5, output=out, chunk_chains=4, progress=stop_after_first_chunk, **kw
+        )
+    parts = out.with_name(out.name + ".parts")
+    assert sorted(p.name for p in parts.glob("part_*.npz")) == ["part_000000.npz"]
+    with pytest.raises(SpinModelError, match="other settings .*seed"):
+        map_walk(m, 9, 400, segment=5, output=out, chunk_chains=4, **dict(kw, seed=6))
+    resumed = map_walk(m, 9, 400, segment=5, output=out, chunk_chains=4, **kw)
+    assert out.exists() and not parts.exists()
+    for ds in (resumed, xr.open_dataset(out), map_walk(m, 9, 400, segment=5, chunk_chains=2, **kw)):
+        for v in whole.data_vars:
+            assert bits(ds[v].values, whole[v].values), v
