@@ -473,8 +473,7 @@ STEPS = [
         "breakup_exact_more_e09_s04",
         f"{S}/breakup_exact_more.py --case e0.9_s0.4_up --chains 2000 --seed 2"
         " --fission {breakup_fission_times} --out {out}",
-        "~1 h (estimate)",
-        heavy=True,
+        "45 s wall (measured 2026-12-25, load 5-10)",
     ),
     Step(
         "breakup_exact_more_e095_s02",
@@ -497,7 +496,7 @@ STEPS = [
         "breakup_surrogate_times_e09_s04",
         f"{S}/breakup_surrogate_times.py --case e0.9_s0.4_up --chains 2000 --fission"
         " {breakup_fission_times} --more {breakup_exact_more_e09_s04} --out {out}",
-        "~10 min (estimate: store 1170 x 31 nodes, 4000 surrogate chains)",
+        "25 s wall (measured 2026-12-25, load 5-10)",
     ),
     Step(
         "breakup_surrogate_times_e095_s02",
