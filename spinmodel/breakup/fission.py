@@ -367,6 +367,21 @@ def _walk_times_engine(
     omega0_range: tuple[float, float] | None = None,
 ) -> WalkTimes:
     """`walk_times` of (e, sigma): the chains on `fast.iterate` (parameters there)."""
+
+    def chunk(i, thetas, starts):
+        return _walk_chunk, (e, sigma, starts, omega_fission, thetas, n_max, tol)
+
+    return run_walks(
+        chunk, omega_fission, omega0, n_chains, n_max, seed, executor, chunk_size, omega0_range
+    )
+
+
+def run_walks(
+    chunk, omega_fission, omega0, n_chains, n_max, seed, executor, chunk_size, omega0_range
+) -> WalkTimes:
+    """Both forms of `walk_times`: the start rule (angles uniform in [0, pi) from ``seed``,
+    then spins), ``chunk(first_chain, thetas, starts) -> (func, args)`` run per chunk of
+    chains on the executor (func returns their times), the `WalkTimes`."""
     from ..executor import Chunk, SerialExecutor
 
     n_chains = check_count("n_chains", n_chains)
@@ -378,29 +393,16 @@ def _walk_times_engine(
         starts = rng.uniform(lo, hi, n_chains)
     else:
         starts = np.full(n_chains, check_real("omega0", omega0))
-    chunks = [
-        Chunk(
-            key=i,
-            func=_walk_chunk,
-            args=(
-                e,
-                sigma,
-                starts[i : i + chunk_size],
-                omega_fission,
-                thetas[i : i + chunk_size],
-                n_max,
-                tol,
-            ),
-            label=f"chains {i}-{min(i + chunk_size, n_chains) - 1}",
-        )
-        for i in range(0, n_chains, chunk_size)
-    ]
+    chunks = []
+    for i in range(0, n_chains, chunk_size):
+        func, args = chunk(i, thetas[i : i + chunk_size], starts[i : i + chunk_size])
+        label = f"chains {i}-{min(i + chunk_size, n_chains) - 1}"
+        chunks.append(Chunk(key=i, func=func, args=args, label=label))
     got: dict[int, np.ndarray] = {}
     ex = executor if executor is not None else SerialExecutor()
     ex.run(chunks, lambda k, r: got.__setitem__(k, r))
-    times = np.concatenate([got[k] for k in sorted(got)])
     return WalkTimes(
-        times=times,
+        times=np.concatenate([got[k] for k in sorted(got)]),
         n_max=n_max,
         omega0=math.nan if omega0_range is not None else float(omega0),
         omega_fission=float(omega_fission),

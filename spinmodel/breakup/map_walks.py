@@ -26,7 +26,7 @@ import numpy as np
 
 from ..errors import IntegrationError, check_count, check_real
 from ..walks.mapwalk import advance_chains, check_map, wrap_period_of
-from .fission import WalkTimes, _walk_chunk
+from .fission import WalkTimes, _walk_chunk, run_walks
 
 
 def _engine_of(m):
@@ -80,48 +80,22 @@ def walk_times_of(
     is not the engine's. A chunk of ``chunk_size`` chains advances together (one batched
     ``m.iterate``); ``executor`` runs the chunks (the map must then pickle).
     """
-    from ..executor import Chunk, SerialExecutor
-
     m = check_map(m)
     omega_fission = check_real("omega_fission", omega_fission, lo=0.0)
-    n_chains = check_count("n_chains", n_chains)
     n_max = check_count("n_max", n_max)
     chunk_size = check_count("chunk_size", chunk_size)
     segment = check_count("segment", segment)
     wrap_period = wrap_period_of(m, wrap_period)  # refused here, not inside a chunk
-    rng = np.random.default_rng(seed)
-    thetas = rng.uniform(0.0, math.pi, n_chains)
-    if omega0_range is not None:
-        lo, hi = (check_real("omega0_range", v) for v in omega0_range)
-        starts = rng.uniform(lo, hi, n_chains)
-    else:
-        starts = np.full(n_chains, check_real("omega0", omega0))
     engine = _engine_of(m)
 
-    def chunk(i):
-        sl = slice(i, i + chunk_size)
+    def chunk(i, thetas, starts):
         if engine is not None:
             e, sigma, tol = engine
-            args = (e, sigma, starts[sl], omega_fission, thetas[sl], n_max, tol)
-            return _walk_chunk, args
-        return _map_chunk, (m, starts[sl], omega_fission, thetas[sl], n_max, segment,
-                            wrap_period, i)  # fmt: skip
+            return _walk_chunk, (e, sigma, starts, omega_fission, thetas, n_max, tol)
+        return _map_chunk, (m, starts, omega_fission, thetas, n_max, segment, wrap_period, i)
 
-    chunks = []
-    for i in range(0, n_chains, chunk_size):
-        func, args = chunk(i)
-        label = f"chains {i}-{min(i + chunk_size, n_chains) - 1}"
-        chunks.append(Chunk(key=i, func=func, args=args, label=label))
-    got: dict[int, np.ndarray] = {}
-    ex = executor if executor is not None else SerialExecutor()
-    ex.run(chunks, lambda k, r: got.__setitem__(k, r))
-    return WalkTimes(
-        times=np.concatenate([got[k] for k in sorted(got)]),
-        n_max=n_max,
-        omega0=math.nan if omega0_range is not None else float(omega0),
-        omega_fission=float(omega_fission),
-        seed=seed,
-        starts=starts,
+    return run_walks(
+        chunk, omega_fission, omega0, n_chains, n_max, seed, executor, chunk_size, omega0_range
     )
 
 
