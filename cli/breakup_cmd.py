@@ -361,7 +361,7 @@ def _boundary(sigmas, ykw, body_kw, output, overwrite):
         radii_m=radii,
         hosts=hosts,
         fission_hours=hours,
-        progress=lambda d, t: click.echo(f"  {d}/{t} (host, radius, time) done", err=True),
+        progress=lambda d, t: click.echo(f"  {d}/{t} (host, radius, horizon) done", err=True),
     )
     write_netcdf_atomic(ds, output)
     for h, name in enumerate(ds.host_name.values):
