@@ -282,3 +282,24 @@ def test_a_map_walk_resumes_from_its_checkpoint_and_does_not_depend_on_its_chunk
     for ds in (resumed, xr.open_dataset(out), map_walk(m, 9, 400, segment=5, chunk_chains=2, **kw)):
         for v in whole.data_vars:
             assert bits(ds[v].values, whole[v].values), v
+
+
+def test_a_map_walk_of_an_engine_exact_map_is_the_exact_walk():
+    """`run_ensemble`'s exact method (`fast.iterate_chains`: the SIMD lanes of `map_nodes`,
+    theta reduced each orbit inside the engine) against the map walk of `ExactMap`
+    (`map_nodes` batched per orbit from Python, the angle reduced by the map loop), from
+    the same streams: bit for bit."""
+    orbits = 300
+    spec = WalkSpec(
+        method="exact", e=E, sigma=SIGMA, chains=8, orbits=orbits, seed=2, record_every=3,
+        omega0_min=5.0, omega0_max=30.0, threshold=35.0, fission_omega=40.0,
+        detector=CaptureDetector(n_stuck=orbits + 1),
+    )  # fmt: skip
+    ref = run_ensemble(spec)
+    got = map_walk(
+        ExactMap(SpinModel(E, SIGMA)), 8, orbits, fission_omega=40.0, threshold=35.0,
+        record_every=3, seed=2, omega0_range=(5.0, 30.0),
+    )  # fmt: skip
+    assert {FISSION, COMPLETED} <= set(ref.stop_reason.values.tolist())
+    for v in got.data_vars:
+        assert bits(got[v].values, ref[v].values), v
