@@ -481,10 +481,9 @@ STEPS = [
         " --fission {breakup_fission_times} --out {out} && "
         f"{S}/breakup_exact_more.py --case e0.95_s0.2_up --chains 200 --seed 3"
         " --fission {breakup_fission_times} --out {out}",
-        "~8 h (estimate: 600 exact walks up to 2e4 orbits at e = 0.95)",
+        "6 min 54 s wall (measured 2026-12-25, load 5-10: 600 exact walks up to 2e4 orbits)",
         quick=f"{S}/breakup_exact_more.py --case e0.95_s0.2_up --chains 400 --seed 2"
         " --fission {breakup_fission_times} --out {out} --quick",
-        heavy=True,
     ),
     Step(
         "breakup_surrogate_times_e09_s02",
@@ -502,7 +501,7 @@ STEPS = [
         "breakup_surrogate_times_e095_s02",
         f"{S}/breakup_surrogate_times.py --case e0.95_s0.2_up --chains 2000 --fission"
         " {breakup_fission_times} --more {breakup_exact_more_e095_s02} --out {out}",
-        "~30 min (estimate)",
+        "14 s wall (measured 2026-12-25)",
     ),
     Step(
         "breakup_phase_memory",
