@@ -1,8 +1,10 @@
 """The Monte-Carlo engine: long spin histories over a surrogate or the exact map.
 
 The implementation is the package `spinmodel.walks`, one module per concept (`spec`,
-`chains`, `ensemble`, `stats`, `dataset`); this module is its public face and keeps
-every name it had (issue 27).
+`chains`, `ensemble`, `stats`, `dataset`, `mapwalk`); this module is its public face and
+keeps every name it had (issue 27). `map_walk(m, ...)` walks any `SpinMap` (an
+`exact.ExactMap`, a surrogate's `spin_map()`, a map of one's own) with the same
+per-chain results and names, in Python-level segments of ``m.iterate``.
 
 Methods, one observer:
 
@@ -45,6 +47,7 @@ from .walks.ensemble import (  # noqa: F401
     run_ensemble,
     surrogate_tables,
 )
+from .walks.mapwalk import map_walk  # noqa: F401  (a walk of any SpinMap)
 from .walks.spec import (  # noqa: F401
     DEFAULT_DELTA_RAD_DAY,
     MAX_CHAINS,

@@ -35,8 +35,8 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[2]
 RECORD = REPO / "workflow" / "record" / "values.json"
-#: Pages whose numbers this workflow owns (docs/yorp.md, architecture.md, api.md, cli.md are
-#: other engineers' pages and carry no tags).
+#: Pages whose numbers this workflow owns (architecture.md, api.md, cli.md carry no results;
+#: headlines.md states the tests' findings, each beside its test).
 PAGES = (
     "breakup.md",
     "forecast.md",
@@ -48,6 +48,7 @@ PAGES = (
     "resonance.md",
     "spin3d.md",
     "validation.md",
+    "yorp.md",
 )
 TAG = re.compile(r"<!--v:(?P<key>[A-Za-z0-9_./+\-]+)(?::(?P<fmt>[^>]*?))?-->(?P<text>.*?)<!--/v-->")
 #: A measured number in a results table: one with a fraction or an exponent (integers there
