@@ -130,15 +130,27 @@ STEPS = [
     ),
     Step(
         "portrait_long_orbit_s02_below",
-        f"{S}/portrait_long_orbit.py --sigma 0.2 --omega0 1113.49 --orbits 1e6 --out {{out}}",
-        "~1 h (estimate: 1e6 exact orbits at ~3e4/s/core, shared machine)",
-        heavy=True,
+        f"{S}/portrait_long_orbit.py --sigma 0.2 --omega0 1113.49 --orbits 1e6 --theta0 0.1309"
+        " --out {out}",
+        "462 s / 451 s wall (measured 2026-12-25, two at once on 2 cores, load ~5)",
     ),
     Step(
         "portrait_long_orbit_s02_above",
-        f"{S}/portrait_long_orbit.py --sigma 0.2 --omega0 1117.49 --orbits 1e6 --out {{out}}",
-        "~1 h (estimate)",
-        heavy=True,
+        f"{S}/portrait_long_orbit.py --sigma 0.2 --omega0 1117.49 --orbits 1e6 --theta0 0.1309"
+        " --out {out}",
+        "462 s / 451 s wall (measured 2026-12-25, two at once on 2 cores, load ~5)",
+    ),
+    Step(
+        "portrait_long_orbit_s04_below",
+        f"{S}/portrait_long_orbit.py --sigma 0.4 --omega0 1183.24 --orbits 1e6 --theta0 0.1963"
+        " --out {out}",
+        "~8 min (estimate: the sigma 0.2 runs took 462 s and 451 s wall, measured 2026-12-25)",
+    ),
+    Step(
+        "portrait_long_orbit_s04_above",
+        f"{S}/portrait_long_orbit.py --sigma 0.4 --omega0 1191.49 --orbits 1e6 --theta0 0.1963"
+        " --out {out}",
+        "~8 min (estimate: the sigma 0.2 runs took 462 s and 451 s wall, measured 2026-12-25)",
     ),
     Step(
         "portrait_ladder_top",

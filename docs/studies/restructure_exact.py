@@ -22,7 +22,9 @@ from spinmodel.model import SpinModel
 
 out = Path(sys.argv[1])
 out.mkdir(parents=True, exist_ok=True)
-src = (Path(__file__).resolve().parents[2] / "tests" / "test_fast.py").read_text()
+tests = Path(__file__).resolve().parents[2] / "tests"  # test_fast.py moved to tests/exact/
+src = next(p for p in (tests / "exact" / "test_fast.py", tests / "test_fast.py") if p.exists())
+src = src.read_text()
 table = next(
     ast.literal_eval(n.value)
     for n in ast.parse(src).body
