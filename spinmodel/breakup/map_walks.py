@@ -26,7 +26,7 @@ import numpy as np
 
 from ..errors import IntegrationError, check_count, check_real
 from ..walks.mapwalk import advance_chains, check_map, wrap_period_of
-from .fission import WalkTimes, _walk_chunk, run_walks
+from .walkrun import WalkTimes, _walk_chunk, run_walks
 
 
 def _engine_of(m):
