@@ -144,13 +144,13 @@ STEPS = [
         "portrait_long_orbit_s04_below",
         f"{S}/portrait_long_orbit.py --sigma 0.4 --omega0 1183.24 --orbits 1e6 --theta0 0.1963"
         " --out {out}",
-        "~8 min (estimate: the sigma 0.2 runs took 462 s and 451 s wall, measured 2026-12-25)",
+        "671 s / 673 s wall (measured 2026-12-25, two at once beside other jobs, load ~4)",
     ),
     Step(
         "portrait_long_orbit_s04_above",
         f"{S}/portrait_long_orbit.py --sigma 0.4 --omega0 1191.49 --orbits 1e6 --theta0 0.1963"
         " --out {out}",
-        "~8 min (estimate: the sigma 0.2 runs took 462 s and 451 s wall, measured 2026-12-25)",
+        "671 s / 673 s wall (measured 2026-12-25, two at once beside other jobs, load ~4)",
     ),
     Step(
         "portrait_ladder_top",
