@@ -579,7 +579,7 @@ STEPS = [
         "spin3d_island",
         f"{I3} run --orbits 10000 --out {{out}} && {I3} summary --markdown --out {{out}}"
         f" && {I3} figure --figure docs/studies/spin3d_island.png --out {{out}}",
-        "~6 h (estimate: 14 cases up to 1e4 orbits of the 3D map)",
+        "28 min 30 s wall (measured 2026-12-25, load 2-5: 14 cases up to 1e4 orbits of the 3D map)",
         quick=f"{I3} run --quick --out {{out}} && {I3} summary --markdown --quick --out {{out}}"
         f" && {I3} figure --quick --figure docs/studies/spin3d_island.png --out {{out}}",
         heavy=True,
