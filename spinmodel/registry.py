@@ -60,9 +60,14 @@ class KindRegistry(MutableMapping):
     """Name -> "module:Class" of one entry-point group: spinmodel's own entries, those
     registered at run time and, on a miss, those of other installed packages."""
 
-    def __init__(self, group: str = SURROGATE_GROUP) -> None:
+    def __init__(self, group: str = SURROGATE_GROUP, order: tuple[str, ...] = ()) -> None:
         self.group = group
-        self._kinds = _own_entry_points(group)
+        # one order however spinmodel is installed: a wheel's entry_points.txt lists the
+        # names alphabetically, pyproject.toml (an editable install) as written; ``order``
+        # first, then the rest sorted (the order of --help and of every listing)
+        own = _own_entry_points(group)
+        first = [k for k in order if k in own]
+        self._kinds = {k: own[k] for k in (*first, *sorted(set(own) - set(first)))}
         self._scanned = False
 
     def discover(self) -> KindRegistry:
@@ -107,7 +112,7 @@ class KindRegistry(MutableMapping):
 
 
 #: Surrogate kind name -> "module:Class" of its surrogate (imported on first use).
-SURROGATE_KINDS = KindRegistry()
+SURROGATE_KINDS = KindRegistry(order=("random-theta", "theta-star", "symplectic"))
 
 
 def register_kind(name: str, target: str) -> None:
@@ -143,7 +148,7 @@ RESOLUTIONS = ("paper", "fine")
 #: The entry-point group of exact-map backends (`spinmodel.exact.backends`).
 EXACT_BACKEND_GROUP = "spinmodel.exact_backends"
 #: Exact-map backend name -> "module:Class" (`spinmodel.exact.make_backend`).
-EXACT_BACKENDS = KindRegistry(EXACT_BACKEND_GROUP)
+EXACT_BACKENDS = KindRegistry(EXACT_BACKEND_GROUP, order=("engine", "cvodes", "idas"))
 #: Other names of backends: ``fast`` is the engine's old name (still `AphelionMap`'s and the
 #: provenance strings' ``fast tol=...``; on the CLI ``--integrator fast`` is deprecated).
 BACKEND_ALIASES = {"fast": "engine"}

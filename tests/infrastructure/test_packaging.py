@@ -71,3 +71,22 @@ def test_tree_listing_sees_the_subpackages():
     for name in ("engine/lanes.py", "breakup/atlas.py", "portrait/greene.py", "spin3d/fast.py"):
         assert f"spinmodel/{name}" in files
     assert "spinmodel/cli/walk_cmd.py" in files and "spinmodel/data/bodies.csv" in files
+
+
+def test_the_registries_order_does_not_depend_on_how_spinmodel_is_installed(monkeypatch):
+    """A wheel's entry_points.txt lists a group alphabetically, pyproject.toml as written
+    (an editable install): both give the order of --help and of every listing (the CI run
+    of the wheel once saw ``random-theta, symplectic, theta-star``)."""
+    from spinmodel import registry
+
+    wheel_style = {
+        "symplectic": "spinmodel.symplectic.store:SymplecticSurrogate",
+        "random-theta": "spinmodel.surrogates.random_theta:RandomThetaSurrogate",
+        "theta-star": "spinmodel.surrogates.theta_star:ThetaStarSurrogate",
+    }
+    for own in (wheel_style, dict(reversed(list(wheel_style.items())))):
+        monkeypatch.setattr(registry, "_own_entry_points", lambda group, own=own: dict(own))
+        kinds = registry.KindRegistry(order=("random-theta", "theta-star", "symplectic"))
+        assert list(kinds) == ["random-theta", "theta-star", "symplectic"]
+    assert list(registry.SURROGATE_KINDS)[:3] == ["random-theta", "theta-star", "symplectic"]
+    assert list(registry.EXACT_BACKENDS)[:3] == ["engine", "cvodes", "idas"]
