@@ -588,7 +588,8 @@ STEPS = [
         "spin3d_diffusion",
         f"{D3} run --starts 64 --out {{out}} && {D3} summary --out {{out}}"
         f" && {D3} figure --figure docs/studies/spin3d_diffusion.png --out {{out}}",
-        "~1 h (estimate)",
+        "1609 s wall (measured 2026-12-25, load 1.4-3: 64 starts x 5 obliquities x 100 orbits"
+        " of the 3D map, 400 planar starts)",
         quick=f"{D3} run --quick --out {{out}} && {D3} summary --quick --out {{out}}"
         f" && {D3} figure --quick --figure docs/studies/spin3d_diffusion.png --out {{out}}",
     ),
