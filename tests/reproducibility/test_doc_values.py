@@ -152,3 +152,39 @@ def test_a_pending_entry_names_its_source_and_a_rule_without_values(dv):
     ):
         with pytest.raises(ValueError, match=says):
             dv.set_pending(rec, rule, entry, rules)
+
+
+QUOTED_TABLE = "<!--quoted:{rule}-->\n\n| e | time |\n| --- | --- |\n| 0.9 | 66.8 |\n"
+
+
+def test_quoted_naming_an_unknown_rule_fails(dv, tmp_path):
+    rec = {"values": {"done": {"x": 1}}, "pending": {}, "runs": {}}
+    d = tmp_path / "docs"
+    d.mkdir()
+    (d / "forecast.md").write_text("text\n\n" + QUOTED_TABLE.format(rule="nope"))
+    (p,) = dv.check(rec, d, rules={"done", "heavy"})[0]
+    assert "forecast.md:3" in p and "quoted:nope" in p and "names no rule" in p
+
+
+def test_quoted_naming_a_rule_with_values_fails(dv, tmp_path):
+    rec = {"values": {"done": {"x": 1}}, "pending": {}, "runs": {}}
+    d = tmp_path / "docs"
+    d.mkdir()
+    (d / "forecast.md").write_text(QUOTED_TABLE.format(rule="done"))
+    (p,) = dv.check(rec, d, rules={"done", "heavy"})[0]
+    assert "forecast.md:1" in p and "done now has recorded values: tag this table" in p
+
+
+def test_quoted_naming_a_rule_without_values_passes(dv, tmp_path):
+    """A marked page's table (or a paragraph) may quote an earlier run of a rule that has no
+    recorded values; without the marker the same table fails."""
+    rec = {"values": {"done": {"x": 1}}, "pending": {}, "runs": {}}
+    d = tmp_path / "docs"
+    d.mkdir()
+    (d / "forecast.md").write_text(
+        QUOTED_TABLE.format(rule="heavy") + "\n<!--quoted:heavy--> The run gave 67 orbits.\n"
+    )
+    assert dv.check(rec, d, rules={"done", "heavy"})[0] == []
+    (d / "forecast.md").write_text(QUOTED_TABLE.format(rule="heavy").split("\n", 2)[2])
+    (p,) = dv.check(rec, d, rules={"done", "heavy"})[0]
+    assert "quoted:RULE" in p and "66.8" in p

@@ -11,11 +11,23 @@ KEY a dotted path into that rule's ``values.json`` (``barrier``, ``prograde_part
 workflow/record/values.json, is the committed copy of the full run's values: ``values``
 holds what rules of the workflow wrote (with the command and time of each), ``pending``
 the numbers the docs quote from earlier runs of the same study whose rule has not been
-run in full since (with the rule's stated cost). ``check`` reports every tag whose number
-no entry holds or whose text differs from the formatted value, and every number in a
-results table (a table after ``<!--results-->``) outside a tag and outside code spans; a
-results number is one with a fraction or an exponent (integers in those tables are
-inputs).
+run in full since (with the rule's stated cost).
+
+A marker on the line above a table says what its numbers are:
+
+* ``<!--results:2,3-->``: columns 2 and 3 (1-based) hold results; every number in them
+  outside code spans is inside a tag. The other columns hold the inputs.
+* ``<!--inputs-->``: defaults, parameters the reader chooses, a paper's values.
+* ``<!--quoted:RULE-->`` (also at the start of a paragraph): numbers of an earlier run of
+  RULE, a rule of workflow/steps.py that has not been run in full since. Accepted only while
+  RULE has no entry in the record's ``values``; once it has, the check fails until the
+  table is tagged.
+
+``check`` reports every tag whose number no entry holds or whose text differs from the
+formatted value, every untagged number in a results column, every malformed marker (a
+results or inputs marker with no table under it, a ``quoted:`` naming no rule or a rule
+with recorded values), and on MARKED_PAGES every table holding a number with a fraction or
+an exponent that has no marker.
 
     python workflow/scripts/docvalues.py record [--mode out] [--rules A,B]  # values.json -> record
     python workflow/scripts/docvalues.py pending --rule R < numbers.json  # a pending entry
@@ -159,62 +171,150 @@ def fill(record: dict, root: Path = REPO / "docs") -> list[str]:
     return problems
 
 
-RESULTS = re.compile(r"^<!--results(?::(?P<cols>[\d,]+))?-->$")
+#: A marker line above a table: ``<!--results:2,3-->`` (those 1-based columns hold results,
+#: every number in them tagged), ``<!--inputs-->`` (defaults, parameters the reader chooses, a
+#: paper's values), ``<!--quoted:RULE-->`` (numbers of an earlier run of RULE, a rule of
+#: workflow/steps.py with no recorded values; also at the start of a paragraph).
+MARKER = re.compile(r"^<!--(?P<kind>results|inputs|quoted)\b(?P<arg>[^>]*?)-->(?P<after>.*)$")
 #: Pages on which every table holding a number with a fraction or an exponent (outside tags
-#: and code spans) is marked: ``<!--results...-->`` (its numbers are then tagged) or
-#: ``<!--inputs-->`` (defaults, parameters the reader chooses, a paper's values). portrait.md
-#: joins when its remaining tables are tagged (issue 28).
+#: and code spans) carries a marker. portrait.md and validation.md join when their remaining
+#: tables are marked (issue 28).
 MARKED_PAGES = ("forecast.md", "method.md", "resonance.md", "spin3d.md")
-INPUTS = re.compile(r"^<!--inputs-->$")
+#: Any number in a declared results column, integers included (67 orbits, 14/14, 1911).
+RESULT_NUMBER = NUMBER  # (integers: next commit)
+
+
+def parse_marker(line: str):
+    """``(kind, arg)`` of a marker line: ``('results', [2, 3])``, ``('inputs', None)``,
+    ``('quoted', 'RULE')``; None if the line is not a marker; ValueError saying what is
+    wrong and what is accepted if it is a malformed one (a bare ``<!--results-->`` too)."""
+    m = MARKER.match(line.strip())
+    if not m:
+        return None
+    kind, arg, after = m["kind"], m["arg"], m["after"].strip()
+    written = f"<!--{kind}{arg}-->"
+    if kind == "quoted":
+        if not re.fullmatch(r":[A-Za-z0-9_]+", arg):
+            raise ValueError(
+                f"{written}: write <!--quoted:RULE-->, RULE a rule of workflow/steps.py"
+            )
+        return kind, arg[1:]
+    if after:
+        raise ValueError(f"{written} stands alone on the line above its table")
+    if kind == "inputs":
+        if arg:
+            raise ValueError(f"{written}: the inputs marker takes no argument: <!--inputs-->")
+        return kind, None
+    if not arg:
+        return kind, None  # every column (a bare marker: refused from the next commit)
+        raise ValueError(
+            "bare <!--results--> names no columns: write <!--results:COLS-->, COLS the "
+            "1-based columns holding results (inputs stay in the other columns)"
+        )
+    if not re.fullmatch(r":[1-9]\d*(,[1-9]\d*)*", arg):
+        raise ValueError(
+            f"{written}: COLS is a comma-separated list of 1-based columns, e.g. <!--results:2,3-->"
+        )
+    return kind, [int(c) for c in arg[1:].split(",")]
+
+
+def _is_row(line: str) -> bool:
+    return line.lstrip().startswith("|")
+
+
+def tables(text: str):
+    """``(line, rows, marker, marker_line)`` of every table (a run of lines starting with
+    ``|``): ``line`` its first row's number (1-based), ``rows`` its lines, ``marker`` the
+    parsed marker on the nearest non-blank line above it (None if that line is no marker or a
+    malformed one), ``marker_line`` that line's number."""
+    lines = text.splitlines()
+    i = 0
+    while i < len(lines):
+        if not _is_row(lines[i]):
+            i += 1
+            continue
+        j = i
+        while j < len(lines) and _is_row(lines[j]):
+            j += 1
+        k = next((k for k in range(i - 1, -1, -1) if lines[k].strip()), None)
+        try:
+            marker = parse_marker(lines[k]) if k is not None else None
+        except ValueError:
+            marker = None
+        yield i + 1, lines[i:j], marker, (k + 1 if k is not None else None)
+        i = j
 
 
 def unmarked_tables(text: str):
-    """(line number, untagged numbers) of every table with no results/inputs marker above it
-    that holds an untagged number with a fraction or an exponent."""
-    lines = text.splitlines()
-    i = 0
-    while i < len(lines):
-        if lines[i].lstrip().startswith("|") and (
-            i == 0 or not lines[i - 1].strip().startswith("|")
-        ):
-            j = i
-            while j < len(lines) and lines[j].lstrip().startswith("|"):
-                j += 1
-            above = next((lines[k].strip() for k in range(i - 1, -1, -1) if lines[k].strip()), "")
-            body = CODE.sub("", TAG.sub("", "\n".join(lines[i:j])))
-            nums = NUMBER.findall(body)
-            if nums and not (RESULTS.match(above) or INPUTS.match(above)):
-                yield i + 1, nums
-            i = j
-        else:
-            i += 1
+    """(line number, untagged numbers) of every table with no results/inputs/quoted marker
+    above it that holds an untagged number with a fraction or an exponent."""
+    for line, rows, marker, _ in tables(text):
+        body = CODE.sub("", TAG.sub("", "\n".join(rows)))
+        nums = NUMBER.findall(body)
+        if nums and marker is None:
+            yield line, nums
+
+
+def _cells(row: str) -> list[str]:
+    return re.split(r"(?<!\\)\|", row.strip())[1:-1]
 
 
 def results_tables(text: str):
-    """(line number, checked cells) of every row of a table marked ``<!--results-->``, or
-    ``<!--results:2,3-->`` to check only those columns (1-based; e.g. not the paper's claim)."""
+    """(line number, checked cells) of every body row (not the header, not the separator) of
+    a table marked ``<!--results:COLS-->``: the cells of columns COLS (1-based), joined as
+    ``|a|b|``; a declared column the row lacks is given as the cell ``<missing column N>``."""
+    for line, rows, marker, _ in tables(text):
+        if not marker or marker[0] != "results":
+            continue
+        for n, row in enumerate(rows):
+            if n == 0 or re.fullmatch(r"[\s|:\-]*", row):
+                continue  # the header and the separator row
+            cells = _cells(row)
+            picked = [
+                cells[c - 1] if c <= len(cells) else f"<missing column {c}>"
+                for c in (marker[1] or range(1, len(cells) + 1))
+            ]
+            yield line + n, "|" + "|".join(picked) + "|"
+
+
+def marker_problems(text: str, page: str, record: dict, rules=None) -> list[str]:
+    """Problems of the marker lines of a page: malformed (a bare ``<!--results-->`` too),
+    a results or inputs marker with no table under it, a ``quoted:RULE`` whose RULE is not a
+    rule of workflow/steps.py (``rules``: their names, read from steps.py when None) or has
+    recorded values."""
+    problems = []
     lines = text.splitlines()
-    i = 0
-    while i < len(lines):
-        m = RESULTS.match(lines[i].strip())
-        if m:
-            cols = [int(c) for c in m["cols"].split(",")] if m["cols"] else None
-            j = i + 1
-            while j < len(lines) and not lines[j].lstrip().startswith("|"):
-                j += 1
-            while j < len(lines) and lines[j].lstrip().startswith("|"):
-                cells = [c for c in re.split(r"(?<!\\)\|", lines[j].strip())[1:-1]]
-                if cols:
-                    cells = [cells[c - 1] for c in cols if c - 1 < len(cells)]
-                yield j + 1, "|" + "|".join(cells) + "|"
-                j += 1
-            i = j
-        else:
-            i += 1
+    for i, raw in enumerate(lines):
+        try:
+            marker = parse_marker(raw)
+        except ValueError as exc:
+            problems.append(f"docs/{page}:{i + 1}: {exc}")
+            continue
+        if marker is None:
+            continue
+        kind, arg = marker
+        nxt = next((ln for ln in lines[i + 1 :] if ln.strip()), "")
+        if kind in ("results", "inputs") and not _is_row(nxt):
+            problems.append(f"docs/{page}:{i + 1}: <!--{kind}...--> with no table under it")
+        if kind == "quoted":
+            rules = _rule_names() if rules is None else rules
+            if arg not in rules:
+                problems.append(
+                    f"docs/{page}:{i + 1}: <!--quoted:{arg}--> names no rule of "
+                    "workflow/steps.py: name the rule whose command the text quotes"
+                )
+            elif arg in record.get("values", {}):
+                problems.append(
+                    f"docs/{page}:{i + 1}: {arg} now has recorded values: tag this table "
+                    f"(<!--results:COLS--> and <!--v:{arg}.KEY-->) and drop <!--quoted:{arg}-->"
+                )
+    return problems
 
 
-def check(record: dict, root: Path = REPO / "docs") -> tuple[list[str], dict]:
-    """Problems of every page and coverage counts {page: (tags, from values, pending)}."""
+def check(record: dict, root: Path = REPO / "docs", rules=None) -> tuple[list[str], dict]:
+    """Problems of every page and coverage counts {page: (tags, from values, pending)};
+    ``rules``: the rule names of workflow/steps.py (read from it when None and a page has a
+    ``quoted:`` marker)."""
     problems, cover = [], {}
     for page in pages(root):
         text = page.read_text()
@@ -234,13 +334,15 @@ def check(record: dict, root: Path = REPO / "docs") -> tuple[list[str], dict]:
                 )
             nv += source == "values"
             npend += source == "pending"
+        problems += marker_problems(text, page.name, record, rules)
         for line_no, row in results_tables(text):
-            bare = CODE.sub("", TAG.sub("", row))
-            if bare.strip().strip("|").replace("-", "").replace("|", "").strip() == "":
-                continue  # the separator row
-            if "|" in bare and row.count("|") and line_no == _header_line(text, line_no):
-                continue
-            nums = NUMBER.findall(bare)
+            missing = re.findall(r"<missing column (\d+)>", row)
+            if missing:
+                problems.append(
+                    f"docs/{page.name}:{line_no}: results column {', '.join(missing)} "
+                    "declared but the row has no such cell"
+                )
+            nums = RESULT_NUMBER.findall(CODE.sub("", TAG.sub("", row)))
             if nums:
                 problems.append(
                     f"docs/{page.name}:{line_no}: results table cell numbers without a tag: "
@@ -249,20 +351,11 @@ def check(record: dict, root: Path = REPO / "docs") -> tuple[list[str], dict]:
         if page.name in MARKED_PAGES:
             for line_no, nums in unmarked_tables(text):
                 problems.append(
-                    f"docs/{page.name}:{line_no}: a table of numbers without <!--results--> or "
-                    f"<!--inputs--> above it: {', '.join(nums[:6])}"
+                    f"docs/{page.name}:{line_no}: a table of numbers without <!--results:COLS-->"
+                    f", <!--inputs--> or <!--quoted:RULE--> above it: {', '.join(nums[:6])}"
                 )
         cover[page.name] = (n, nv, npend)
     return problems, cover
-
-
-def _header_line(text: str, line_no: int) -> int:
-    """Line number of the header row of the table holding ``line_no``."""
-    lines = text.splitlines()
-    i = line_no - 1
-    while i > 0 and lines[i - 1].lstrip().startswith("|"):
-        i -= 1
-    return i + 1
 
 
 def set_pending(record: dict, rule: str, entry: dict, rules) -> dict:
