@@ -31,6 +31,56 @@ def periods(text: str) -> tuple[int, int]:
     return k
 
 
+def line_name(theta: float) -> str:
+    """The symmetry line of a point: '0' (theta = 0 mod pi), 'pi2' (pi/2) or the angle."""
+    r = math.remainder(theta, math.pi)
+    if abs(r) < 1e-6:
+        return "0"
+    if abs(abs(r) - math.pi / 2) < 1e-6:
+        return "pi2"
+    return f"{theta:.4f}"
+
+
+def class_name(row: dict) -> str:
+    """'elliptic', 'reflection_hyperbolic' or 'hyperbolic' (the table's class column)."""
+    if row["kind"] == "hyperbolic" and row["reflection"]:
+        return "reflection_hyperbolic"
+    return row["kind"]
+
+
+def by_orbit(rows: list[dict]) -> dict:
+    """The rows keyed ``K.M.LINE`` (period, half-turns, symmetry line of the first point;
+    a second orbit with the same key gets ``.2``, in the order found): a tag can name one
+    orbit, ``orbit.2.3822.pi2.trace``, whatever the order of the search."""
+    out: dict = {}
+    for r in rows:
+        key = f"{r['k']}.{r['m']}.{line_name(r['theta'])}"
+        n = 2
+        while key in out:
+            key, n = f"{r['k']}.{r['m']}.{line_name(r['theta'])}.{n}", n + 1
+        out[key] = r
+    return out
+
+
+def summary(rows: list[dict]) -> dict:
+    """Per period and class: count and the range of spin, half-turns, trace, residue, and
+    for elliptic orbits of area and half-width (``summary.1.hyperbolic.trace_min``)."""
+    out: dict = {}
+    for r in rows:
+        out.setdefault(str(r["k"]), {}).setdefault(class_name(r), []).append(r)
+    keys = ["omega", "m", "trace", "residue", "area", "halfwidth"]
+    res: dict = {}
+    for k, classes in out.items():
+        for cls, group in classes.items():
+            d = {"count": len(group)}
+            for key in keys:
+                vals = [g[key] for g in group if math.isfinite(g[key])]
+                if vals:
+                    d[f"{key}_min"], d[f"{key}_max"] = min(vals), max(vals)
+            res.setdefault(k, {})[cls] = d
+    return res
+
+
 def run(
     *,
     sigma: float,
@@ -65,6 +115,7 @@ def run(
                     "reflection": bool(o.stability.reflection),
                     "area": a,
                     "halfwidth": hw,
+                    "points": [[float(x), float(w)] for x, w in o.points],
                 }
             )
             print(
@@ -98,6 +149,8 @@ def main(argv=None) -> None:
             bisections=bis,
         )
         rec.value("orbits", rows)
+        rec.value("orbit", by_orbit(rows))
+        rec.value("summary", summary(rows))
         rec.value("elliptic", sum(r["kind"] == "elliptic" for r in rows))
         rec.value("count", len(rows))
 

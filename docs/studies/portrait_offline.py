@@ -58,7 +58,9 @@ def study(sig, lo, hi, K_MIN, K_MAX, THETA_POINTS=33, OMEGA_STEP=None, CYCLES=0,
     var = counted(I.spin_map(model, jacobian="variational"))
     t_all = time.time()
 
-    def stage(name, f):
+    results: dict = {}
+
+    def stage(name, f, into=None):
         count[0] = 0
         t = time.time()
         out = f()
@@ -66,6 +68,8 @@ def study(sig, lo, hi, K_MIN, K_MAX, THETA_POINTS=33, OMEGA_STEP=None, CYCLES=0,
             f"# {name}: {len(out)} orbits, {time.time() - t:.0f} s, {count[0]} map evaluations (Jacobian steps counted once)",
             flush=True,
         )
+        if into is not None:
+            into.update(orbits=len(out), seconds=round(time.time() - t, 1), evaluations=count[0])
         return out
 
     def row(o, extra=""):
@@ -74,18 +78,29 @@ def study(sig, lo, hi, K_MIN, K_MAX, THETA_POINTS=33, OMEGA_STEP=None, CYCLES=0,
 
     for k in range(K_MIN, K_MAX + 1):
         print(f"## period {k}, {lo}-{hi} n", flush=True)
+        res = results[str(k)] = {"lines": {}, "fix_phi_r": {}, "box": {}, "offline": []}
         lines = stage(
-            "symmetric_orbits (theta = 0, pi/2)", lambda k=k: I.symmetric_orbits(fd, lo, hi, k)
+            "symmetric_orbits (theta = 0, pi/2)",
+            lambda k=k: I.symmetric_orbits(fd, lo, hi, k),
+            res["lines"],
         )
         peri = stage(
-            "pericentre_orbits (Fix(Phi R))", lambda k=k: I.pericentre_orbits(fd, lo, hi, k)
+            "pericentre_orbits (Fix(Phi R))",
+            lambda k=k: I.pericentre_orbits(fd, lo, hi, k),
+            res["fix_phi_r"],
         )
         box = stage(
             f"box_orbits (theta points {THETA_POINTS}, omega step {OMEGA_STEP or 1 / (50 * k):.4g} n)",
             lambda k=k: I.box_orbits(
                 var, lo, hi, k, omega_step=OMEGA_STEP, theta_points=THETA_POINTS
             ),
+            res["box"],
         )
+        for o in box:
+            d = res["box"].setdefault("by_symmetry", {}).setdefault(o.symmetry, {})
+            d[o.stability.kind] = d.get(o.stability.kind, 0) + 1
+        res["lines"]["summary"] = _summary(lines)
+        res["fix_phi_r"]["summary"] = _summary(peri)
         print(
             "# box: "
             + ", ".join(
@@ -98,6 +113,10 @@ def study(sig, lo, hi, K_MIN, K_MAX, THETA_POINTS=33, OMEGA_STEP=None, CYCLES=0,
         for name, ref in (("theta = 0, pi/2", lines), ("Fix(Phi R)", peri)):
             inband = [o for o in ref if any(lo <= w <= hi for _, w in o.points)]
             miss = [o for o in inband if not any(o.same_as(q, math.pi, 1e-5) for q in box)]
+            key = "lines" if name.startswith("theta") else "fix_phi_r"
+            res[key].update(
+                in_band=len(inband), missed=len(miss), missed_orbits=[_row(o) for o in miss]
+            )
             print(
                 f"# line orbits on {name} with a point in the band: {len(inband)}, missed by the box scan: {len(miss)}"
             )
@@ -111,6 +130,7 @@ def study(sig, lo, hi, K_MIN, K_MAX, THETA_POINTS=33, OMEGA_STEP=None, CYCLES=0,
             if o.symmetry not in ("I1", "asymmetric"):
                 continue
             note = ""
+            entry = _row(o)
             if o.stability.kind == "elliptic":
                 partner = next(
                     (
@@ -124,6 +144,7 @@ def study(sig, lo, hi, K_MIN, K_MAX, THETA_POINTS=33, OMEGA_STEP=None, CYCLES=0,
                 if partner is None:
                     a, hw = I.island_area(fd, o, cycles=200, bisections=BISECTIONS)
                     note = f" area={a:.4g} halfwidth={hw:.4g}"
+                    entry.update(area=a, halfwidth=hw)
                     if CYCLES > 0 and hw > 0:
                         x0, w0 = o.points[0]
                         alive, _ = I._trapped_cycles(
@@ -135,15 +156,61 @@ def study(sig, lo, hi, K_MIN, K_MAX, THETA_POINTS=33, OMEGA_STEP=None, CYCLES=0,
                             math.pi / 2,
                         )
                         note += f" trapped {CYCLES} cycles from +-hw/2: {int(alive.sum())}/2"
+                        entry["trapped"] = int(alive.sum())
                     done.append(o)
                 else:
                     note = f" (R image of the orbit at omega={partner.points[0][1]:.5f}: same area)"
+                    entry["partner_of"] = float(partner.points[0][1])
+            res["offline"].append(entry)
             print(row(o, note), flush=True)
+        res["offline_seconds"], res["offline_evaluations"] = round(time.time() - t, 1), count[0]
+        res["offline_summary"] = _summary_rows(res["offline"])
+        res["asymmetric_elliptic"] = {
+            str(e["m"]): e
+            for e in res["offline"]
+            if e["symmetry"] == "asymmetric" and e["kind"] == "elliptic" and "area" in e
+        }
         print(
             f"# off-line orbits and island areas: {time.time() - t:.0f} s, {count[0]} map evaluations",
             flush=True,
         )
     print(f"# total {time.time() - t_all:.0f} s", flush=True)
+    return {"periods": results, "seconds": round(time.time() - t_all, 1)}
+
+
+def _row(o) -> dict:
+    """An orbit as a record row: symmetry, first point, points, winding, stability."""
+    p = np.asarray(o.points, dtype=float)
+    return {
+        "k": int(o.period),
+        "symmetry": str(o.symmetry),
+        "theta": float(p[0, 0]),
+        "omega": float(p[0, 1]),
+        "points": p.tolist(),
+        "m": int(o.winding),
+        "trace": float(o.stability.trace),
+        "residue": float(o.residue),
+        "kind": str(o.stability.kind),
+        "reflection": bool(o.stability.reflection),
+    }
+
+
+def _summary(orbits) -> dict:
+    return _summary_rows([_row(o) for o in orbits])
+
+
+def _summary_rows(rows) -> dict:
+    """Per symmetry ('I0', 'I1', 'asymmetric', and 'all') and class: count and ranges, as
+    ``portrait_islands.summary`` (``offline_summary.asymmetric.elliptic.trace_min``)."""
+    from portrait_islands import summary
+
+    rows = [
+        dict(r, area=r.get("area", math.nan), halfwidth=r.get("halfwidth", math.nan)) for r in rows
+    ]
+    groups = {"all": rows}
+    for r in rows:
+        groups.setdefault(r["symmetry"], []).append(r)
+    return {sym: next(iter(summary(g).values()), {}) for sym, g in groups.items()}
 
 
 def main(argv=None) -> None:
@@ -163,8 +230,8 @@ def main(argv=None) -> None:
     hi, tp = a.omega_max, a.theta_points
     if a.quick:
         hi, kmax, tp = min(hi, a.omega_min + 0.25), kmin, min(tp, 5)
-    with _study.Record(NAME, a):
-        study(
+    with _study.Record(NAME, a) as rec:
+        res = study(
             a.sigma,
             a.omega_min,
             hi,
@@ -175,6 +242,8 @@ def main(argv=None) -> None:
             min(a.cycles, 20) if a.quick else a.cycles,
             min(a.bisections, 2) if a.quick else a.bisections,
         )
+        rec.value("periods", res["periods"])
+        rec.value("seconds", res["seconds"], "s")
 
 
 if __name__ == "__main__":
