@@ -23,7 +23,14 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from ..errors import ParameterError, check_real
-from .yorp_fission import BOUNDARY_RADII_M, BOUNDARY_YEARS, q_max_yorp, sea, transit_law_q
+from .yorp_fission import (
+    BOUNDARY_RADII_M,
+    BOUNDARY_YEARS,
+    boundary_axes_dataset,
+    q_max_yorp,
+    sea,
+    transit_law_q,
+)
 
 #: The grid of (e, sigma) and the hosts of the default boundary atlas with YORP.
 GRID_E = (0.9, 0.95, 0.9684, 0.99)
@@ -111,8 +118,6 @@ def boundary_grid_dataset(cells: Sequence[dict], **attrs):
     """The cells of `boundary_cell` (one coefficient, the same options) as one Dataset over
     (host, e, sigma, radius, horizon), with the transit law, the ratio and the gravity-only
     boundary; every variable with CF units and a long_name, provenance in the attributes."""
-    import xarray as xr
-
     from ..provenance import cf_units, provenance
 
     if not cells:
@@ -143,7 +148,7 @@ def boundary_grid_dataset(cells: Sequence[dict], **attrs):
         wl[i, j] = c["omega_barrier_below"]
     dims = ("host", "e", "sigma", "radius", "horizon")
     n_units = cf_units("n")
-    ds = xr.Dataset(
+    ds = boundary_axes_dataset(
         {
             "q_max": (dims, qm, {"units": "au", "long_name": "largest pericentre at which the "
                                  "median time to fission with YORP (drift-diffusion from the "
@@ -160,21 +165,12 @@ def boundary_grid_dataset(cells: Sequence[dict], **attrs):
                                                    "barrier of the chaotic sea"}),
             "omega_barrier_below": (("e", "sigma"), wl, {**n_units, "long_name": "lower "
                                                          "(retrograde) barrier of the sea"}),
-            "host_mass": ("host", np.array([h[1] for h in hosts]),
-                          {**cf_units("M_sun"), "long_name": "host mass in solar masses"}),
-            "host_luminosity": ("host", np.array([h[2] for h in hosts]),
-                                {"units": "1", "spinmodel_units": "L_sun",
-                                 "long_name": "host luminosity in solar luminosities"}),
         },
+        hosts, opts["radii_m"], opts["years"], mass="host_mass", luminosity="host_luminosity",
         coords={
-            "host_name": ("host", [str(h[0]) for h in hosts], {"long_name": "host"}),
             "e": ("e", np.array(es), {"units": "1", "long_name": "orbital eccentricity"}),
             "sigma": ("sigma", np.array(ss), {"units": "1", "long_name":
                                               "triaxiality (B - A)/C"}),
-            "radius": ("radius", np.array(opts["radii_m"], float),
-                       {"units": "m", "long_name": "mean radius of the body"}),
-            "horizon": ("horizon", np.array(opts["years"], float),
-                        {"units": "yr", "long_name": "time available for the spin-up"}),
         },
     )  # fmt: skip
     from ..radiation import density_from_fission_hours

@@ -439,6 +439,41 @@ BOUNDARY_RADII_M = (100.0, 300.0, 1000.0, 3000.0)
 BOUNDARY_YEARS = (1e6, 1e7, 1e8, 4.5e9)
 
 
+def boundary_axes_dataset(data_vars, hosts, radii_m, years, *, mass: str, luminosity: str,
+                          coords=None):  # fmt: skip
+    """``data_vars`` as a Dataset on the axes of the boundary datasets with YORP.
+
+    The coordinates ``host_name`` (dimension ``host``), then ``coords`` (the dataset's own:
+    the coefficient, or e and sigma), then ``radius`` (m) and ``horizon`` (the time
+    available, yr), and after ``data_vars`` the host variables named ``mass`` (M_sun) and
+    ``luminosity`` (L_sun), every one with CF units and a long_name; ``hosts``: (name,
+    mass M_sun, luminosity L_sun) triples. Shared by `boundary_dataset` and
+    `yorp_boundary.boundary_grid_dataset`, whose host variables are named differently.
+    """
+    import xarray as xr
+
+    from ..provenance import cf_units
+
+    return xr.Dataset(
+        {
+            **data_vars,
+            mass: ("host", np.array([float(h[1]) for h in hosts]),
+                   {**cf_units("M_sun"), "long_name": "host mass in solar masses"}),
+            luminosity: ("host", np.array([float(h[2]) for h in hosts]),
+                         {"units": "1", "spinmodel_units": "L_sun",
+                          "long_name": "host luminosity in solar luminosities"}),
+        },
+        coords={
+            "host_name": ("host", [str(h[0]) for h in hosts], {"long_name": "host"}),
+            **(coords or {}),
+            "radius": ("radius", np.array(radii_m, float),
+                       {"units": "m", "long_name": "mean radius of the body"}),
+            "horizon": ("horizon", np.array(years, float),
+                        {"units": "yr", "long_name": "time available for the spin-up"}),
+        },
+    )  # fmt: skip
+
+
 def boundary_dataset(
     coefficients,
     *,
@@ -456,9 +491,7 @@ def boundary_dataset(
     available (yr), named as in `yorp_boundary.boundary_grid_dataset` (a coordinate named
     ``time`` reads as a CF time axis); every variable has CF units and a long_name.
     """
-    import xarray as xr
-
-    from ..provenance import cf_units, provenance
+    from ..provenance import provenance
     from .boundary import q_max as q_max_gravity
 
     cs = [float(c) for c in coefficients]
@@ -489,7 +522,7 @@ def boundary_dataset(
                     if progress is not None:
                         progress(done, total)
     dims = ("host", "coefficient", "radius", "horizon")
-    ds = xr.Dataset(
+    ds = boundary_axes_dataset(
         {
             "q_max": (dims, qm, {"units": "au", "long_name": "largest pericentre at which the "
                                  "median time to fission (drift-diffusion from the default "
@@ -499,21 +532,10 @@ def boundary_dataset(
                                               "(1+e)^0.5)]^0.5"}),
             "q_max_gravity": ("host", np.array(qg), {"units": "au", "long_name": "largest "
                                                       "break-up pericentre without radiation"}),
-            "host_mass_msun": ("host", np.array([m for _, m, _ in hosts]),
-                               {**cf_units("M_sun"), "long_name": "host mass in solar masses"}),
-            "host_luminosity_lsun": ("host", np.array([lum for _, _, lum in hosts]),
-                                     {"units": "1", "spinmodel_units": "L_sun",
-                                      "long_name": "host luminosity in solar luminosities"}),
         },
-        coords={
-            "host_name": ("host", [n for n, _, _ in hosts], {"long_name": "host"}),
-            "coefficient": ("coefficient", np.array(cs), {"units": "1", "long_name":
-                            "YORP coefficient C (Scheeres 2007)"}),
-            "radius": ("radius", np.array(radii_m, float),
-                       {"units": "m", "long_name": "mean radius of the body"}),
-            "horizon": ("horizon", np.array(years, float),
-                        {"units": "yr", "long_name": "time available for the spin-up"}),
-        },
+        hosts, radii_m, years, mass="host_mass_msun", luminosity="host_luminosity_lsun",
+        coords={"coefficient": ("coefficient", np.array(cs), {"units": "1", "long_name":
+                                "YORP coefficient C (Scheeres 2007)"})},
     )  # fmt: skip
     ds.attrs.update(
         provenance(
@@ -536,6 +558,7 @@ __all__ = [
     "ExitDistribution",
     "YORP_METHODS",
     "YorpTimes",
+    "boundary_axes_dataset",
     "boundary_dataset",
     "domain",
     "drift_diffusion",
