@@ -381,12 +381,61 @@ def main(argv=None):
         if args.symplectic is None:
             _study.fail("--symplectic is needed unless --walk is given")
         _study.need(args.symplectic, "spinmodel grid --kind symplectic (rule symplectic_store)")
-    with _study.Record("capture_islands", args):
-        study(args)
+    with _study.Record("capture_islands", args) as rec:
+        cases = study(args)
+        rec.value("cases", cases)
+        rec.value("summary", summarise(cases, int(args.orbits), int(args.control_orbits)))
 
 
-def study(args) -> None:
-    """Every case of the docstring for the parsed options ``args``."""
+def summarise(cases: list[dict], orbits: int, control_orbits: int) -> dict:
+    """The cases grouped ``SIDE.STATE`` (``below.final``, ``below.capture_orbit``,
+    ``below.lead_1000``, ``above.final``, ...; ``control``), over both maps (``all``) and per
+    map (``theta-star_bicubic``, ...): count, how many are inside the island (radius <= 1), the
+    ranges of radius, |d_omega|, |d_theta|, and of the exact runs: how many stay inside the
+    island's omega extent and the island for every orbit run, and the ranges of the orbits
+    run, in the island (first exit and in all) and the largest radius and |d_omega|."""
+
+    def stats(group, full):
+        fin = [c for c in group if math.isfinite(c["radius"])]
+        d = {"count": len(group), "inside": sum(c["radius"] <= 1.0 for c in fin)}
+        d["outside"] = len(fin) - d["inside"]
+        for key, f in (
+            ("radius", lambda c: c["radius"]),
+            ("abs_d_omega", lambda c: abs(c["d_omega"])),
+            ("abs_d_theta", lambda c: abs(c["d_theta"])),
+            ("exact_orbits", lambda c: c["exact_orbits"]),
+            ("orbits_in_island", lambda c: c["orbits_in_island"]),
+            ("island_orbits_total", lambda c: c["island_orbits_total"]),
+            ("max_radius", lambda c: c["max_radius"]),
+            ("max_d_omega", lambda c: c["max_d_omega"]),
+        ):
+            vals = [f(c) for c in fin if math.isfinite(f(c))]
+            if vals:
+                d[f"{key}_min"], d[f"{key}_max"] = min(vals), max(vals)
+        d["stay_in_halfwidth"] = sum(c["orbits_in_halfwidth"] >= full for c in fin)
+        d["stay_in_island"] = sum(c["orbits_in_island"] >= full for c in fin)
+        return d
+
+    groups: dict = {}
+    for c in cases:
+        key = "control" if c["side"] == "control" else f"{c['side']}.{c['state'].replace(' ', '_')}"
+        groups.setdefault(key, {}).setdefault("all", []).append(c)
+        if c["side"] != "control":
+            groups[key].setdefault(c["map"].replace(" ", "_"), []).append(c)
+    out: dict = {}
+    for key, maps in groups.items():
+        full = control_orbits if key == "control" else orbits
+        for m, group in maps.items():
+            node = out
+            for part in key.split("."):
+                node = node.setdefault(part, {})
+            node[m] = stats(group, full)
+    return out
+
+
+def study(args) -> list[dict]:
+    """Every case of the docstring for the parsed options ``args``; returns the cases (the
+    rows of OUT/capture_islands.nc)."""
     orbits, c_orbits = int(args.orbits), int(args.control_orbits)
     leads = sorted(set(args.leads), reverse=True)
     out_nc = args.out / "capture_islands.nc"
@@ -602,6 +651,7 @@ def study(args) -> None:
             )
             save(cases, out_nc, attrs)
     print(f"\n{len(cases)} cases in {time.perf_counter() - t0:.0f} s")
+    return cases
 
 
 if __name__ == "__main__":

@@ -32,11 +32,15 @@ def study(
     orbits: int = 100_000,
     near_chains: int = 32,
     near_orbits: int = 100_000,
-) -> None:
-    """Both parts above; writes OUT/capture_verdict.nc and OUT/near_resonance_*.nc."""
+) -> dict:
+    """Both parts above; writes OUT/capture_verdict.nc and OUT/near_resonance_*.nc and
+    returns the numbers: ``cases`` (one row per exact run of part 1), ``outcomes`` (count
+    per lead and outcome), ``near`` (per ``METHOD_INTERP``: chains, captured, their spins,
+    the largest spin)."""
     from pathlib import Path
 
     out = Path(out)
+    res: dict = {"captured": 0, "chains": 0, "cases": [], "outcomes": {}, "near": {}}
     walk = xr.open_dataset(walk_path).load()
     spec = spec_from_walk(walk)
     sur = Surrogate(
@@ -45,6 +49,7 @@ def study(
         outside="nan",
     )
     cap = walk.captured.values.astype(bool)
+    res.update(captured=int(cap.sum()), chains=int(cap.size))
     print(
         f"walk: {int(cap.sum())} of {cap.size} chains captured; resonance spins of the "
         f"captured: {np.round(np.sort(walk.omega_final.values[cap]), 3).tolist()}"
@@ -85,8 +90,17 @@ def study(
                 .to_string()
             )
             _study.write_netcdf(v, out / "capture_verdict.nc")
+            cols = ["chain", "lead", "omega_start", "omega_resonance", "outcome"]
+            cols += ["sticking_orbits", "orbits_near", "exact_omega_final"]
+            res["cases"] = v[cols].to_dataframe().to_dict("records")
+            for c in res["cases"]:
+                by = res["outcomes"].setdefault(str(int(c["lead"])), {})
+                by[str(c["outcome"])] = by.get(str(c["outcome"]), 0) + 1
         det = CaptureDetector(width=2.0, delta=CaptureDetector.delta, n_stuck=10_000)
-        print("\nstarts uniform in 955..1000 n, 32 chains x 1e5 orbits, N_stuck = 1e4")
+        print(
+            f"\nstarts uniform in 955..1000 n, {near_chains} chains x {near_orbits:.3g} orbits,"
+            " N_stuck = 1e4"
+        )
         for method, interp in (
             ("exact", "bicubic"),
             ("theta-star", "bicubic"),
@@ -114,13 +128,20 @@ def study(
                 chunk_chains=2,
             )
             capt = ds.captured.values.astype(bool)
+            res["near"][f"{method}_{interp}"] = {
+                "chains": int(capt.size),
+                "captured": int(capt.sum()),
+                "spins": ds.omega_final.values[capt].tolist(),
+                "max_spin": float(ds.stat_max_omega),
+            }
             print(
-                f"{method:<11} {interp:<8} captured {int(capt.sum()):>2}/32 "
+                f"{method:<11} {interp:<8} captured {int(capt.sum()):>2}/{capt.size} "
                 f"(at {np.round(ds.omega_final.values[capt], 2).tolist()}); "
                 f"max spin {float(ds.stat_max_omega):.1f} n; {time.perf_counter() - t:.0f} s",
                 flush=True,
             )
             _study.write_netcdf(ds, out / f"near_resonance_{method}_{interp}.nc")
+    return res
 
 
 NAME = "capture_verdict"
@@ -136,8 +157,9 @@ def main(argv=None) -> None:
     kw = dict(max_chains=a.max_chains, orbits=a.orbits)
     if a.quick:
         kw = dict(max_chains=min(a.max_chains, 3), orbits=2000, near_chains=4, near_orbits=2000)
-    with _study.Record(NAME, a):
-        study(walk_path=a.walk, out=a.out, **kw)
+    with _study.Record(NAME, a) as rec:
+        for key, v in study(walk_path=a.walk, out=a.out, **kw).items():
+            rec.value(key, v)
 
 
 if __name__ == "__main__":

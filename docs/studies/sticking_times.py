@@ -91,8 +91,10 @@ def run(method, sur, chains, orbits, ex):
     return ds
 
 
-def study(*, out: Path, chains: int = 32, orbits: int = 200_000, symplectic=None) -> None:
-    """Histories, episodes (OUT/episodes.nc) and the episode table per map."""
+def study(*, out: Path, chains: int = 32, orbits: int = 200_000, symplectic=None) -> dict:
+    """Histories, episodes (OUT/episodes.nc) and the episode table per map, returned as
+    ``{map: {"over_1e3": .., "over_3e3": .., "over_1e4": .., "over_1e5": .., "longest_ended":
+    .., "held": .., "censored": [{"omega": .., "length": ..}, ...]}}`` (the printed row)."""
     out.mkdir(parents=True, exist_ok=True)
     maps = {
         "exact": None,
@@ -138,6 +140,7 @@ def study(*, out: Path, chains: int = 32, orbits: int = 200_000, symplectic=None
         f"{'map':<12}{'> 1e3':>8}{'> 3e3':>8}{'> 1e4':>8}{'> 1e5':>8}{'longest ended':>15}"
         f"{'held':>6}  censored (spin)"
     )
+    table = {}
     for method in maps:
         sel = ep.method.values == method
         L = ep.length.values[sel]
@@ -154,6 +157,16 @@ def study(*, out: Path, chains: int = 32, orbits: int = 200_000, symplectic=None
             f"{method:<12}{(L > 1e3).sum():8d}{(L > 3e3).sum():8d}{(L > 1e4).sum():8d}"
             f"{(L > 1e5).sum():8d}{(ended.max() if ended.size else 0):15d}{held:6d}  {cs}"
         )
+        table[method] = {
+            **{f"over_{t}": int((L > float(t)).sum()) for t in ("1e3", "3e3", "1e4", "1e5")},
+            "longest_ended": int(ended.max()) if ended.size else 0,
+            "held": held,
+            "censored": [
+                {"omega": float(w), "length": int(n)}
+                for w, n in zip(ep.omega_mean.values[sel][cens], L[cens], strict=True)
+            ],
+        }
+    return table
 
 
 NAME = "sticking_times"
@@ -168,8 +181,8 @@ def main(argv=None) -> None:
     if a.symplectic is not None:
         _study.need(a.symplectic, "spinmodel grid --kind symplectic (rule symplectic_store)")
     c, o = (min(a.chains, 2), min(a.orbits, 1000)) if a.quick else (a.chains, a.orbits)
-    with _study.Record(NAME, a):
-        study(out=a.out, chains=c, orbits=o, symplectic=a.symplectic)
+    with _study.Record(NAME, a) as rec:
+        rec.value("maps", study(out=a.out, chains=c, orbits=o, symplectic=a.symplectic))
 
 
 if __name__ == "__main__":
