@@ -15,15 +15,14 @@ import numpy as np
 import xarray as xr
 
 from .errors import ParameterError, check_count, check_real, check_size
-from .exact import CasADiBackend, CVODESBackend, make_backend
+from .exact import CasADiBackend, CVODESBackend, backend_name, make_backend
 from .exact.backends import FAST_TOL, MAX_CASADI_OMEGA  # noqa: F401  their old home
 from .io import write_netcdf_atomic
 from .model import SpinModel, integrator
 from .orbit import cos_sin_true_anomaly, mean_anomaly, r_over_a, solve_kepler, true_anomaly
 from .parts import PartStore, run_chain
 from .provenance import provenance, set_history
-from .registry import BACKEND_ALIASES, EXACT_BACKENDS
-from .settings import BACKENDS, IntegratorSettings
+from .settings import IntegratorSettings
 from .spinmap import SpinMap, map_attrs
 
 #: Largest trace accepted (orbits; held in memory, 24 bytes each) and checkpoint segments.
@@ -32,19 +31,16 @@ MAX_SEGMENTS = 1e6
 
 
 def check_backend(backend: str) -> str:
-    """Return ``backend`` if known, else raise `ParameterError` listing the accepted ones.
+    """The registry's name of exact-map backend ``backend``, else raise `ParameterError`
+    listing the accepted ones.
 
-    ``"engine"`` (the compiled engine's name in the registry and on the CLI) is returned as
-    ``"fast"``, this class's name for it (the provenance strings keep ``fast tol=...``).
+    The names are those of `spinmodel.registry.EXACT_BACKENDS` (``"engine"``, the compiled
+    engine, as on the CLI; ``"cvodes"``, ``"idas"``; any registered one). ``"fast"``, the
+    engine's old name, is a deprecated alias (`registry.BACKEND_ALIASES`) and returns
+    ``"engine"``; the provenance strings keep their word (``fast tol=...``, from
+    `exact.EngineBackend.describe`), so files written before compare and resume.
     """
-    if backend in BACKEND_ALIASES.values() and backend not in BACKENDS:
-        return next(k for k, v in BACKEND_ALIASES.items() if v == backend)
-    known = tuple(dict.fromkeys((*BACKENDS, *EXACT_BACKENDS)))
-    if backend not in known:
-        raise ParameterError(
-            f"integrator={backend!r} is unknown; accepted: " + ", ".join(repr(b) for b in known)
-        )
-    return backend
+    return backend_name(backend, "integrator")
 
 
 def _check_state(theta, omega):
@@ -68,10 +64,12 @@ class AphelionMap:
     ----------
     model : SpinModel
         The body's (e, sigma).
-    backend : {"cvodes", "idas", "fast"}
+    backend : {"cvodes", "idas", "engine"}
         CasADi CVODES on the E-domain ODE, CasADi IDAS on the time DAE, or the compiled
-        engine (`spinmodel.fast`; ``"fast"`` is the CLI's name of the backend "engine"),
-        or any backend registered in `spinmodel.registry.EXACT_BACKENDS`.
+        engine (`spinmodel.fast`), or any backend registered in
+        `spinmodel.registry.EXACT_BACKENDS`; ``"fast"`` is the engine's deprecated alias.
+        The attribute ``backend`` holds the registry's name (`check_backend`: ``"engine"``
+        for ``"fast"``); `describe` keeps the provenance word (``fast tol=...``).
     settings : IntegratorSettings, optional
         CasADi settings (cvodes/idas backends); defaults per method.
     tol : float
@@ -93,9 +91,10 @@ class AphelionMap:
         if not isinstance(model, SpinModel):
             raise ParameterError(f"model={model!r} is not a SpinModel")
         self.model = model
+        #: The registry's name of the backend (``"engine"``, ``"cvodes"``, ``"idas"``, ...).
         self.backend = check_backend(backend)
         #: The backend object (`spinmodel.exact.backends`); ``backend`` is its name.
-        self.impl = make_backend(backend, settings=settings, tol=tol)
+        self.impl = make_backend(self.backend, settings=settings, tol=tol)
         self.settings = self.impl.settings
         self.tol = self.impl.tol
 

@@ -39,14 +39,21 @@ from .backends import (
 JACOBIANS = ("variational", "fd")
 
 
-def backend_class(name: str) -> type:
-    """The class of backend ``name`` (a registry name or alias)."""
-    key = BACKEND_ALIASES.get(name, name)
+def backend_name(name: str, option: str = "backend") -> str:
+    """The registry's name of backend ``name`` (``"engine"`` for its deprecated alias
+    ``"fast"``), else `ParameterError` naming ``option`` and listing the accepted names."""
+    key = BACKEND_ALIASES.get(name, name) if isinstance(name, str) else None
     if key not in EXACT_BACKENDS:
         accepted = (*EXACT_BACKENDS, *BACKEND_ALIASES)
         raise ParameterError(
-            f"backend={name!r} is unknown; accepted: " + ", ".join(repr(b) for b in accepted)
+            f"{option}={name!r} is unknown; accepted: " + ", ".join(repr(b) for b in accepted)
         )
+    return key
+
+
+def backend_class(name: str) -> type:
+    """The class of backend ``name`` (a registry name or alias)."""
+    key = backend_name(name)
     module, _, cls = EXACT_BACKENDS[key].partition(":")
     return getattr(importlib.import_module(module), cls)
 
@@ -147,5 +154,6 @@ __all__ = [
     "ExactMap",
     "IDASBackend",
     "backend_class",
+    "backend_name",
     "make_backend",
 ]

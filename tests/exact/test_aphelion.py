@@ -268,7 +268,7 @@ def test_a_parameter_jacobian_leaves_the_backend_alone():
     impl = amap.impl
     Jp = amap.parameter_jacobian(0.3, 200.0)
     assert Jp.shape == (2, 2) and np.all(np.isfinite(Jp))
-    assert amap.backend == "fast" and amap.impl is impl and amap.describe() == "fast tol=1e-10"
+    assert amap.backend == "engine" and amap.impl is impl and amap.describe() == "fast tol=1e-10"
 
 
 def test_a_new_backend_needs_only_its_module_and_a_registry_line(monkeypatch):
