@@ -118,6 +118,11 @@ STEPS = [
         "2 min 04 s (measured 2026-12-25, load 5-7)",
     ),
     Step(
+        "portrait_standard_map",
+        f"{S}/portrait_standard_map.py --q 13 34 89 --xtol 1e-5 --out {{out}}",
+        "32 s wall (measured 2026-12-25 at load ~2, the same call as python -c)",
+    ),
+    Step(
         "portrait_barrier_s02",
         f"{S}/portrait_barrier.py --sigma 0.2 --omega-low 1092 --omega-high 1120 --qmax 13 "
         "--out {out}",
@@ -151,6 +156,18 @@ STEPS = [
         f"{S}/portrait_long_orbit.py --sigma 0.4 --omega0 1191.49 --orbits 1e6 --theta0 0.1963"
         " --out {out}",
         "671 s / 673 s wall (measured 2026-12-25, two at once beside other jobs, load ~4)",
+    ),
+    Step(
+        "portrait_long_orbit_s02_sea",
+        f"{S}/portrait_long_orbit.py --sigma 0.2 --omega0 1075.25 --orbits 3e5 --theta0 1.0"
+        " --out {out}",
+        "~2.5 min (estimate: 3e5 exact orbits at the rate of portrait_long_orbit_s02_below)",
+    ),
+    Step(
+        "portrait_long_orbit_s04_sea",
+        f"{S}/portrait_long_orbit.py --sigma 0.4 --omega0 1150.25 --orbits 3.2e5 --theta0 1.0"
+        " --out {out}",
+        "~3 min (estimate: 3.2e5 exact orbits at the rate of portrait_long_orbit_s04_below)",
     ),
     Step(
         "portrait_ladder_top",
@@ -210,6 +227,19 @@ STEPS = [
         f"{S}/portrait_offline.py --sigma 0.2 --omega-min 915 --omega-max 1000 --periods 2"
         " --out {out}",
         "715 s (measured, docs/portrait.md)",
+    ),
+    Step(
+        "portrait_offline_900_fine",
+        f"{S}/portrait_offline.py --sigma 0.2 --omega-min 900 --omega-max 915 --periods 2:2"
+        " --theta-points 65 --omega-step 0.005 --out {out}",
+        "550 s (measured in session 6 under load ~4, docs/portrait.md: the 900-915 n scan at"
+        " twice the resolution)",
+    ),
+    Step(
+        "portrait_islands_962",
+        f"{S}/portrait_islands.py --sigma 0.2 --omega-min 962.4 --omega-max 963.2 --periods 4"
+        " --out {out}",
+        "~15 min (estimate: periods 1-4 over 0.8 n; not timed in the session that ran it)",
     ),
     Step(
         "hyperion_portrait",
@@ -419,6 +449,13 @@ STEPS = [
         " {band_capture} --islands {portrait_islands_900}/log.txt --orbits 1e5"
         " --control-orbits 1e5 --above 3 --out {out}",
         "1076 s (measured, docs/portrait.md)",
+    ),
+    Step(
+        "capture_islands_hf512",
+        f"{S}/capture_islands.py --band {{band_capture}} --islands"
+        " {islands_combined}/islands_combined.txt --walk {theta_star_walk}/hf512.nc --above 0"
+        " --out {out}",
+        "638 s (measured in session 6, docs/portrait.md)",
     ),
     Step(
         "theta_star_walk",
