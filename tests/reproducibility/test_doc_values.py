@@ -31,6 +31,7 @@ def dv():
 
 def test_docs_agree_with_the_record(dv):
     problems, cover = dv.check(dv.load_record())
+    problems += dv.no_rule_tables()[1]
     assert not problems, "\n".join(problems)
     assert sum(n for n, _, _ in cover.values()) >= 20
 
@@ -75,7 +76,7 @@ def test_a_number_no_artefact_holds_fails(dv, tmp_path):
 def test_an_untagged_number_in_a_results_table_fails(dv, tmp_path):
     rec = {"values": {"r": {"x": 2.5}}, "pending": {}, "runs": {}}
     text = (
-        "<!--results-->\n\n| a | b | command |\n| --- | --- | --- |\n"
+        "<!--results:1,2-->\n\n| a | b | command |\n| --- | --- | --- |\n"
         "| <!--v:r.x-->2.5<!--/v--> n | 3.7 n | `python x.py --n 5` |\n"
     )
     (p,) = dv.check(rec, _page(tmp_path, text))[0]
@@ -105,10 +106,12 @@ def test_record_from_values_files(dv, tmp_path, monkeypatch):
 
 
 def test_an_unmarked_table_of_numbers_fails_on_the_marked_pages(dv, tmp_path):
-    """forecast.md, method.md, resonance.md, spin3d.md (dv.MARKED_PAGES): a table holding a
-    decimal must say what it is, results (then tagged) or inputs; elsewhere it is not
-    checked."""
-    assert {"forecast.md", "method.md", "resonance.md", "spin3d.md"} <= set(dv.MARKED_PAGES)
+    """On dv.MARKED_PAGES a table holding a decimal must say what it is, results (then
+    tagged), inputs or quoted; elsewhere it is not checked."""
+    assert {"breakup.md", "forecast.md", "method.md", "quickstart.md", "resonance.md"} | {
+        "spin3d.md",
+        "yorp.md",
+    } <= set(dv.MARKED_PAGES)
     rec = {"values": {"r": {"x": 2.5}}, "pending": {}, "runs": {}}
     table = "| a | b |\n| --- | --- |\n| 1e-12 | 3.7 |\n"
     d = tmp_path / "docs"
@@ -118,11 +121,11 @@ def test_an_unmarked_table_of_numbers_fails_on_the_marked_pages(dv, tmp_path):
     assert "forecast.md:3" in p and "3.7" in p
     (d / "forecast.md").write_text("text\n\n<!--inputs-->\n\n" + table)
     assert dv.check(rec, d)[0] == []
-    (d / "forecast.md").write_text("<!--results-->\n\n" + table)
+    (d / "forecast.md").write_text("<!--results:1,2-->\n\n" + table)
     (p,) = dv.check(rec, d)[0]
     assert "without a tag" in p
     (d / "forecast.md").unlink()
-    (d / "breakup.md").write_text(table)  # not a marked page
+    (d / "index.md").write_text(table)  # not a marked page
     assert dv.check(rec, d)[0] == []
 
 
@@ -188,3 +191,63 @@ def test_quoted_naming_a_rule_without_values_passes(dv, tmp_path):
     (d / "forecast.md").write_text(QUOTED_TABLE.format(rule="heavy").split("\n", 2)[2])
     (p,) = dv.check(rec, d, rules={"done", "heavy"})[0]
     assert "quoted:RULE" in p and "66.8" in p
+
+
+INT_TABLE = (
+    "<!--results:{cols}-->\n\n| e | orbits asked | time to fission | captures |\n"
+    "| --- | --- | --- | --- |\n| 0.9 | 5000 | {time} orbits | {caps}/14 |\n"
+)
+
+
+def test_an_untagged_integer_in_a_declared_column_fails(dv, tmp_path):
+    """Integers are results too (67 orbits, 14/14): in a declared column each is tagged."""
+    rec = {"values": {"r": {"t": 67, "n": 14}}, "pending": {}, "runs": {}}
+    text = INT_TABLE.format(cols="3,4", time="67", caps="<!--v:r.n:d-->14<!--/v-->")
+    (p,) = dv.check(rec, _page(tmp_path, text), rules={"r"})[0]
+    assert "validation.md:5" in p and "without a tag: 67, 14" in p
+    text = INT_TABLE.format(cols="3,4", time="<!--v:r.t:d-->67<!--/v-->", caps="14")
+    (p,) = dv.check(rec, _page(tmp_path, text), rules={"r"})[0]
+    assert "without a tag: 14" in p
+    text = text.replace("| 14 |", "| <!--v:r.n:d-->14<!--/v-->/<!--v:r.n:d-->14<!--/v--> |")
+    text = text.replace("14/14 |", "<!--v:r.n:d-->14<!--/v-->/<!--v:r.n:d-->14<!--/v--> |")
+    assert dv.check(rec, _page(tmp_path, text), rules={"r"})[0] == []
+
+
+def test_the_same_integer_in_an_undeclared_column_passes(dv, tmp_path):
+    """The inputs (e, orbits asked for) stay in columns not declared; a declared column the
+    row lacks is reported, not skipped."""
+    rec = {"values": {"r": {"t": 67}}, "pending": {}, "runs": {}}
+    text = INT_TABLE.format(cols="3", time="<!--v:r.t:d-->67<!--/v-->", caps="14")
+    assert dv.check(rec, _page(tmp_path, text), rules={"r"})[0] == []
+    (p,) = dv.check(rec, _page(tmp_path, text.replace("results:3", "results:3,5")))[0]
+    assert "results column 5 declared but the row has no such cell" in p
+
+
+def test_a_bare_results_marker_fails(dv, tmp_path):
+    rec = {"values": {"r": {"t": 67}}, "pending": {}, "runs": {}}
+    text = INT_TABLE.format(cols="3", time="<!--v:r.t:d-->67<!--/v-->", caps="14")
+    probs = dv.check(rec, _page(tmp_path, text.replace("<!--results:3-->", "<!--results-->")))[0]
+    assert len(probs) == 1 and "validation.md:1: bare <!--results--> names no columns" in probs[0]
+    for bad in ("<!--results:-->", "<!--results:0,2-->", "<!--results:a-->", "<!--inputs:2-->"):
+        (p,) = dv.check(rec, _page(tmp_path, text.replace("<!--results:3-->", bad)))[0]
+        assert p.startswith("docs/validation.md:1: ") and bad in p, (bad, p)
+    (p,) = dv.check(rec, _page(tmp_path, "<!--results:2-->\n\ntext, no table\n"))[0]
+    assert "with no table under it" in p
+
+
+def test_a_no_rule_table_is_listed_and_a_stale_entry_fails(dv, tmp_path, monkeypatch):
+    """A table of results no rule makes (dv.NO_RULE) passes the check but is printed by
+    no_rule_tables; an entry whose table is gone (or marked) is a problem."""
+    rec = {"values": {}, "pending": {}, "runs": {}}
+    d = tmp_path / "docs"
+    d.mkdir()
+    table = "| kind | speed |\n| --- | --- |\n| a | 2.76e+06 |\n"
+    (d / "yorp.md").write_text("text\n\n" + table)
+    monkeypatch.setattr(dv, "NO_RULE", {("yorp.md", "| kind | speed |"): "a benchmark"})
+    assert dv.check(rec, d)[0] == []
+    listed, stale = dv.no_rule_tables(d)
+    assert listed == ["docs/yorp.md:3: not checked, no rule makes it: a benchmark"] and not stale
+    (d / "yorp.md").write_text("text\n\n<!--inputs-->\n\n" + table)
+    assert dv.check(rec, d)[0] == []
+    (p,) = dv.no_rule_tables(d)[1]
+    assert "NO_RULE lists the table '| kind | speed |'" in p and "remove the entry" in p

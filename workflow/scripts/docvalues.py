@@ -13,10 +13,13 @@ holds what rules of the workflow wrote (with the command and time of each), ``pe
 the numbers the docs quote from earlier runs of the same study whose rule has not been
 run in full since (with the rule's stated cost).
 
-A marker on the line above a table says what its numbers are:
+A marker on the line above a table (the nearest non-blank line) says what its numbers are:
 
-* ``<!--results:2,3-->``: columns 2 and 3 (1-based) hold results; every number in them
-  outside code spans is inside a tag. The other columns hold the inputs.
+* ``<!--results:2,3-->``: columns 2 and 3 (1-based) hold results; every number in their
+  body cells, integers included (67 orbits, 14/14), is inside a tag, numbers in code spans
+  excepted. The other columns hold the inputs (e, sigma, omega_0 chosen, orbits asked for):
+  an input integer belongs in a column not declared. A bare ``<!--results-->`` is refused:
+  every results table names its result columns.
 * ``<!--inputs-->``: defaults, parameters the reader chooses, a paper's values.
 * ``<!--quoted:RULE-->`` (also at the start of a paragraph): numbers of an earlier run of
   RULE, a rule of workflow/steps.py that has not been run in full since. Accepted only while
@@ -24,10 +27,13 @@ A marker on the line above a table says what its numbers are:
   table is tagged.
 
 ``check`` reports every tag whose number no entry holds or whose text differs from the
-formatted value, every untagged number in a results column, every malformed marker (a
-results or inputs marker with no table under it, a ``quoted:`` naming no rule or a rule
-with recorded values), and on MARKED_PAGES every table holding a number with a fraction or
-an exponent that has no marker.
+formatted value; every untagged number in a declared results column, and a declared column
+a row lacks; every malformed marker (a bare ``<!--results-->`` too), a results or inputs
+marker with no table under it, a ``quoted:`` naming no rule or a rule with recorded values;
+and on MARKED_PAGES every table holding a number with a fraction or an exponent that has no
+marker. Tables of results that no rule makes (NO_RULE: a benchmark, a command no rule runs)
+are printed on every run as not checked, and an entry of NO_RULE whose table is gone or
+marked is a problem.
 
     python workflow/scripts/docvalues.py record [--mode out] [--rules A,B]  # values.json -> record
     python workflow/scripts/docvalues.py pending --rule R < numbers.json  # a pending entry
@@ -63,8 +69,8 @@ PAGES = (
     "yorp.md",
 )
 TAG = re.compile(r"<!--v:(?P<key>[A-Za-z0-9_./+\-]+)(?::(?P<fmt>[^>]*?))?-->(?P<text>.*?)<!--/v-->")
-#: A measured number in a results table: one with a fraction or an exponent (integers there
-#: are the inputs: 200 n, 9000 orbits, 3 h, seeds, chain counts).
+#: A number with a fraction or an exponent: what makes a table on MARKED_PAGES a table of
+#: numbers that needs a marker (a results column checks every number: RESULT_NUMBER).
 NUMBER = re.compile(r"(?<![\w.])[-+]?\d+(?:[.,]\d+)+(?:e[-+]?\d+)?(?![\w])|\d+e[-+]?\d+")
 CODE = re.compile(r"`[^`]*`")
 
@@ -179,9 +185,44 @@ MARKER = re.compile(r"^<!--(?P<kind>results|inputs|quoted)\b(?P<arg>[^>]*?)-->(?
 #: Pages on which every table holding a number with a fraction or an exponent (outside tags
 #: and code spans) carries a marker. portrait.md and validation.md join when their remaining
 #: tables are marked (issue 28).
-MARKED_PAGES = ("forecast.md", "method.md", "resonance.md", "spin3d.md")
+MARKED_PAGES = (
+    "breakup.md",
+    "forecast.md",
+    "method.md",
+    "quickstart.md",
+    "resonance.md",
+    "spin3d.md",
+    "yorp.md",
+)
+#: Tables of results on MARKED_PAGES that no rule of workflow/steps.py makes, so none of the
+#: three markers is true of them (issue 28 item 1 is not done for these): (page, header row)
+#: -> the command the page quotes beside the table and why no rule runs it. ``check`` prints
+#: them on every run (listed, not skipped silently); an entry that matches no unmarked table
+#: of its page is a problem (remove it once the table has a rule and is marked).
+NO_RULE = {
+    (
+        "breakup.md",
+        "| region | condition | reported |",
+    ): "examples of `spinmodel breakup --body/--omega0/--period-hours` starts; no rule runs them",
+    (
+        "breakup.md",
+        "| omega (n) | theta (rad) | kick (n) | relative omega error | theta error (rad) "
+        "| at tol 1e-12 |",
+    ): "`breakup_engine_accuracy.py --case 0.999946480566953 1e4 --theta 0.3` (Pereyra's orbit): "
+    "the rule breakup_engine_accuracy runs the default cases, not these points",
+    (
+        "yorp.md",
+        "| kind | baseline (orbits/s) | Y = 0 (ratio) | torque kernel (ratio) "
+        "| Y = 0 chains bit-identical |",
+    ): "the timing benchmark `benchmarks/yorp_walk_cost.py`: no rule",
+    (
+        "yorp.md",
+        "| C | drift (n per orbit) | leaves the sea at | transit (yr) | method | Q1 (yr) "
+        "| median (yr) | Q3 (yr) |",
+    ): '`spinmodel breakup --body "2006 HY51" --yorp 0.01` and `--yorp -0.01`: no rule',
+}
 #: Any number in a declared results column, integers included (67 orbits, 14/14, 1911).
-RESULT_NUMBER = NUMBER  # (integers: next commit)
+RESULT_NUMBER = re.compile(r"(?<![\w.])[-+]?\d+(?:[.,]\d+)*(?:e[-+]?\d+)?(?!\w|[.,]\d)")
 
 
 def parse_marker(line: str):
@@ -206,7 +247,6 @@ def parse_marker(line: str):
             raise ValueError(f"{written}: the inputs marker takes no argument: <!--inputs-->")
         return kind, None
     if not arg:
-        return kind, None  # every column (a bare marker: refused from the next commit)
         raise ValueError(
             "bare <!--results--> names no columns: write <!--results:COLS-->, COLS the "
             "1-based columns holding results (inputs stay in the other columns)"
@@ -271,8 +311,7 @@ def results_tables(text: str):
                 continue  # the header and the separator row
             cells = _cells(row)
             picked = [
-                cells[c - 1] if c <= len(cells) else f"<missing column {c}>"
-                for c in (marker[1] or range(1, len(cells) + 1))
+                cells[c - 1] if c <= len(cells) else f"<missing column {c}>" for c in marker[1]
             ]
             yield line + n, "|" + "|".join(picked) + "|"
 
@@ -342,20 +381,49 @@ def check(record: dict, root: Path = REPO / "docs", rules=None) -> tuple[list[st
                     f"docs/{page.name}:{line_no}: results column {', '.join(missing)} "
                     "declared but the row has no such cell"
                 )
-            nums = RESULT_NUMBER.findall(CODE.sub("", TAG.sub("", row)))
+            bare = re.sub(r"<missing column \d+>", "", CODE.sub("", TAG.sub("", row)))
+            nums = RESULT_NUMBER.findall(bare)
             if nums:
                 problems.append(
                     f"docs/{page.name}:{line_no}: results table cell numbers without a tag: "
                     + ", ".join(nums[:6])
                 )
         if page.name in MARKED_PAGES:
+            lines = text.splitlines()
+            unruled = {h for pg, h in NO_RULE if pg == page.name}
             for line_no, nums in unmarked_tables(text):
+                if lines[line_no - 1].strip() in unruled:
+                    unruled.discard(lines[line_no - 1].strip())
+                    continue  # listed by no_rule_tables
                 problems.append(
                     f"docs/{page.name}:{line_no}: a table of numbers without <!--results:COLS-->"
                     f", <!--inputs--> or <!--quoted:RULE--> above it: {', '.join(nums[:6])}"
                 )
         cover[page.name] = (n, nv, npend)
     return problems, cover
+
+
+def no_rule_tables(root: Path = REPO / "docs") -> tuple[list[str], list[str]]:
+    """(one line per NO_RULE table found on its page: where, and why no rule makes it;
+    problems: every NO_RULE entry that matches no unmarked table of numbers of its page)."""
+    out, found = [], set()
+    for page in pages(root):
+        if page.name not in MARKED_PAGES:
+            continue
+        lines = page.read_text().splitlines()
+        for line_no, _ in unmarked_tables("\n".join(lines)):
+            key = (page.name, lines[line_no - 1].strip())
+            if key in NO_RULE:
+                found.add(key)
+                out.append(
+                    f"docs/{page.name}:{line_no}: not checked, no rule makes it: {NO_RULE[key]}"
+                )
+    stale = [
+        f"docs/{pg}: NO_RULE lists the table {header!r}, which is not an unmarked table of "
+        "numbers there: remove the entry"
+        for pg, header in sorted(set(NO_RULE) - found)
+    ]
+    return out, stale
 
 
 def set_pending(record: dict, rule: str, entry: dict, rules) -> dict:
@@ -433,6 +501,9 @@ def main(argv=None) -> int:
         print("\n".join(probs))
         return 1 if probs else 0
     probs, cover = check(rec)
+    listed, stale = no_rule_tables()
+    probs += stale
+    print("\n".join(listed))
     if a.what == "coverage":
         for page, (n, nv, npend) in cover.items():
             print(f"{page}: {n} tagged numbers, {nv} from workflow values, {npend} pending")
