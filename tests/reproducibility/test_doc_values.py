@@ -251,3 +251,16 @@ def test_a_no_rule_table_is_listed_and_a_stale_entry_fails(dv, tmp_path, monkeyp
     assert dv.check(rec, d)[0] == []
     (p,) = dv.no_rule_tables(d)[1]
     assert "NO_RULE lists the table '| kind | speed |'" in p and "remove the entry" in p
+
+
+def test_an_unmarked_table_of_integers_fails_on_the_marked_pages(dv, tmp_path):
+    """A table whose body holds only integers (67 orbits, 14 of 14) is a table of numbers
+    too; a number in the header alone (q = 55) is a label."""
+    rec = {"values": {}, "pending": {}, "runs": {}}
+    d = tmp_path / "docs"
+    d.mkdir()
+    (d / "forecast.md").write_text("| case | orbits |\n| --- | --- |\n| up | 67 |\n")
+    (p,) = dv.check(rec, d)[0]
+    assert "forecast.md:1" in p and "67" in p
+    (d / "forecast.md").write_text("| q = 55 | what |\n| --- | --- |\n| up | `--qmax 55` |\n")
+    assert dv.check(rec, d)[0] == []

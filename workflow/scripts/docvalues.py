@@ -287,11 +287,15 @@ def tables(text: str):
 
 def unmarked_tables(text: str):
     """(line number, untagged numbers) of every table with no results/inputs/quoted marker
-    above it that holds an untagged number with a fraction or an exponent."""
+    above it that holds an untagged number outside code spans: one with a fraction or an
+    exponent anywhere, or an integer in a body row (an integer-only table is a table of
+    numbers too; a number in the header alone is a label)."""
     for line, rows, marker, _ in tables(text):
-        body = CODE.sub("", TAG.sub("", "\n".join(rows)))
-        nums = NUMBER.findall(body)
-        if nums and marker is None:
+        if marker is not None:
+            continue
+        nums = NUMBER.findall(CODE.sub("", TAG.sub("", "\n".join(rows))))
+        nums = nums or RESULT_NUMBER.findall(CODE.sub("", TAG.sub("", "\n".join(rows[2:]))))
+        if nums:
             yield line, nums
 
 
