@@ -197,7 +197,7 @@ STEPS = [
     Step(
         "portrait_islands_900_963",
         f"{S}/portrait_islands.py --sigma 0.2 --omega-min 900 --omega-max 963.5 --periods 2:2"
-        " --out {out}",
+        " --groups 900 913 923.5 925.5 936.6 937.1 955.2 963.6 --out {out}",
         "570 s (measured, docs/portrait.md: period 2 only)",
     ),
     Step(

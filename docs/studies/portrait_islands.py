@@ -63,22 +63,42 @@ def by_orbit(rows: list[dict]) -> dict:
 
 
 def summary(rows: list[dict]) -> dict:
-    """Per period and class: count and the range of spin, half-turns, trace, residue, and
-    for elliptic orbits of area and half-width (``summary.1.hyperbolic.trace_min``)."""
+    """Per period and class: count and the range of spin (of the first point), half-turns,
+    resonance spin (m / 2k n: the restoring point a chain circles), trace, residue, and for
+    elliptic orbits of area and half-width (``summary.1.hyperbolic.trace_min``); ``even``:
+    the same for the orbits with an even number of half-turns."""
     out: dict = {}
     for r in rows:
         out.setdefault(str(r["k"]), {}).setdefault(class_name(r), []).append(r)
-    keys = ["omega", "m", "trace", "residue", "area", "halfwidth"]
+    keys = ["omega", "m", "resonance", "trace", "residue", "area", "halfwidth"]
     res: dict = {}
     for k, classes in out.items():
         for cls, group in classes.items():
-            d = {"count": len(group)}
-            for key in keys:
-                vals = [g[key] for g in group if math.isfinite(g[key])]
-                if vals:
-                    d[f"{key}_min"], d[f"{key}_max"] = min(vals), max(vals)
-            res.setdefault(k, {})[cls] = d
+            res.setdefault(k, {})[cls] = _ranges(group, keys)
+            even = [g for g in group if g["m"] % 2 == 0]
+            if even:
+                res[k].setdefault("even", {})[cls] = _ranges(even, keys)
     return res
+
+
+def _ranges(group: list[dict], keys) -> dict:
+    d = {"count": len(group)}
+    for key in keys:
+        vals = [g["m"] / (2 * g["k"]) if key == "resonance" else g[key] for g in group]
+        vals = [v for v in vals if math.isfinite(v)]
+        if vals:
+            d[f"{key}_min"], d[f"{key}_max"] = min(vals), max(vals)
+    return d
+
+
+def grouped(rows: list[dict], edges) -> dict:
+    """``summary`` of the orbits whose first point's spin is in [edges[i], edges[i + 1]),
+    keyed ``LO-HI`` (``groups.913-923.5.2.elliptic.residue_min``)."""
+    out = {}
+    for lo, hi in zip(edges, edges[1:], strict=False):
+        key = f"{lo:g}-{hi:g}"
+        out[key] = summary([r for r in rows if lo <= r["omega"] < hi])
+    return out
 
 
 def run(
@@ -133,7 +153,16 @@ def main(argv=None) -> None:
     p.add_argument("--periods", type=periods, required=True, help="K or KMIN:KMAX")
     p.add_argument("--cycles", type=_study.positive(), default=200, help="island area cycles")
     p.add_argument("--bisections", type=_study.positive(), default=6)
+    p.add_argument(
+        "--groups",
+        type=float,
+        nargs="+",
+        default=None,
+        help="spin edges (n): also a summary of the orbits between each two (values' groups)",
+    )
     a = _study.parse(p, argv)
+    if a.groups is not None and (len(a.groups) < 2 or sorted(a.groups) != a.groups):
+        _study.fail(f"--groups {a.groups}: two or more increasing spins (n) are accepted")
     kmin, kmax = a.periods
     hi, cyc, bis = a.omega_max, a.cycles, a.bisections
     if a.quick:
@@ -151,6 +180,8 @@ def main(argv=None) -> None:
         rec.value("orbits", rows)
         rec.value("orbit", by_orbit(rows))
         rec.value("summary", summary(rows))
+        if a.groups:
+            rec.value("groups", grouped(rows, a.groups))
         rec.value("elliptic", sum(r["kind"] == "elliptic" for r in rows))
         rec.value("count", len(rows))
 

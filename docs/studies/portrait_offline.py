@@ -201,7 +201,8 @@ def _summary(orbits) -> dict:
 
 def _summary_rows(rows) -> dict:
     """Per symmetry ('I0', 'I1', 'asymmetric', and 'all') and class: count and ranges, as
-    ``portrait_islands.summary`` (``offline_summary.asymmetric.elliptic.trace_min``)."""
+    ``portrait_islands.summary`` (``offline_summary.asymmetric.elliptic.trace_min``), and
+    for the asymmetric orbits the number of pairs (x, R x)."""
     from portrait_islands import summary
 
     rows = [
@@ -210,7 +211,11 @@ def _summary_rows(rows) -> dict:
     groups = {"all": rows}
     for r in rows:
         groups.setdefault(r["symmetry"], []).append(r)
-    return {sym: next(iter(summary(g).values()), {}) for sym, g in groups.items()}
+    out = {sym: next(iter(summary(g).values()), {}) for sym, g in groups.items()}
+    for d in out.get("asymmetric", {}).values():
+        if "count" in d:
+            d["pairs"] = d["count"] // 2  # an asymmetric orbit comes with its R image
+    return out
 
 
 def main(argv=None) -> None:
