@@ -45,6 +45,7 @@ marked is a problem.
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import os
 import re
@@ -451,14 +452,15 @@ def _write(record: dict) -> None:
     os.replace(tmp, RECORD)
 
 
-def _rule_names() -> set[str]:
+@functools.cache
+def _rule_names() -> frozenset[str]:
     import importlib.util
 
     spec = importlib.util.spec_from_file_location("wf_steps", REPO / "workflow" / "steps.py")
     mod = importlib.util.module_from_spec(spec)
     sys.modules["wf_steps"] = mod  # dataclasses look their module up there
     spec.loader.exec_module(mod)
-    return set(mod.BY_NAME)
+    return frozenset(mod.BY_NAME)
 
 
 def main(argv=None) -> int:
