@@ -30,10 +30,10 @@ A marker on the line above a table (the nearest non-blank line) says what its nu
 formatted value; every untagged number in a declared results column, and a declared column
 a row lacks; every malformed marker (a bare ``<!--results-->`` too), a results or inputs
 marker with no table under it, a ``quoted:`` naming no rule or a rule with recorded values;
-and on MARKED_PAGES every table holding a number with a fraction or an exponent that has no
-marker. Tables of results that no rule makes (NO_RULE: a benchmark, a command no rule runs)
-are printed on every run as not checked, and an entry of NO_RULE whose table is gone or
-marked is a problem.
+and on MARKED_PAGES every table of numbers (a number with a fraction or an exponent, or an
+integer in a body row) that has no marker. Tables of results that no rule makes (NO_RULE:
+a benchmark, a command no rule runs) are printed on every run as not checked, and an entry
+of NO_RULE whose table is gone or marked is a problem.
 
     python workflow/scripts/docvalues.py record [--mode out] [--rules A,B]  # values.json -> record
     python workflow/scripts/docvalues.py pending --rule R < numbers.json  # a pending entry
@@ -183,9 +183,9 @@ def fill(record: dict, root: Path = REPO / "docs") -> list[str]:
 #: paper's values), ``<!--quoted:RULE-->`` (numbers of an earlier run of RULE, a rule of
 #: workflow/steps.py with no recorded values; also at the start of a paragraph).
 MARKER = re.compile(r"^<!--(?P<kind>results|inputs|quoted)\b(?P<arg>[^>]*?)-->(?P<after>.*)$")
-#: Pages on which every table holding a number with a fraction or an exponent (outside tags
-#: and code spans) carries a marker. portrait.md and validation.md join when their remaining
-#: tables are marked (issue 28).
+#: Pages on which every table of numbers (unmarked_tables: outside tags and code spans, a
+#: number with a fraction or an exponent, or an integer in a body row) carries a marker.
+#: portrait.md and validation.md join when their remaining tables are marked (issue 28).
 MARKED_PAGES = (
     "breakup.md",
     "forecast.md",
