@@ -19,10 +19,12 @@ import math
 
 import numpy as np
 
+from .. import fast
 from ..errors import ParameterError
 from ..model import SpinModel
 from ..registry import BACKEND_ALIASES, EXACT_BACKENDS
 from ..spinmap import FD_STEP, MapBase, as_states
+from ..spinmap import call_status as protocol_call_status
 from .backends import (
     FAST_TOL,
     MAX_CASADI_OMEGA,
@@ -113,6 +115,41 @@ class ExactMap(MapBase):
 
     def describe(self) -> str:
         return self.backend.describe()
+
+    def call_status(self, X) -> tuple[np.ndarray, np.ndarray]:
+        """(X', status) for states X of shape (n, 2): a failed state reported (status != 0,
+        X' NaN there), not raised (the `SpinMap` capability, `spinmodel.spinmap`).
+
+        On the engine: one call with the engine's own per-state status
+        (`spinmodel.fast.map_nodes` with ``raise_on_fail=False``, as `portrait.chaos.
+        EngineMap`; its codes ``spinmodel.fast.STATUS_*``, a non-finite result without one
+        counted as ``STATUS_NONFINITE``); a state's result does not depend on the batch, so
+        the states that succeed have the bits of ``m(X)``. On another backend (a failure
+        raises): the protocol's fallback, the batch retried state by state where it raises
+        (status 1 there)."""
+        X = as_states(X).reshape(-1, 2)
+        if not isinstance(self.backend, EngineBackend):
+            return protocol_call_status(self.__call__, X)
+        th1, w1, st = fast.map_nodes(X[:, 0].copy(), X[:, 1].copy(), self.model.e,
+                                     self.model.sigma, self.backend.tol,
+                                     raise_on_fail=False)  # fmt: skip
+        X1 = np.column_stack([th1, w1])
+        st = np.asarray(st).copy()
+        st[(st == fast.STATUS_OK) & ~np.all(np.isfinite(X1), axis=-1)] = fast.STATUS_NONFINITE
+        X1[st != fast.STATUS_OK] = np.nan
+        return X1, st
+
+    def map_attrs(self) -> dict:
+        """The attributes naming this map in a dataset and a checkpoint's resume spec (the
+        `SpinMap` capability): ``e``, ``sigma``, ``integrator`` (the backend's
+        ``describe()``) and ``map`` (``name``), as `spinmodel.spinmap.map_attrs` has always
+        found them on an ExactMap, so files and checkpoints written before still match."""
+        return {
+            "e": float(self.model.e),
+            "sigma": float(self.model.sigma),
+            "integrator": str(self.backend.describe()),
+            "map": str(self.name),
+        }
 
     def __call__(self, X) -> np.ndarray:
         X = as_states(X)
