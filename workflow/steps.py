@@ -285,6 +285,13 @@ STEPS = [
         " --figure docs/studies/portrait_hyperion.png --out {out}",
         "~5 min (estimate)",
     ),
+    Step(
+        "portrait_rotators",
+        f"{S}/portrait_rotators.py --hyperion {{hyperion_portrait}}/hyp.nc --nereid"
+        " {nereid_portraits} --regimes {portrait_regimes} --out {out}",
+        "10 s wall (measured 2026-12-25 at load ~2, outside the workflow: Hyperion's circle"
+        " search rerun for its residues; Nereid's files and portrait_regimes' log read)",
+    ),
     # --- the chaotic sea and its stationary measure (docs/validation.md A, B)
     Step(
         "chaos_map_s02",
