@@ -129,6 +129,7 @@ def run(
                     "theta": o.points[0][0],
                     "omega": o.points[0][1],
                     "m": o.winding,
+                    "resonance": o.winding / (2 * k),  # the restoring point circled (n)
                     "trace": o.stability.trace,
                     "residue": o.residue,
                     "kind": o.stability.kind,

@@ -188,6 +188,7 @@ def _row(o) -> dict:
         "omega": float(p[0, 1]),
         "points": p.tolist(),
         "m": int(o.winding),
+        "resonance": int(o.winding) / (2 * int(o.period)),  # the restoring point circled (n)
         "trace": float(o.stability.trace),
         "residue": float(o.residue),
         "kind": str(o.stability.kind),
