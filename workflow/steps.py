@@ -49,6 +49,9 @@ _SURROGATE_WALKS = (
     ("ts_lin", "--method theta-star --interpolation linear"),
 )
 
+#: The order in which docs/validation.md's same-start and surrogate tables list the walks.
+_SURROGATE_ORDER_START = ("fast_5n_lin", "ts_bic", "ts_lin", "fast_20n_lin")
+
 
 def _greene(sigma, qmax, bands):
     return (
@@ -329,18 +332,56 @@ STEPS = [
         "ensemble_exact",
         f"{S}/ensemble_exact.py --chains 64 --orbits 781250 --record-every 10 --workers 2"
         " --seed 0 --out {out}",
-        "~3.5 days on this shared machine (measured rate: 170 orbits/s for 64 chains under "
-        "load 15-27, docs/validation.md; 5e7 orbits); ~15 h at 25,000 orbits/s/core quiet",
+        "3559 s wall on 2 workers (measured 2026-12-25 at load 0.3-2: 432 s to 5e4 orbits per"
+        " chain, then 3127 s resumed to 781250; 5e7 exact orbits, ~16,000 orbits/s)",
         heavy=True,
     ),
+    # the exact ensemble's statistics (docs/validation.md section B, its A2 row): one rule per
+    # quoted command; the walks' horizon 7.8e5 orbits, burn-in 1e5, the same 64 starts
     Step(
         "ensemble_stationary",
         f"{S}/ensemble_stationary.py --chaos {{chaos_map_s02}}/chaos.nc --omega-low -360.6"
-        " --omega-high 1113 --burn-in 1e5 --walks {ensemble_exact}/ensemble.nc --out {out}",
-        "~1 min (estimate)",
+        " --omega-high 1113 --burn-in 100000:780000 --walks {ensemble_exact}/ensemble.nc"
+        " {surrogate_walks}/ts_bic.nc {surrogate_walks}/fast_5n_lin.nc --out {out}",
+        "7 s (measured 2026-12-25)",
         quick=f"{S}/ensemble_stationary.py --chaos {{chaos_map_s02}}/chaos.nc --omega-low -360.6"
-        " --omega-high 1113 --burn-in 100 --walks {ensemble_exact}/ensemble.nc --out {out}"
-        " --quick",
+        " --omega-high 1113 --burn-in 100 --walks {ensemble_exact}/ensemble.nc"
+        " {surrogate_walks}/ts_bic.nc {surrogate_walks}/fast_5n_lin.nc --out {out} --quick",
+    ),
+    Step(
+        "ensemble_stationary_start",
+        f"{S}/ensemble_stationary.py --chaos {{chaos_map_s02}}/chaos.nc --omega-low -360.6"
+        " --omega-high 1113 --burn-in 0:10000 --walks {ensemble_exact}/ensemble.nc"
+        + "".join(f" {{surrogate_walks}}/{f}.nc" for f in _SURROGATE_ORDER_START)
+        + " --out {out}",
+        "~5 s (estimate: the first 1e4 orbits of five walk files)",
+        quick=f"{S}/ensemble_stationary.py --chaos {{chaos_map_s02}}/chaos.nc --omega-low -360.6"
+        " --omega-high 1113 --burn-in 0:1000 --walks {ensemble_exact}/ensemble.nc"
+        + "".join(f" {{surrogate_walks}}/{f}.nc" for f in _SURROGATE_ORDER_START)
+        + " --out {out} --quick",
+    ),
+    Step(
+        "ensemble_stationary_surrogates",
+        f"{S}/ensemble_stationary.py --chaos {{chaos_map_s02}}/chaos.nc --omega-low -360.6"
+        " --omega-high 1113 --burn-in 100000 --walks"
+        + "".join(f" {{surrogate_walks}}/{f}.nc" for f in _SURROGATE_ORDER_START)
+        + " --out {out}",
+        "~10 s (estimate: four walk files of 64 x 781250 orbits)",
+        quick=f"{S}/ensemble_stationary.py --chaos {{chaos_map_s02}}/chaos.nc --omega-low -360.6"
+        " --omega-high 1113 --burn-in 100 --walks"
+        + "".join(f" {{surrogate_walks}}/{f}.nc" for f in _SURROGATE_ORDER_START)
+        + " --out {out} --quick",
+    ),
+    *(
+        Step(
+            f"ensemble_stationary_{half}",
+            f"{S}/ensemble_stationary.py --omega-low -360.6 --omega-high 1113 --burn-in {window}"
+            " --walks {ensemble_exact}/ensemble.nc --out {out}",
+            "~5 s (estimate: one file of the 7 s rule ensemble_stationary)",
+            quick=f"{S}/ensemble_stationary.py --omega-low -360.6 --omega-high 1113 --burn-in 100"
+            " --walks {ensemble_exact}/ensemble.nc --out {out} --quick",
+        )
+        for half, window in (("half1", "100000:440000"), ("half2", "440000:780000"))
     ),
     Step(
         "sticking_power",

@@ -16,7 +16,10 @@ moving-block bootstrap (blocks of max(2e4 orbits, 5 times the integrated
 autocorrelation time printed beside it)), the fraction of retrograde records and of records above
 OMEGA_HIGH, the highest spin, and chains that stopped early (captured or left the
 surrogate); then the prediction of the uniform measure on the sea with its threshold /
-resolution / edge uncertainties.
+resolution / edge uncertainties. Recorded per walk file (values.json, key the file's name):
+``q``, ``ci_chain`` and ``ci_block`` for every quantile, the median and its intervals again
+under their own keys, chains, orbits, tau_orbits, block_orbits, retro, above, max and
+stopped; and ``prediction`` (the five predicted quantiles) with a chaos map.
 """
 
 from pathlib import Path
@@ -142,6 +145,15 @@ def run(
             "median": st["values"][PROBS.index(0.5)],
             "median_ci_chain": list(st["ci_chain"][PROBS.index(0.5)]),
             "median_ci_block": list(st["ci_block"][PROBS.index(0.5)]),
+            # every quantile of PROBS, in order, with both intervals (the docs' tables)
+            "q": [float(v) for v in st["values"]],
+            "ci_chain": [[float(c) for c in ci] for ci in st["ci_chain"]],
+            "ci_block": [
+                [float(c) for c in ci]
+                for ci in (st["ci_block"] if st["ci_block"] is not None else [])
+            ],
+            **{k: r[k] for k in ("chains", "orbits", "tau_orbits", "block_orbits")},
+            **{k: r[k] for k in ("retro", "above", "max", "stopped")},
         }
         print(
             f"\n{path}: {r['name']}, {r['chains']} chains, {r['orbits']:.3g} orbits after "
@@ -161,6 +173,7 @@ def run(
     print(f"\nuniform measure on the sea {lo:g}..{hi:g} n ({chaos}):")
     print(pred.table())
     res["prediction_median"] = pred.values[PROBS.index(0.5)]
+    res["prediction"] = [float(v) for v in pred.values]
     return res
 
 
