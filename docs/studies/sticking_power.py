@@ -49,8 +49,9 @@ def poisson_upper(k: int, level: float = 0.95) -> float:
     return 0.5 * chi2.ppf(level, 2 * (k + 1))
 
 
-def run(walk, lo: float = 472.0, hi: float = 1600.0) -> None:
-    """Exact orbits in the band [lo, hi] (n), the capture-rate bound and the sticking tail."""
+def run(walk, lo: float = 472.0, hi: float = 1600.0) -> dict:
+    """Exact orbits in the band [lo, hi] (n), the capture-rate bound and the sticking tail;
+    returns what it prints (the values of the workflow's record)."""
     argv = [str(walk)]
     ds = xr.open_dataset(walk)
     every = int(ds.attrs["record_every"])
@@ -92,6 +93,17 @@ def run(walk, lo: float = 472.0, hi: float = 1600.0) -> None:
         f"{n_capt} captured, {n_at0} of them at orbit 0"
     )
     up = poisson_upper(sea_capt) / n_band * 1e9
+    out = {
+        "chains": int(rec.shape[0]),
+        "orbits": n_all,
+        "orbits_in_band": n_band,
+        "n_stuck": n_stuck,
+        "captured": n_capt,
+        "captured_at_orbit_0": n_at0,
+        "captures_from_sea": sea_capt,
+        "rate_upper_per_1e9": up,
+        "surrogates": {},
+    }
     print(
         f"captures from the sea: {sea_capt}; 95 % upper bound on the exact rate: "
         f"{up:.1f} per 1e9 in-band orbits"
@@ -100,6 +112,7 @@ def run(walk, lo: float = 472.0, hi: float = 1600.0) -> None:
         p = 1 - math.exp(-r * 1e-9 * n_band)
         plo = 1 - math.exp(-rlo * 1e-9 * n_band)
         need = -math.log(0.05) / (r * 1e-9)
+        out["surrogates"][name] = {"rate": [r, rlo, rhi], "p": p, "p_low": plo, "need": need}
         print(
             f"  {name:<20} rate {r:6.1f} [{rlo}, {rhi}] per 1e9: P(>= 1 exact capture) = "
             f"{p:.3f} (at its lower bound {plo:.3f}); 95 % power needs {need:.3g} in-band "
@@ -109,14 +122,27 @@ def run(walk, lo: float = 472.0, hi: float = 1600.0) -> None:
         f"\nsticking episodes in the band (decimated detector, {L.size} episodes, "
         f"{int(C.sum())} still running at the end):"
     )
+    out |= {"episodes": int(L.size), "running_at_end": int(C.sum()), "longer": {}}
+    out["longest"] = float(L.max()) if L.size else 0.0
     for t in (1e3, 2e3, 5e3, 1e4, 2e4, 5e4, 1e5, 2e5):
         print(f"  tau > {t:8.0f}: {int((L > t).sum()):6d}  P = {(L > t).mean():.3e}")
+        out["longer"][f"{t:.0f}"] = int((L > t).sum())
     tail = L[(L > 2e3) & ~C]
     if tail.size >= 5:
         # maximum-likelihood power law P(tau > t) ~ (t / t0)^-gamma above t0 = 2e3
         gamma = tail.size / np.log(tail / 2e3).sum()
         gerr = gamma / math.sqrt(tail.size)
         expect = tail.size * (n_stuck / 2e3) ** (-gamma)
+        out["tail"] = {
+            "gamma": gamma,
+            "gamma_err": gerr,
+            "episodes": int(tail.size),
+            "expected_longer_than_n_stuck": expect,
+            "expected_range": [
+                tail.size * (n_stuck / 2e3) ** (-(gamma + gerr)),
+                tail.size * (n_stuck / 2e3) ** (-(gamma - gerr)),
+            ],
+        }
         print(
             f"power-law tail above 2e3 orbits: gamma = {gamma:.2f} +- {gerr:.2f} "
             f"({tail.size} episodes); episodes > {n_stuck:.0e} expected in this budget: "
@@ -125,6 +151,7 @@ def run(walk, lo: float = 472.0, hi: float = 1600.0) -> None:
             f"{tail.size * (n_stuck / 2e3) ** (-(gamma + gerr)):.3g}); longest "
             f"{L.max():.0f} orbits"
         )
+    return out
 
 
 NAME = "sticking_power"
@@ -137,8 +164,9 @@ def main(argv=None) -> None:
     p.add_argument("--band-hi", type=float, default=1600.0, help="n")
     a = _study.parse(p, argv)
     _study.need(a.walk, "docs/studies/ensemble_exact.py (workflow rule ensemble_exact)")
-    with _study.Record(NAME, a):
-        run(a.walk, a.band_lo, a.band_hi)
+    with _study.Record(NAME, a) as rec:
+        for k, v in run(a.walk, a.band_lo, a.band_hi).items():
+            rec.value(k, v)
 
 
 if __name__ == "__main__":
