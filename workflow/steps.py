@@ -123,7 +123,7 @@ STEPS = [
     Step(
         "portrait_standard_map",
         f"{S}/portrait_standard_map.py --q 13 34 89 --xtol 1e-5 --out {{out}}",
-        "32 s wall (measured 2026-12-25 at load ~2, the same call as python -c)",
+        "31 s wall (measured 2026-12-25, load 1.8-2.4)",
     ),
     Step(
         "portrait_barrier_s02",
