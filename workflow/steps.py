@@ -292,8 +292,8 @@ STEPS = [
         "portrait_rotators",
         f"{S}/portrait_rotators.py --hyperion {{hyperion_portrait}}/hyp.nc --nereid"
         " {nereid_portraits} --regimes {portrait_regimes} --out {out}",
-        "10 s wall (measured 2026-12-25 at load ~2, outside the workflow: Hyperion's circle"
-        " search rerun for its residues; Nereid's files and portrait_regimes' log read)",
+        "123 s wall (measured 2026-12-25, load 1.8-5.1, a fresh clone's cold compile cache;"
+        " 10 s outside the workflow: Hyperion's circle search rerun for its residues)",
     ),
     # --- the chaotic sea and its stationary measure (docs/validation.md A, B)
     Step(
