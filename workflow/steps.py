@@ -176,7 +176,7 @@ STEPS = [
         "portrait_ladder_top",
         f"{S}/portrait_ladder.py --sigma 0.2 --omega-min 1100.49 --omega-max 1121.49 --step 1.0"
         " --theta0 0.1309 --orbits 2e4 --out {out}",
-        "~5 min (estimate: 22 x 2e4 exact orbits)",
+        "64 s wall (measured 2026-12-25, load 5.1)",
     ),
     Step(
         "portrait_ladder_low",
