@@ -195,7 +195,7 @@ STEPS = [
         "portrait_islands_955",
         f"{S}/portrait_islands.py --sigma 0.2 --omega-min 955.3 --omega-max 963.6 --periods 2"
         " --out {out}",
-        "~10 min (estimate)",
+        "71 s wall (measured 2026-12-25, load 6.0)",
     ),
     Step(
         "portrait_islands_900_963",
