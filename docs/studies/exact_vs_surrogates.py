@@ -5,8 +5,8 @@
 Defaults: 16 chains x 1e5 orbits, starts uniform in 20..970 n (seed 0), detector band 2 n
 with N_stuck = 1e4 (short enough for the exact budget; the authors' 2e5 needs longer runs).
 Prints, per method: pooled median, max, fraction of orbits below 20 n and retrograde,
-quartiles of the final spin, chains captured, and the wall time; writes the walks
-OUT/exact_vs_<method>.nc.
+quartiles of the final spin, chains captured, and the wall time (each recorded under the
+method's name with "_" for spaces); writes the walks OUT/exact_vs_<method>.nc.
 """
 
 from __future__ import annotations
@@ -78,7 +78,16 @@ def run(
                 flush=True,
             )
             _study.write_netcdf(ds, out / f"exact_vs_{name.replace(' ', '_')}.nc")
-            table[name] = {"median": float(ds.stat_median_omega), "max": float(ds.stat_max_omega)}
+            # keys without spaces (a tag names a dotted path): "fast_paper_linear"
+            table[name.replace(" ", "_")] = {
+                "median": float(ds.stat_median_omega),
+                "max": float(ds.stat_max_omega),
+                "below_20": float(b20),
+                "retrograde": float(b0),
+                "final_q": [float(x) for x in q],
+                "captured": int(ds.captured.sum()),
+                "seconds": dt,
+            }
     return table
 
 

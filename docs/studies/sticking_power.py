@@ -112,7 +112,13 @@ def run(walk, lo: float = 472.0, hi: float = 1600.0) -> dict:
         p = 1 - math.exp(-r * 1e-9 * n_band)
         plo = 1 - math.exp(-rlo * 1e-9 * n_band)
         need = -math.log(0.05) / (r * 1e-9)
-        out["surrogates"][name] = {"rate": [r, rlo, rhi], "p": p, "p_low": plo, "need": need}
+        # a tag names a key by a dotted path without spaces: "theta-star_bicubic"
+        out["surrogates"][name.replace(" ", "_")] = {
+            "rate": [r, rlo, rhi],
+            "p": p,
+            "p_low": plo,
+            "need": need,
+        }
         print(
             f"  {name:<20} rate {r:6.1f} [{rlo}, {rhi}] per 1e9: P(>= 1 exact capture) = "
             f"{p:.3f} (at its lower bound {plo:.3f}); 95 % power needs {need:.3g} in-band "
