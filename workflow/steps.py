@@ -164,13 +164,13 @@ STEPS = [
         "portrait_long_orbit_s02_sea",
         f"{S}/portrait_long_orbit.py --sigma 0.2 --omega0 1075.25 --orbits 3e5 --theta0 1.0"
         " --out {out}",
-        "~2.5 min (estimate: 3e5 exact orbits at the rate of portrait_long_orbit_s02_below)",
+        "101 s wall (measured 2026-12-25, load 6.0)",
     ),
     Step(
         "portrait_long_orbit_s04_sea",
         f"{S}/portrait_long_orbit.py --sigma 0.4 --omega0 1150.25 --orbits 3.2e5 --theta0 1.0"
         " --out {out}",
-        "~3 min (estimate: 3.2e5 exact orbits at the rate of portrait_long_orbit_s04_below)",
+        "54 s wall (measured 2026-12-25, load 4.4)",
     ),
     Step(
         "portrait_ladder_top",
@@ -201,7 +201,7 @@ STEPS = [
         "portrait_islands_900_963",
         f"{S}/portrait_islands.py --sigma 0.2 --omega-min 900 --omega-max 963.5 --periods 2:2"
         " --groups 900 913 923.5 925.5 936.6 937.1 955.2 963.6 --out {out}",
-        "570 s (measured, docs/portrait.md: period 2 only)",
+        "87 s wall (measured 2026-12-25, load 3.2; session 6: 570 s)",
     ),
     Step(
         "islands_combined",
@@ -223,7 +223,7 @@ STEPS = [
         "portrait_offline_900",
         f"{S}/portrait_offline.py --sigma 0.2 --omega-min 900 --omega-max 915 --periods 2"
         " --theta-points 33 --cycles 2000 --bisections 10 --out {out}",
-        "246 s (measured, docs/portrait.md)",
+        "389 s wall (measured 2026-12-25, load 2.4-3.9; session 6: 246 s)",
     ),
     Step(
         "portrait_offline_915",
@@ -242,7 +242,7 @@ STEPS = [
         "portrait_islands_962",
         f"{S}/portrait_islands.py --sigma 0.2 --omega-min 962.4 --omega-max 963.2 --periods 4"
         " --out {out}",
-        "~15 min (estimate: periods 1-4 over 0.8 n; not timed in the session that ran it)",
+        "5 s wall (measured 2026-12-25, load 3.1)",
     ),
     Step(
         "hyperion_portrait",
