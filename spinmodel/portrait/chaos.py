@@ -206,8 +206,8 @@ class EngineMap(MapBase):
     ...)` has always run it: a `SpinMap` (angle period pi) with the capabilities
     ``call_status`` (the engine's own per-node status, `spinmodel.fast.map_nodes` with
     ``raise_on_fail=False``) and ``map_attrs`` (e, sigma, tol, the chaos map's attributes).
-    `spinmodel.exact.ExactMap` on the engine is the same map, bit for bit; it has no
-    ``call_status``, so a failed cell there costs a retry of its batch state by state."""
+    `spinmodel.exact.ExactMap` on the engine is the same map, bit for bit, with the same
+    ``call_status`` (its attributes name the map by integrator instead of tol)."""
 
     angle_period = math.pi
 

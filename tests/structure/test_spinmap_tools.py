@@ -40,7 +40,7 @@ def same(a, b) -> bool:
 # ---------------------------------------------------------------- chaos maps
 def test_chaos_map_of_an_exact_map_equals_the_e_sigma_form_bit_for_bit():
     # The (e, sigma) form runs the engine with its own status (EngineMap.call_status);
-    # the ExactMap has no such capability and goes through spinmap.call_status.
+    # the ExactMap has its own call_status on the engine (the same map_nodes call).
     args = (400.0, 403.0, 4, 6, 40)
     a = chaos_map(0.9684, 0.2, *args, tol=1e-10)
     b = chaos_map(ExactMap(HY51, "engine", tol=1e-10), *args)
