@@ -77,7 +77,17 @@ def run(
                     f"{below20:6.3f} {retro:6.3f} {left:>5} {dt:6.1f}",
                     flush=True,
                 )
-                res[f"{step}_{interp}"] = {"median": float(med), "max": float(mx)}
+                # a key a tag can name (no "." inside a key): 20_linear, 2p5_bicubic
+                res[f"{step:g}_{interp}".replace(".", "p")] = {
+                    "median": float(med),
+                    "median_ci": [float(med.ci95_low), float(med.ci95_high)],
+                    "max": float(mx),
+                    "max_ci": [float(mx.ci95_low), float(mx.ci95_high)],
+                    "below_20": float(below20),
+                    "retrograde": float(retro),
+                    "left": left,
+                    "seconds": dt,
+                }
     return res
 
 
