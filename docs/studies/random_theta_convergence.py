@@ -78,7 +78,7 @@ def run(
                     flush=True,
                 )
                 # a key a tag can name (no "." inside a key): 20_linear, 2p5_bicubic
-                res[f"{step:g}_{interp}".replace(".", "p")] = {
+                res[f"{step}_{interp}".replace(".", "p")] = {
                     "median": float(med),
                     "median_ci": [float(med.ci95_low), float(med.ci95_high)],
                     "max": float(mx),
