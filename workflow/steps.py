@@ -426,6 +426,16 @@ STEPS = [
     ),
     # --- surrogates, capture (docs/validation.md sections 3-6, docs/portrait.md)
     Step(
+        "ensemble_stationary_long",
+        f"{S}/ensemble_stationary.py --chaos {{chaos_map_s02}}/chaos.nc --omega-low -360.6"
+        " --omega-high 1113 --burn-in 1000000 --walks {fast_walk_long}/fast_5n_lin_long.nc"
+        " --out {out}",
+        "~10 s (estimate: one walk file of 64 x 2e7 orbits recorded every 1000)",
+        quick=f"{S}/ensemble_stationary.py --chaos {{chaos_map_s02}}/chaos.nc --omega-low -360.6"
+        " --omega-high 1113 --burn-in 100000 --walks {fast_walk_long}/fast_5n_lin_long.nc"
+        " --out {out} --quick",
+    ),
+    Step(
         "exact_vs_surrogates",
         f"{S}/exact_vs_surrogates.py --chains 16 --orbits 1e5 --n-stuck 1e4 --out {{out}}",
         "~30 min (estimate: 16 x 1e5 exact orbits plus 8 surrogate runs)",
