@@ -231,13 +231,13 @@ STEPS = [
         "portrait_offline_915",
         f"{S}/portrait_offline.py --sigma 0.2 --omega-min 915 --omega-max 1000 --periods 2"
         " --out {out}",
-        "715 s (measured, docs/portrait.md)",
+        "463 s wall (measured 2026-12-25, load 1.8-3.8; session 6: 715 s)",
     ),
     Step(
         "portrait_offline_900_fine",
         f"{S}/portrait_offline.py --sigma 0.2 --omega-min 900 --omega-max 915 --periods 2:2"
         " --theta-points 65 --omega-step 0.005 --out {out}",
-        "550 s (measured in session 6 under load ~4, docs/portrait.md: the 900-915 n scan at"
+        "420 s wall (measured 2026-12-25, load 2.9; session 6: 550 s; the 900-915 n scan at"
         " twice the resolution)",
     ),
     Step(
