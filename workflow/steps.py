@@ -49,8 +49,28 @@ _SURROGATE_WALKS = (
     ("ts_lin", "--method theta-star --interpolation linear"),
 )
 
-#: The order in which docs/validation.md's same-start and surrogate tables list the walks.
-_SURROGATE_ORDER_START = ("fast_5n_lin", "ts_bic", "ts_lin", "fast_20n_lin")
+#: The surrogate walks in the order docs/validation.md's same-start and surrogate tables
+#: list them.
+_SURROGATE_FILES = tuple(
+    f"{{surrogate_walks}}/{f}.nc" for f in ("fast_5n_lin", "ts_bic", "ts_lin", "fast_20n_lin")
+)
+
+
+def _stationary(name, burn, walks, cost, *, quick_burn="100", chaos=True):
+    """A rule of docs/studies/ensemble_stationary.py over ``walks`` with burn-in ``burn``
+    (its quick form: ``quick_burn``), the HY51 sea -360.6..1113 n, and the prediction of
+    chaos_map_s02's uniform measure unless ``chaos`` is false."""
+    head = f"{S}/ensemble_stationary.py"
+    if chaos:
+        head += " --chaos {chaos_map_s02}/chaos.nc"
+    head += " --omega-low -360.6 --omega-high 1113"
+    w = " --walks " + " ".join(walks)
+    return Step(
+        name,
+        f"{head} --burn-in {burn}{w} --out {{out}}",
+        cost,
+        quick=f"{head} --burn-in {quick_burn}{w} --out {{out}} --quick",
+    )
 
 
 def _greene(sigma, qmax, bands):
@@ -340,48 +360,36 @@ STEPS = [
     ),
     # the exact ensemble's statistics (docs/validation.md section B, its A2 row): one rule per
     # quoted command; the walks' horizon 7.8e5 orbits, burn-in 1e5, the same 64 starts
-    Step(
+    _stationary(
         "ensemble_stationary",
-        f"{S}/ensemble_stationary.py --chaos {{chaos_map_s02}}/chaos.nc --omega-low -360.6"
-        " --omega-high 1113 --burn-in 100000:780000 --walks {ensemble_exact}/ensemble.nc"
-        " {surrogate_walks}/ts_bic.nc {surrogate_walks}/fast_5n_lin.nc --out {out}",
+        "100000:780000",
+        [
+            "{ensemble_exact}/ensemble.nc",
+            "{surrogate_walks}/ts_bic.nc",
+            "{surrogate_walks}/fast_5n_lin.nc",
+        ],
         "7 s (measured 2026-12-25)",
-        quick=f"{S}/ensemble_stationary.py --chaos {{chaos_map_s02}}/chaos.nc --omega-low -360.6"
-        " --omega-high 1113 --burn-in 100 --walks {ensemble_exact}/ensemble.nc"
-        " {surrogate_walks}/ts_bic.nc {surrogate_walks}/fast_5n_lin.nc --out {out} --quick",
     ),
-    Step(
+    _stationary(
         "ensemble_stationary_start",
-        f"{S}/ensemble_stationary.py --chaos {{chaos_map_s02}}/chaos.nc --omega-low -360.6"
-        " --omega-high 1113 --burn-in 0:10000 --walks {ensemble_exact}/ensemble.nc"
-        + "".join(f" {{surrogate_walks}}/{f}.nc" for f in _SURROGATE_ORDER_START)
-        + " --out {out}",
+        "0:10000",
+        ["{ensemble_exact}/ensemble.nc", *_SURROGATE_FILES],
         "~5 s (estimate: the first 1e4 orbits of five walk files)",
-        quick=f"{S}/ensemble_stationary.py --chaos {{chaos_map_s02}}/chaos.nc --omega-low -360.6"
-        " --omega-high 1113 --burn-in 0:1000 --walks {ensemble_exact}/ensemble.nc"
-        + "".join(f" {{surrogate_walks}}/{f}.nc" for f in _SURROGATE_ORDER_START)
-        + " --out {out} --quick",
+        quick_burn="0:1000",
     ),
-    Step(
+    _stationary(
         "ensemble_stationary_surrogates",
-        f"{S}/ensemble_stationary.py --chaos {{chaos_map_s02}}/chaos.nc --omega-low -360.6"
-        " --omega-high 1113 --burn-in 100000 --walks"
-        + "".join(f" {{surrogate_walks}}/{f}.nc" for f in _SURROGATE_ORDER_START)
-        + " --out {out}",
+        "100000",
+        list(_SURROGATE_FILES),
         "~10 s (estimate: four walk files of 64 x 781250 orbits)",
-        quick=f"{S}/ensemble_stationary.py --chaos {{chaos_map_s02}}/chaos.nc --omega-low -360.6"
-        " --omega-high 1113 --burn-in 100 --walks"
-        + "".join(f" {{surrogate_walks}}/{f}.nc" for f in _SURROGATE_ORDER_START)
-        + " --out {out} --quick",
     ),
     *(
-        Step(
+        _stationary(
             f"ensemble_stationary_{half}",
-            f"{S}/ensemble_stationary.py --omega-low -360.6 --omega-high 1113 --burn-in {window}"
-            " --walks {ensemble_exact}/ensemble.nc --out {out}",
+            window,
+            ["{ensemble_exact}/ensemble.nc"],
             "~5 s (estimate: one file of the 7 s rule ensemble_stationary)",
-            quick=f"{S}/ensemble_stationary.py --omega-low -360.6 --omega-high 1113 --burn-in 100"
-            " --walks {ensemble_exact}/ensemble.nc --out {out} --quick",
+            chaos=False,
         )
         for half, window in (("half1", "100000:440000"), ("half2", "440000:780000"))
     ),
@@ -425,15 +433,12 @@ STEPS = [
         heavy=True,
     ),
     # --- surrogates, capture (docs/validation.md sections 3-6, docs/portrait.md)
-    Step(
+    _stationary(
         "ensemble_stationary_long",
-        f"{S}/ensemble_stationary.py --chaos {{chaos_map_s02}}/chaos.nc --omega-low -360.6"
-        " --omega-high 1113 --burn-in 1000000 --walks {fast_walk_long}/fast_5n_lin_long.nc"
-        " --out {out}",
+        "1000000",
+        ["{fast_walk_long}/fast_5n_lin_long.nc"],
         "~10 s (estimate: one walk file of 64 x 2e7 orbits recorded every 1000)",
-        quick=f"{S}/ensemble_stationary.py --chaos {{chaos_map_s02}}/chaos.nc --omega-low -360.6"
-        " --omega-high 1113 --burn-in 100000 --walks {fast_walk_long}/fast_5n_lin_long.nc"
-        " --out {out} --quick",
+        quick_burn="100000",
     ),
     Step(
         "exact_vs_surrogates",
