@@ -149,7 +149,7 @@ STEPS = [
         "portrait_barrier_s02",
         f"{S}/portrait_barrier.py --sigma 0.2 --omega-low 1092 --omega-high 1120 --qmax 13 "
         "--out {out}",
-        "~10 min (estimate)",
+        "14 s wall (measured 2026-12-25, load 1.2)",
     ),
     Step(
         "portrait_figure",
