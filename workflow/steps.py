@@ -264,8 +264,8 @@ STEPS = [
         "portrait_islands_955_970",
         f"{S}/portrait_islands.py --sigma 0.2 --omega-min 955 --omega-max 970 --periods 4"
         " --out {out}",
-        "~10 min (estimate: periods 1-4 over 15 n; the 0.8 n of portrait_islands_962 took 5 s;"
-        " docs/portrait.md's run of it was stopped in period 3)",
+        "61 s wall (measured 2026-12-25, load 0.8; docs/portrait.md's first run of it was"
+        " stopped in period 3)",
     ),
     Step(
         "portrait_islands_962",
