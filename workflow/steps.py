@@ -143,13 +143,13 @@ STEPS = [
     Step(
         "portrait_standard_map",
         f"{S}/portrait_standard_map.py --q 13 34 89 --xtol 1e-5 --out {{out}}",
-        "31 s wall (measured 2026-12-25, load 1.8-2.4)",
+        "28 s wall (measured 2026-12-25, load 1.8)",
     ),
     Step(
         "portrait_barrier_s02",
         f"{S}/portrait_barrier.py --sigma 0.2 --omega-low 1092 --omega-high 1120 --qmax 13 "
         "--out {out}",
-        "14 s wall (measured 2026-12-25, load 1.2)",
+        "13 s wall (measured 2026-12-25, load 1.2)",
     ),
     Step(
         "portrait_figure",
@@ -321,7 +321,7 @@ STEPS = [
         "portrait_rotators",
         f"{S}/portrait_rotators.py --hyperion {{hyperion_portrait}}/hyp.nc --nereid"
         " {nereid_portraits} --regimes {portrait_regimes} --out {out}",
-        "123 s wall (measured 2026-12-25, load 1.8-5.1, a fresh clone's cold compile cache;"
+        "118 s wall (measured 2026-12-25, load 2.0-5.1, a fresh clone's cold compile cache;"
         " 10 s outside the workflow: Hyperion's circle search rerun for its residues)",
     ),
     # --- the chaotic sea and its stationary measure (docs/validation.md A, B)
