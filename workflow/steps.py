@@ -403,7 +403,7 @@ STEPS = [
     Step(
         "sticking_power",
         f"{S}/sticking_power.py --walk {{ensemble_exact}}/ensemble.nc --out {{out}}",
-        "~1 min (estimate)",
+        "5 s wall (measured 2026-12-25)",
     ),
     Step(
         "walk_1e8",
@@ -421,8 +421,7 @@ STEPS = [
             f" --overwrite -o {{out}}/{f}.nc"
             for f, m in _SURROGATE_WALKS
         ),
-        "~13 min CPU (estimate: 32 x the quick form, 4 walks of 2 chains x 781250 orbits,"
-        " measured 91 s wall, 24 s CPU on the loaded 2-core machine)",
+        "38 s wall (measured 2026-12-25 at load 0.3: 4 walks of 64 x 781250 surrogate orbits)",
         quick=" && ".join(
             f"spinmodel walk {m} --chains 2 --orbits 781250 --seed 0 --record-every 10"
             f" --overwrite -o {{out}}/{f}.nc"
@@ -433,24 +432,22 @@ STEPS = [
         "fast_walk_long",
         "spinmodel walk --method random-theta --chains 64 --orbits 20000000 --seed 0"
         " --record-every 1000 --overwrite -o {out}/fast_5n_lin_long.nc",
-        "~2 h (estimate: 1.28e9 fast-surrogate orbits at the 2e5 orbits/s of its quick form,"
-        " 2 x 1.1e6 orbits in 11 s wall measured on the loaded machine)",
+        "21 s wall (measured 2026-12-25 at load ~3: 1.28e9 random-theta orbits on 2 workers)",
         quick="spinmodel walk --method random-theta --chains 2 --orbits 1100000 --seed 0"
         " --record-every 1000 --overwrite -o {out}/fast_5n_lin_long.nc",
-        heavy=True,
     ),
     # --- surrogates, capture (docs/validation.md sections 3-6, docs/portrait.md)
     _stationary(
         "ensemble_stationary_long",
         "1000000",
         ["{fast_walk_long}/fast_5n_lin_long.nc"],
-        "~10 s (estimate: one walk file of 64 x 2e7 orbits recorded every 1000)",
+        "3 s wall (measured 2026-12-25)",
         quick_burn="100000",
     ),
     Step(
         "exact_vs_surrogates",
         f"{S}/exact_vs_surrogates.py --chains 16 --orbits 1e5 --n-stuck 1e4 --out {{out}}",
-        "~30 min (estimate: 16 x 1e5 exact orbits plus 8 surrogate runs)",
+        "219 s wall (measured 2026-12-25 at load ~4: 16 x 1e5 exact orbits, 213 s, and 6 surrogate runs)",
     ),
     Step(
         "random_theta_stores",
@@ -459,7 +456,7 @@ STEPS = [
             f" --theta-points {n} --workers 2 --overwrite -o {{out}}/rt_s0.2_{st}.nc"
             for st, n in (("20", 11), ("10", 21), ("5", 41), ("2.5", 81))
         ),
-        "~15 min (estimate: 1.2e5 exact orbits over the four stores)",
+        "51 s wall (measured 2026-12-25 at load ~3: four stores on 2 workers)",
         quick="spinmodel grid --sigma 0.2 --omega-min -1000 --omega-max 2000 --omega-step 20"
         " --theta-points 11 --workers 1 --overwrite -o {out}/rt_s0.2_20.nc",
     ),
@@ -467,7 +464,7 @@ STEPS = [
         "random_theta_convergence",
         f"{S}/random_theta_convergence.py --stores {{random_theta_stores}} --sigma 0.2"
         " --out {out}",
-        "~1 h (estimate: 8 ensembles of 5e8 surrogate orbits)",
+        "140 s wall (measured 2026-12-25 at load ~3: 8 ensembles of 5e8 surrogate orbits)",
     ),
     Step(
         "symplectic_store",
