@@ -109,6 +109,7 @@ def test_an_unmarked_table_of_numbers_fails_on_the_marked_pages(dv, tmp_path):
     """On dv.MARKED_PAGES a table holding a decimal must say what it is, results (then
     tagged), inputs or quoted; elsewhere it is not checked."""
     assert {"breakup.md", "forecast.md", "method.md", "quickstart.md", "resonance.md"} | {
+        "portrait.md",
         "spin3d.md",
         "yorp.md",
     } <= set(dv.MARKED_PAGES)

@@ -185,11 +185,12 @@ def fill(record: dict, root: Path = REPO / "docs") -> list[str]:
 MARKER = re.compile(r"^<!--(?P<kind>results|inputs|quoted)\b(?P<arg>[^>]*?)-->(?P<after>.*)$")
 #: Pages on which every table of numbers (unmarked_tables: outside tags and code spans, a
 #: number with a fraction or an exponent, or an integer in a body row) carries a marker.
-#: portrait.md and validation.md join when their remaining tables are marked (issue 28).
+#: validation.md joins when its remaining tables are marked (issue 28).
 MARKED_PAGES = (
     "breakup.md",
     "forecast.md",
     "method.md",
+    "portrait.md",
     "quickstart.md",
     "resonance.md",
     "spin3d.md",
