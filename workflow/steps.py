@@ -236,10 +236,7 @@ STEPS = [
         "portrait_islands_900",
         f"{S}/portrait_islands.py --sigma 0.2 --omega-min 900 --omega-max 1100 --periods 2"
         " --out {out}",
-        "~1.5 h (estimate: the 900-963.5 n part took 570 s + 115 s, docs/portrait.md; session 5"
-        " measured 2513 s, and the 900-963.5 n period-2 rule ran in 87 s on 2026-12-25: likely"
-        " under 15 min today, not run)",
-        heavy=True,
+        "390 s wall (measured 2026-12-25 at load ~2; session 5: 2513 s)",
     ),
     Step(
         "portrait_offline_900",
