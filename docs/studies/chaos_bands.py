@@ -71,12 +71,17 @@ def run(
         f"{'band (n)':>14} {'lines':>5} {'f(3)':>6} {'f(5)':>6} {'f(10)':>6} "
         f"{'regular area (rad n)':>21}"
     )
+    res["bands"] = []  # the band table, one row per band with lines
     for a, b in zip(BANDS[:-1], BANDS[1:], strict=True):
         sel = (w >= a) & (w < b)
         if not sel.any():
             continue
         f = {t: float(np.nanmean(v[sel])) for t, v in fr.items()}
         area = (1 - f[5.0]) * np.pi * (b - a)
+        res["bands"].append(
+            {"lo": a, "hi": b, "lines": int(sel.sum()), "f3": f[3.0], "f5": f[5.0]}
+            | {"f10": f[10.0], "regular_area": float(area)}
+        )
         print(
             f"{a:6d}..{b:6d} {sel.sum():5d} {f[3.0]:6.3f} {f[5.0]:6.3f} {f[10.0]:6.3f} {area:21.1f}"
         )
