@@ -449,19 +449,28 @@ STEPS = [
     Step(
         "random_theta_stores",
         " && ".join(
-            f"spinmodel grid --sigma 0.2 --omega-min -1000 --omega-max 2000 --omega-step {st}"
-            f" --theta-points {n} --workers 2 --overwrite -o {{out}}/rt_s0.2_{st}.nc"
+            f"spinmodel grid --sigma {sg} --omega-min -1000 --omega-max 2000 --omega-step {st}"
+            f" --theta-points {n} --workers 2 --overwrite -o {{out}}/rt_s{sg}_{st}.nc"
+            for sg in ("0.2", "0.4")
             for st, n in (("20", 11), ("10", 21), ("5", 41), ("2.5", 81))
         ),
-        "51 s wall (measured 2026-12-25 at load ~3: four stores on 2 workers)",
-        quick="spinmodel grid --sigma 0.2 --omega-min -1000 --omega-max 2000 --omega-step 20"
-        " --theta-points 11 --workers 1 --overwrite -o {out}/rt_s0.2_20.nc",
+        "~100 s wall (the sigma 0.2 half measured 51 s on 2026-12-25 at load ~3: eight stores"
+        " on 2 workers)",
+        quick=" && ".join(
+            f"spinmodel grid --sigma {sg} --omega-min -1000 --omega-max 2000 --omega-step 20"
+            f" --theta-points 11 --workers 1 --overwrite -o {{out}}/rt_s{sg}_20.nc"
+            for sg in ("0.2", "0.4")
+        ),
     ),
-    Step(
-        "random_theta_convergence",
-        f"{S}/random_theta_convergence.py --stores {{random_theta_stores}} --sigma 0.2"
-        " --out {out}",
-        "140 s wall (measured 2026-12-25 at load ~3: 8 ensembles of 5e8 surrogate orbits)",
+    *(
+        Step(
+            f"random_theta_convergence{suffix}",
+            f"{S}/random_theta_convergence.py --stores {{random_theta_stores}} --sigma {sg}"
+            " --out {out}",
+            "140 s wall (measured 2026-12-25 at load ~3 for sigma 0.2: 8 ensembles of 5e8"
+            " surrogate orbits)",
+        )
+        for sg, suffix in (("0.2", ""), ("0.4", "_s04"))
     ),
     Step(
         "symplectic_store",
