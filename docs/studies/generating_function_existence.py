@@ -59,6 +59,8 @@ def run(scan_step_scale: float = 1.0) -> dict:
             "at_K22": W.ravel()[i],
             "min_trDK": tr[k],
             "at_trDK": W.ravel()[k],
+            "frac_K22_negative": float((k22 < 0).mean()),
+            "frac_trDK_below_minus2": float((tr < -2).mean()),
         }
         print(
             f"scan {lo:g}..{hi:g} n: min K22 = {k22[i]:+.3f} at {W.ravel()[i]:.2f} n; "
