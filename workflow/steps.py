@@ -454,7 +454,7 @@ STEPS = [
             for sg in ("0.2", "0.4")
             for st, n in (("20", 11), ("10", 21), ("5", 41), ("2.5", 81))
         ),
-        "~100 s wall (the sigma 0.2 half measured 51 s on 2026-12-25 at load ~3: eight stores"
+        "~100 s wall (the sigma 0.2 half measured 51 s on 2026-12-25 at load ~3; eight stores"
         " on 2 workers)",
         quick=" && ".join(
             f"spinmodel grid --sigma {sg} --omega-min -1000 --omega-max 2000 --omega-step 20"
@@ -467,7 +467,7 @@ STEPS = [
             f"random_theta_convergence{suffix}",
             f"{S}/random_theta_convergence.py --stores {{random_theta_stores}} --sigma {sg}"
             " --out {out}",
-            "140 s wall (measured 2026-12-25 at load ~3 for sigma 0.2: 8 ensembles of 5e8"
+            "140-247 s wall (measured 2026-12-25 at load 2-4, both sigmas: 8 ensembles of 5e8"
             " surrogate orbits)",
         )
         for sg, suffix in (("0.2", ""), ("0.4", "_s04"))
