@@ -454,8 +454,7 @@ STEPS = [
             for sg in ("0.2", "0.4")
             for st, n in (("20", 11), ("10", 21), ("5", 41), ("2.5", 81))
         ),
-        "~100 s wall (the sigma 0.2 half measured 51 s on 2026-12-25 at load ~3; eight stores"
-        " on 2 workers)",
+        "104 s wall (measured 2026-12-25 at load ~3: eight stores on 2 workers)",
         quick=" && ".join(
             f"spinmodel grid --sigma {sg} --omega-min -1000 --omega-max 2000 --omega-step 20"
             f" --theta-points 11 --workers 1 --overwrite -o {{out}}/rt_s{sg}_20.nc"
