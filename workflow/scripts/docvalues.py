@@ -306,9 +306,9 @@ def _cells(row: str) -> list[str]:
 
 
 def results_tables(text: str):
-    """(line number, checked cells) of every body row (not the header, not the separator) of
-    a table marked ``<!--results:COLS-->``: the cells of columns COLS (1-based), joined as
-    ``|a|b|``; a declared column the row lacks is given as the cell ``<missing column N>``."""
+    """(line number, checked cells, missing columns) of every body row (not the header, not
+    the separator) of a table marked ``<!--results:COLS-->``: the cells of columns COLS
+    (1-based) the row has, joined as ``|a|b|``, and the declared columns it lacks."""
     for line, rows, marker, _ in tables(text):
         if not marker or marker[0] != "results":
             continue
@@ -316,10 +316,9 @@ def results_tables(text: str):
             if n == 0 or re.fullmatch(r"[\s|:\-]*", row):
                 continue  # the header and the separator row
             cells = _cells(row)
-            picked = [
-                cells[c - 1] if c <= len(cells) else f"<missing column {c}>" for c in marker[1]
-            ]
-            yield line + n, "|" + "|".join(picked) + "|"
+            picked = [cells[c - 1] for c in marker[1] if c <= len(cells)]
+            missing = [c for c in marker[1] if c > len(cells)]
+            yield line + n, "|" + "|".join(picked) + "|", missing
 
 
 def marker_problems(text: str, page: str, record: dict, rules=None) -> list[str]:
@@ -380,15 +379,13 @@ def check(record: dict, root: Path = REPO / "docs", rules=None) -> tuple[list[st
             nv += source == "values"
             npend += source == "pending"
         problems += marker_problems(text, page.name, record, rules)
-        for line_no, row in results_tables(text):
-            missing = re.findall(r"<missing column (\d+)>", row)
+        for line_no, row, missing in results_tables(text):
             if missing:
                 problems.append(
-                    f"docs/{page.name}:{line_no}: results column {', '.join(missing)} "
-                    "declared but the row has no such cell"
+                    f"docs/{page.name}:{line_no}: results column "
+                    f"{', '.join(map(str, missing))} declared but the row has no such cell"
                 )
-            bare = re.sub(r"<missing column \d+>", "", CODE.sub("", TAG.sub("", row)))
-            nums = RESULT_NUMBER.findall(bare)
+            nums = RESULT_NUMBER.findall(CODE.sub("", TAG.sub("", row)))
             if nums:
                 problems.append(
                     f"docs/{page.name}:{line_no}: results table cell numbers without a tag: "
