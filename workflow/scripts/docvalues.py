@@ -392,11 +392,9 @@ def check(record: dict, root: Path = REPO / "docs", rules=None) -> tuple[list[st
                     + ", ".join(nums[:6])
                 )
         if page.name in MARKED_PAGES:
-            lines = text.splitlines()
-            unruled = {h for pg, h in NO_RULE if pg == page.name}
+            listed = _no_rule_matches(page.name, text)
             for line_no, nums in unmarked_tables(text):
-                if lines[line_no - 1].strip() in unruled:
-                    unruled.discard(lines[line_no - 1].strip())
+                if line_no in listed:
                     continue  # listed by no_rule_tables
                 problems.append(
                     f"docs/{page.name}:{line_no}: a table of numbers without <!--results:COLS-->"
@@ -406,6 +404,17 @@ def check(record: dict, root: Path = REPO / "docs", rules=None) -> tuple[list[st
     return problems, cover
 
 
+def _no_rule_matches(page: str, text: str) -> dict[int, tuple[str, str]]:
+    """{line: NO_RULE key} of the unmarked tables of numbers of ``page`` (its ``text``) that
+    NO_RULE lists, each entry matching the first such table whose header row it gives."""
+    lines, found = text.splitlines(), {}
+    for line_no, _ in unmarked_tables(text):
+        key = (page, lines[line_no - 1].strip())
+        if key in NO_RULE and key not in found.values():
+            found[line_no] = key
+    return found
+
+
 def no_rule_tables(root: Path = REPO / "docs") -> tuple[list[str], list[str]]:
     """(one line per NO_RULE table found on its page: where, and why no rule makes it;
     problems: every NO_RULE entry that matches no unmarked table of numbers of its page)."""
@@ -413,14 +422,9 @@ def no_rule_tables(root: Path = REPO / "docs") -> tuple[list[str], list[str]]:
     for page in pages(root):
         if page.name not in MARKED_PAGES:
             continue
-        lines = page.read_text().splitlines()
-        for line_no, _ in unmarked_tables("\n".join(lines)):
-            key = (page.name, lines[line_no - 1].strip())
-            if key in NO_RULE:
-                found.add(key)
-                out.append(
-                    f"docs/{page.name}:{line_no}: not checked, no rule makes it: {NO_RULE[key]}"
-                )
+        for line_no, key in _no_rule_matches(page.name, page.read_text()).items():
+            found.add(key)
+            out.append(f"docs/{page.name}:{line_no}: not checked, no rule makes it: {NO_RULE[key]}")
     stale = [
         f"docs/{pg}: NO_RULE lists the table {header!r}, which is not an unmarked table of "
         "numbers there: remove the entry"
