@@ -372,27 +372,27 @@ STEPS = [
             "{surrogate_walks}/ts_bic.nc",
             "{surrogate_walks}/fast_5n_lin.nc",
         ],
-        "7 s (measured 2026-12-25)",
+        "13 s wall (measured 2026-12-25 at load ~1.5)",
     ),
     _stationary(
         "ensemble_stationary_start",
         "0:10000",
         ["{ensemble_exact}/ensemble.nc", *_SURROGATE_FILES],
-        "~5 s (estimate: the first 1e4 orbits of five walk files)",
+        "12 s wall (measured 2026-12-25 at load ~1.5)",
         quick_burn="0:1000",
     ),
     _stationary(
         "ensemble_stationary_surrogates",
         "100000",
         list(_SURROGATE_FILES),
-        "~10 s (estimate: four walk files of 64 x 781250 orbits)",
+        "9 s wall (measured 2026-12-25 at load ~1.5)",
     ),
     *(
         _stationary(
             f"ensemble_stationary_{half}",
             window,
             ["{ensemble_exact}/ensemble.nc"],
-            "~5 s (estimate: one file of the 7 s rule ensemble_stationary)",
+            "6 s wall each (measured 2026-12-25 at load ~1.5)",
             chaos=False,
         )
         for half, window in (("half1", "100000:440000"), ("half2", "440000:780000"))
